@@ -1,0 +1,33 @@
+# Two entry points for a fresh Debian 12 clone (see README):
+#   make run   -> installs dependencies, builds Release, runs the paper's experiment
+#   make test  -> installs dependencies, builds, runs the whole test suite
+JOBS ?= $(shell nproc)
+ARGS ?=
+
+.PHONY: deps build run test bench sanitize fuzz clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@cmake --preset release >/dev/null
+	@cmake --build --preset release -j $(JOBS)
+
+run: build
+	./build/release/apps/biped/biped $(ARGS)
+
+test: build
+	ctest --preset release -j $(JOBS)
+
+bench: deps
+	@cmake --preset bench >/dev/null
+	@cmake --build --preset bench -j $(JOBS)
+	./build/bench/bench/biped_bench $(ARGS)
+
+sanitize: deps
+	@cmake --preset asan >/dev/null
+	@cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -j $(JOBS)
+
+clean:
+	rm -rf build

@@ -1,0 +1,3 @@
+file(GLOB BIPED_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(biped ${BIPED_CLI_SOURCES})
+target_link_libraries(biped PRIVATE biped_lib CLI11::CLI11)

@@ -1,0 +1,57 @@
+// `biped model`: the dynamics at one state, as JSON.
+#include <iostream>
+
+#include "biped/io/json_util.hpp"
+#include "biped/model/relative.hpp"
+#include "biped/plant/true_plant.hpp"
+#include "commands.hpp"
+
+namespace biped::cli {
+
+Command register_model(CLI::App& root) {
+  auto* app = root.add_subcommand("model", "Print H, B, G (absolute and relative), hip, swing foot and energy at a state");
+  struct Opts {
+    std::string theta, dtheta = "0,0,0,0,0", plant = "nominal";
+    double t = 0.0;
+  };
+  auto opts = std::make_shared<Opts>();
+  app->add_option("--theta", opts->theta, "absolute angles theta1..theta5 (rad), comma-separated")->required();
+  app->add_option("--dtheta", opts->dtheta, "absolute angular velocities (rad/s), comma-separated");
+  app->add_option("--plant", opts->plant, "nominal (paper Table 1) or true (the paper's uncertain plant)")
+      ->check(CLI::IsMember({"nominal", "true"}));
+  app->add_option("--t", opts->t, "time (s), for the true plant's time-varying torso mass");
+  return {app, [opts]() {
+            const auto th = parse_doubles("--theta", opts->theta, 5);
+            const auto dth = parse_doubles("--dtheta", opts->dtheta, 5);
+            if (!std::isfinite(opts->t)) throw std::invalid_argument("--t: must be finite");
+            const Vec5 theta = Eigen::Map<const Vec5>(th.data());
+            const Vec5 dtheta = Eigen::Map<const Vec5>(dth.data());
+            const ModelParams nominal = ModelParams::paper();
+            const Model model = opts->plant == "true" ? TruePlant(nominal, UncertaintyLaw::paper()).model_at(opts->t)
+                                                      : Model(nominal);
+            const Dynamics d = model.dynamics(theta, dtheta);
+            RelativeDynamics r;
+            to_relative(d, r);
+            nlohmann::ordered_json j;
+            j["plant"] = opts->plant;
+            j["t"] = opts->t;
+            j["theta"] = io::to_json_vector(theta);
+            j["dtheta"] = io::to_json_vector(dtheta);
+            j["H"] = io::to_json_rows(d.H);
+            j["B"] = io::to_json_vector(d.B);
+            j["G"] = io::to_json_vector(d.G);
+            j["relative"] = {{"q", io::to_json_vector(to_relative(theta))},
+                             {"dq", io::to_json_vector(to_relative(dtheta))},
+                             {"H", io::to_json_rows(r.H)},
+                             {"B", io::to_json_vector(r.B)},
+                             {"G", io::to_json_vector(r.G)}};
+            j["hip"] = io::to_json_vector(model.position(Point::Hip, theta));
+            j["swing_foot"] = io::to_json_vector(model.position(Point::SwingFoot, theta));
+            j["energy"] = {{"kinetic", model.kinetic_energy(theta, dtheta)},
+                           {"potential", model.potential_energy(theta)}};
+            std::cout << j.dump(2) << "\n";
+            return kExitOk;
+          }};
+}
+
+}  // namespace biped::cli

@@ -1,0 +1,29 @@
+#pragma once
+// Each subcommand of the `biped` CLI lives in its own cmd_*.cpp and registers
+// itself here. The CLI holds no physics: it parses, calls the library, prints.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace biped::cli {
+
+// Exit codes: 0 ok, 1 a run failed (numerical event, fall), 2 bad input.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+// A subcommand: registers its options on `app` and sets `action`, run when the
+// subcommand was chosen; the action returns the process exit code.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> action;
+};
+
+Command register_model(CLI::App& root);
+Command register_gait(CLI::App& root);
+
+// Parse "a,b,c,d,e" style vectors; throws CLI::ValidationError naming the option.
+std::vector<double> parse_doubles(const std::string& option, const std::string& text, std::size_t expected);
+
+}  // namespace biped::cli

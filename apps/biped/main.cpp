@@ -1,0 +1,36 @@
+// biped: simulate and control a planar 5-link biped (see README.md).
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace biped::cli;
+  CLI::App app{"biped: planar 5-link biped simulation and robust control (hybrid WNN sliding mode vs CTC)"};
+  app.require_subcommand(0, 1);
+  std::vector<Command> commands;
+  commands.push_back(register_model(app));
+  commands.push_back(register_gait(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "biped: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  try {
+    for (auto& c : commands)
+      if (c.app->parsed()) return c.action();
+    std::cout << app.help();
+    return kExitOk;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "biped: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "biped: error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+}

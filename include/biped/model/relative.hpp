@@ -1,0 +1,51 @@
+#pragma once
+// Relative (joint) coordinates and the maps between them (MODEL.md §3).
+//
+//   q0 = theta1            the unactuated "hypothetical joint" at the ground
+//   q1 = theta1 - theta2   stance knee
+//   q2 = theta2 - theta3   stance hip
+//   q3 = theta3 + theta4   swing hip   (the paper prints theta3 - theta4, which
+//                                       contradicts its own E; E wins)
+//   q4 = theta4 - theta5   swing knee
+//
+// q = T theta, theta = S q, tau_theta = E u with E = (dq_{1..4}/dtheta)^T
+// (the paper's "tau_q = E tau_theta" is written backwards). In q:
+//   H_q = S^T H S, B_q = S^T B, G_q = S^T G, H_q q_dd + B_q + G_q = [0, u].
+#include "biped/model/model.hpp"
+
+namespace biped {
+
+const Mat5& T_matrix();  // q = T theta
+const Mat5& S_matrix();  // theta = S q  (S = T^-1)
+const Mat54& E_matrix(); // tau_theta = E u
+
+inline Vec5 to_relative(const Vec5& theta) { return T_matrix() * theta; }
+inline Vec5 to_absolute(const Vec5& q) { return S_matrix() * q; }
+
+// tau_q = S^T tau_theta; for tau_theta = E u this is exactly [0, u].
+inline Vec5 torque_to_relative(const Vec5& tau_theta) { return S_matrix().transpose() * tau_theta; }
+inline Vec5 torque_to_absolute(const Vec5& tau_q) { return T_matrix().transpose() * tau_q; }
+
+// H_q q_dd + B_q + G_q = tau_q
+struct RelativeDynamics {
+  Mat5 H;
+  Vec5 B;
+  Vec5 G;
+};
+
+// Transform absolute-angle dynamics into q coordinates.
+void to_relative(const Dynamics& abs, RelativeDynamics& out);
+
+// Evaluate the model directly at a relative state.
+RelativeDynamics relative_dynamics(const Model& model, const Vec5& q, const Vec5& dq);
+
+// q_dd = H_q^-1 (tau_q - B_q - G_q)
+Vec5 relative_forward_dynamics(const Model& model, const Vec5& q, const Vec5& dq, const Vec5& tau_q);
+
+// Relabelling of the legs at a step (MODEL.md §8): the swing leg becomes the
+// stance leg. In theta: theta+ = R theta-, R the anti-diagonal (-1,-1,1,-1,-1).
+const Mat5& relabel_matrix_absolute();
+// The same in q: q0+ = q0 - q1 - q2 - q3 + q4, q1+ = q4, q2+ = -q3, q3+ = -q2, q4+ = q1.
+const Mat5& relabel_matrix_relative();
+
+}  // namespace biped

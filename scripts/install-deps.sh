@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages biped needs to build, test, benchmark and plot.
+# Idempotent: does nothing (and needs no network) when everything is already there.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev        # fixed-size linear algebra for the 5-DOF model
+  libyaml-cpp-dev      # scenario files
+  libcli11-dev         # command-line parsing
+  nlohmann-json3-dev   # JSON output (summary.json, biped model)
+  libfmt-dev           # formatting of tables and messages
+  libgtest-dev         # unit tests
+  libbenchmark-dev     # benchmarks
+  gnuplot-nox          # PNG/SVG/GIF figures (pngcairo, svg, gif terminals)
+  clang libclang-rt-14-dev  # sanitizer and fuzzer builds
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

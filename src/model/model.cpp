@@ -1,0 +1,186 @@
+#include "biped/model/model.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace biped {
+namespace {
+
+// Pairs (i, j), i < j, with a non-zero inertial coupling, and their sigma:
+// -1 for stance-swing pairs (the swing angles are measured from the downward
+// vertical), +1 otherwise. Torso and swing leg (2,3), (2,4) do not couple.
+struct Pair {
+  int i, j;
+  double sigma;
+};
+constexpr Pair kPairs[8] = {{0, 1, 1.0},  {0, 2, 1.0},  {0, 3, -1.0}, {0, 4, -1.0},
+                            {1, 2, 1.0},  {1, 3, -1.0}, {1, 4, -1.0}, {3, 4, 1.0}};
+
+}  // namespace
+
+Trig Trig::of(const Vec5& theta) {
+  Trig t;
+  for (int i = 0; i < 5; ++i) {
+    t.s[i] = std::sin(theta[i]);
+    t.c[i] = std::cos(theta[i]);
+  }
+  return t;
+}
+
+Model::Model(const ModelParams& params) : p_(params) {
+  const auto problems = p_.problems("model.");
+  if (!problems.empty()) {
+    std::string msg = "invalid model parameters:";
+    for (const auto& pr : problems) msg += "\n  " + pr;
+    throw InvalidModel(msg);
+  }
+  const auto& L = p_.link;
+  double m[5], l[5];
+  for (int i = 0; i < 5; ++i) {
+    m[i] = L[i].mass_kg;
+    l[i] = L[i].length_m;
+  }
+  total_mass_ = m[0] + m[1] + m[2] + m[3] + m[4];
+  a_[0] = L[0].com_m;
+  a_[1] = L[1].com_m;
+  a_[2] = L[2].com_m;
+  a_[3] = l[3] - L[3].com_m;
+  a_[4] = l[4] - L[4].com_m;
+  // Mass carried beyond each link along the chain (stance foot -> hip -> {torso, swing leg}).
+  const double beyond[5] = {m[1] + m[2] + m[3] + m[4], m[2] + m[3] + m[4], 0.0, m[4], 0.0};
+  for (int i = 0; i < 5; ++i) {
+    mu_[i] = m[i] * a_[i] + l[i] * beyond[i];
+    h_diag_[i] = L[i].inertia_kgm2 + m[i] * a_[i] * a_[i] + l[i] * l[i] * beyond[i];
+  }
+  for (int k = 0; k < 8; ++k) coupling_[k] = l[kPairs[k].i] * mu_[kPairs[k].j];
+}
+
+void Model::dynamics(const Trig& t, const Vec5& dth, Dynamics& out) const {
+  const double g = p_.gravity_mps2;
+  Vec5 w2 = dth.cwiseProduct(dth);
+  out.B.setZero();
+  for (int i = 0; i < 5; ++i) {
+    out.H(i, i) = h_diag_[i];
+    out.G[i] = -g * mu_[i] * kLinkUp[i] * t.s[i];
+  }
+  out.H(2, 3) = out.H(3, 2) = 0.0;
+  out.H(2, 4) = out.H(4, 2) = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const int i = kPairs[k].i, j = kPairs[k].j;
+    const double sg = kPairs[k].sigma;
+    // cos / sin of (theta_i - sigma theta_j)
+    const double cij = t.c[i] * t.c[j] + sg * t.s[i] * t.s[j];
+    const double sij = t.s[i] * t.c[j] - sg * t.c[i] * t.s[j];
+    const double hij = coupling_[k] * cij;
+    out.H(i, j) = hij;
+    out.H(j, i) = hij;
+    // B_i = sum_j dH_ij/dtheta_j * dtheta_j^2 (MODEL.md §2)
+    out.B[i] += coupling_[k] * sg * sij * w2[j];
+    out.B[j] -= coupling_[k] * sij * w2[i];
+  }
+}
+
+Dynamics Model::dynamics(const Vec5& theta, const Vec5& dtheta) const {
+  Dynamics d;
+  dynamics(Trig::of(theta), dtheta, d);
+  return d;
+}
+
+Mat5 Model::mass_matrix(const Vec5& theta) const { return dynamics(theta, Vec5::Zero()).H; }
+Vec5 Model::bias(const Vec5& theta, const Vec5& dtheta) const { return dynamics(theta, dtheta).B; }
+Vec5 Model::gravity(const Vec5& theta) const { return dynamics(theta, Vec5::Zero()).G; }
+
+Vec5 Model::forward_dynamics(const Vec5& theta, const Vec5& dtheta, const Vec5& tau) const {
+  const Dynamics d = dynamics(theta, dtheta);
+  return d.H.llt().solve(tau - d.B - d.G);
+}
+
+double Model::kinetic_energy(const Vec5& theta, const Vec5& dtheta) const {
+  return 0.5 * dtheta.dot(mass_matrix(theta) * dtheta);
+}
+
+double Model::potential_energy(const Vec5& theta) const {
+  double v = 0.0;
+  for (int i = 0; i < 5; ++i) v += mu_[i] * kLinkUp[i] * std::cos(theta[i]);
+  return p_.gravity_mps2 * v;
+}
+
+Vec5 Model::point_coefficients(Point p) const {
+  const auto& L = p_.link;
+  const double l0 = L[0].length_m, l1 = L[1].length_m, l2 = L[2].length_m, l3 = L[3].length_m,
+               l4 = L[4].length_m;
+  Vec5 c = Vec5::Zero();
+  switch (p) {
+    case Point::StanceFoot: break;
+    case Point::StanceKnee: c << l0, 0, 0, 0, 0; break;
+    case Point::Hip: c << l0, l1, 0, 0, 0; break;
+    case Point::TorsoTop: c << l0, l1, l2, 0, 0; break;
+    case Point::SwingKnee: c << l0, l1, 0, l3, 0; break;
+    case Point::SwingFoot: c << l0, l1, 0, l3, l4; break;
+    case Point::Com:
+      for (int i = 0; i < 5; ++i) c[i] = mu_[i] / total_mass_;
+      break;
+  }
+  return c;
+}
+
+Vec5 Model::link_com_coefficients(int i) const {
+  if (i < 0 || i > 4) throw std::out_of_range(fmt::format("link index must be 0..4, got {}", i));
+  Vec5 c = Vec5::Zero();
+  const auto& L = p_.link;
+  if (i <= 2) {
+    for (int k = 0; k < i; ++k) c[k] = L[k].length_m;
+  } else {
+    c[0] = L[0].length_m;
+    c[1] = L[1].length_m;
+    if (i == 4) c[3] = L[3].length_m;
+  }
+  c[i] = a_[i];
+  return c;
+}
+
+Vec2 Model::position_from(const Vec5& coef, const Trig& t) {
+  Vec2 r = Vec2::Zero();
+  for (int i = 0; i < 5; ++i) {
+    r[0] += coef[i] * t.s[i];
+    r[1] += coef[i] * kLinkUp[i] * t.c[i];
+  }
+  return r;
+}
+
+Mat25 Model::jacobian_from(const Vec5& coef, const Trig& t) {
+  Mat25 J;
+  for (int i = 0; i < 5; ++i) {
+    J(0, i) = coef[i] * t.c[i];
+    J(1, i) = -coef[i] * kLinkUp[i] * t.s[i];
+  }
+  return J;
+}
+
+Vec2 Model::jdot_v_from(const Vec5& coef, const Trig& t, const Vec5& dth) {
+  Vec2 r = Vec2::Zero();
+  for (int i = 0; i < 5; ++i) {
+    const double w2 = dth[i] * dth[i];
+    r[0] -= coef[i] * t.s[i] * w2;
+    r[1] -= coef[i] * kLinkUp[i] * t.c[i] * w2;
+  }
+  return r;
+}
+
+Vec2 Model::position(Point p, const Vec5& theta) const {
+  return position_from(point_coefficients(p), Trig::of(theta));
+}
+Mat25 Model::jacobian(Point p, const Vec5& theta) const {
+  return jacobian_from(point_coefficients(p), Trig::of(theta));
+}
+Vec2 Model::jacobian_dot_times_velocity(Point p, const Vec5& theta, const Vec5& dtheta) const {
+  return jdot_v_from(point_coefficients(p), Trig::of(theta), dtheta);
+}
+Vec2 Model::link_com_position(int i, const Vec5& theta) const {
+  return position_from(link_com_coefficients(i), Trig::of(theta));
+}
+Mat25 Model::link_com_jacobian(int i, const Vec5& theta) const {
+  return jacobian_from(link_com_coefficients(i), Trig::of(theta));
+}
+
+}  // namespace biped

@@ -1,0 +1,48 @@
+#include "biped/model/params.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace biped {
+
+ModelParams ModelParams::paper() {
+  ModelParams p;
+  const LinkParams shank{2.23, 0.033, 0.332, 0.189};
+  const LinkParams thigh{5.28, 0.033, 0.302, 0.236};
+  const LinkParams torso{14.79, 0.033, 0.486, 0.282};
+  p.link = {shank, thigh, torso, thigh, shank};
+  p.gravity_mps2 = 9.81;
+  return p;
+}
+
+double ModelParams::total_mass() const {
+  double m = 0.0;
+  for (const auto& l : link) m += l.mass_kg;
+  return m;
+}
+
+const char* link_name(int i) {
+  static const char* names[] = {"stance_shank", "stance_thigh", "torso", "swing_thigh", "swing_shank"};
+  return (i >= 0 && i < 5) ? names[i] : "?";
+}
+
+std::vector<std::string> ModelParams::problems(const std::string& prefix) const {
+  std::vector<std::string> out;
+  auto check_positive = [&](const std::string& field, double v) {
+    if (!std::isfinite(v) || !(v > 0.0)) out.push_back(fmt::format("{}{}: must be > 0, got {}", prefix, field, v));
+  };
+  for (int i = 0; i < 5; ++i) {
+    const auto& l = link[i];
+    const std::string base = fmt::format("link[{}]", i);
+    check_positive(base + ".mass_kg", l.mass_kg);
+    check_positive(base + ".inertia_kgm2", l.inertia_kgm2);
+    check_positive(base + ".length_m", l.length_m);
+    if (!std::isfinite(l.com_m) || l.com_m < 0.0 || l.com_m > l.length_m)
+      out.push_back(fmt::format("{}{}.com_m: must lie in [0, length_m = {}], got {}", prefix, base, l.length_m, l.com_m));
+  }
+  if (!std::isfinite(gravity_mps2) || gravity_mps2 < 0.0)
+    out.push_back(fmt::format("{}gravity_mps2: must be >= 0, got {}", prefix, gravity_mps2));
+  return out;
+}
+
+}  // namespace biped

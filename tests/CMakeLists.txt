@@ -1,0 +1,10 @@
+find_package(GTest REQUIRED)
+file(GLOB BIPED_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(biped_tests ${BIPED_TEST_SOURCES})
+target_link_libraries(biped_tests PRIVATE biped_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(biped_tests PRIVATE
+  BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BIPED_CLI="$<TARGET_FILE:biped>")
+add_dependencies(biped_tests biped)
+include(GoogleTest)
+gtest_discover_tests(biped_tests DISCOVERY_TIMEOUT 60)
