@@ -22,6 +22,10 @@ struct Command {
 
 Command register_model(CLI::App& root);
 Command register_gait(CLI::App& root);
+Command register_reproduce(CLI::App& root);
+
+// The paper's experiment; also what `biped` with no arguments runs.
+int run_reproduce(const std::string& mode, const std::string& out_dir, bool json, bool plots);
 
 // Parse "a,b,c,d,e" style vectors; throws CLI::ValidationError naming the option.
 std::vector<double> parse_doubles(const std::string& option, const std::string& text, std::size_t expected);

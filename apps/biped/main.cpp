@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands;
   commands.push_back(register_model(app));
   commands.push_back(register_gait(app));
+  commands.push_back(register_reproduce(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -24,8 +25,8 @@ int main(int argc, char** argv) {
   try {
     for (auto& c : commands)
       if (c.app->parsed()) return c.action();
-    std::cout << app.help();
-    return kExitOk;
+    // No subcommand: the paper's experiment.
+    return run_reproduce("continuous", "", false, true);
   } catch (const std::invalid_argument& e) {
     std::cerr << "biped: " << e.what() << "\n";
     return kExitBadInput;

@@ -122,6 +122,7 @@ GaitSample ClockGait::at(double t) const {
   g.q = to_relative(g.theta);
   g.dq = to_relative(g.dtheta);
   g.ddq = to_relative(g.ddtheta);
+  g.phase = t / p_.period_s;
   return g;
 }
 

@@ -41,6 +41,7 @@ struct GaitParams {
 struct GaitSample {
   Vec5 q, dq, ddq;
   Vec5 theta, dtheta, ddtheta;
+  double phase = 0.0;  // progress through the step, 0 at its start, 1 at touchdown
 };
 
 struct GaitPoints {

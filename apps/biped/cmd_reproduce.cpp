@@ -1,0 +1,51 @@
+// `biped reproduce` (also `biped` with no arguments): the paper's experiment.
+#include <iostream>
+
+#include "biped/io/results.hpp"
+#include "biped/sim/scenario.hpp"
+#include "commands.hpp"
+
+namespace biped::cli {
+
+namespace {
+struct ReproduceOpts {
+  std::string mode = "continuous";
+  std::string out;
+  bool json = false;
+  bool plots = true;
+};
+}  // namespace
+
+int run_reproduce(const std::string& mode, const std::string& out_dir, bool json, bool plots) {
+  Scenario sc = Scenario::paper();
+  if (!sim_mode_from_string(mode, sc.sim.mode))
+    throw std::invalid_argument("--mode: must be continuous or sampled, got '" + mode + "'");
+  const std::string dir = out_dir.empty() ? "out/reproduce-" + mode : out_dir;
+  const ScenarioResult result = run_scenario(sc);
+  const auto files = io::write_results(dir, result);
+  (void)plots;  // figures: see io/figures (rendered by write_figures when gnuplot is present)
+  if (json) {
+    std::cout << io::summary_json(result).dump(2) << "\n";
+  } else {
+    std::cout << io::table2_text(result);
+    std::cout << "\nwrote " << files.size() << " files to " << dir << "/ (wall time "
+              << static_cast<int>(result.wall_time_s * 1e3 + 0.5) << " ms)\n";
+    for (const auto& run : result.runs)
+      if (!run.result.ok()) std::cout << run.spec.name << ": " << run.result.reason << "\n";
+  }
+  return result.all_completed() ? kExitOk : kExitRunFailed;
+}
+
+Command register_reproduce(CLI::App& root) {
+  auto* app = root.add_subcommand("reproduce", "Run the paper's experiment (CTC, SMC, hybrid WNN-SMC): Table 2, Figs. 5-7");
+  auto o = std::make_shared<ReproduceOpts>();
+  app->add_option("--mode", o->mode, "continuous (controller inside every RK4 stage) or sampled (1 kHz, held)")
+      ->check(CLI::IsMember({"continuous", "sampled"}))
+      ->capture_default_str();
+  app->add_option("--out", o->out, "output directory (default out/reproduce-<mode>)");
+  app->add_flag("--json", o->json, "print summary.json to stdout instead of the table");
+  app->add_flag("!--no-plots", o->plots, "skip the PNG/SVG figures");
+  return {app, [o]() { return run_reproduce(o->mode, o->out, o->json, o->plots); }};
+}
+
+}  // namespace biped::cli

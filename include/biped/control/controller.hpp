@@ -1,0 +1,63 @@
+#pragma once
+// The controller interface shared by CTC, SMC and the hybrid WNN-SMC.
+//
+// A controller is immutable (its gains and wavelet centres are fixed when it is
+// built); everything that changes during a run (the integral of e, the WNN
+// weights, the compensator gain E-hat) is an explicit state vector `x` owned by
+// the simulator. `compute` maps (time, plant state, reference, nominal dynamics,
+// x) to the torque and to dx/dt, so the simulator can integrate the adaptation
+// inside each RK4 stage (continuous mode) or once per sample (sampled mode), and
+// a run can be replayed, snapshotted or run in parallel.
+//
+// All controllers close the unactuated ankle row the same way (paper eq. 14,
+// MODEL.md §6): they choose U_1..4, then U_0 makes tau_q,0 = 0 under the
+// nominal model, tau_q = H_q U + B_q + G_q, u = tau_q,1..4.
+#include <memory>
+#include <span>
+#include <string>
+
+#include "biped/gait/clock_gait.hpp"
+#include "biped/model/relative.hpp"
+
+namespace biped {
+
+struct ControlContext {
+  double t = 0.0;
+  const Vec5* q = nullptr;
+  const Vec5* dq = nullptr;
+  const GaitSample* ref = nullptr;
+  const RelativeDynamics* nominal = nullptr;  // H_q, B_q, G_q of the nominal model at (q, dq)
+};
+
+struct ControlOutput {
+  Vec5 tau_q = Vec5::Zero();        // joint-space torque; tau_q[0] == 0 exactly
+  Vec5 U = Vec5::Zero();            // commanded acceleration (nominal model)
+  Vec4 s = Vec4::Zero();            // sliding variable (zero for CTC)
+  Vec4 upsilon_hat = Vec4::Zero();  // observer estimate of Upsilon_1..4 (zero without WNN)
+  Vec4 e_hat = Vec4::Zero();        // compensator gain E-hat (zero without compensator)
+  double wnn_weight_norm = 0.0;     // Frobenius norm of all WNN weights
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  // Length of the adaptive state x.
+  virtual int state_size() const = 0;
+  // Initial x (size state_size()).
+  virtual void initial_state(std::span<double> x) const = 0;
+  // Deterministic: the same inputs give bit-identical outputs. Never allocates.
+  virtual void compute(const ControlContext& ctx, std::span<const double> x, ControlOutput& out,
+                       std::span<double> dx) const = 0;
+  virtual std::unique_ptr<Controller> clone() const = 0;
+};
+
+// Paper eq. (14): complete U with U_0 so that the unactuated row carries no
+// torque under the nominal model, and map to tau_q = H_q U + B_q + G_q.
+// Sets tau_q[0] to exactly 0 (not merely to rounding error).
+void close_unactuated_row(const RelativeDynamics& nominal, const Vec4& U_actuated, Vec5& U, Vec5& tau_q);
+
+// The saturation sat(s / Phi) of the boundary layer.
+inline double sat(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
+
+}  // namespace biped

@@ -1,0 +1,33 @@
+#pragma once
+// Computed-torque control (MODEL.md §6): U_l = q_dd,d,l - Kd e_dot_l - Kp e_l,
+// closed on the unactuated row by eq. (14), with the nominal model only.
+// Paper gains: Kp = 1000, Kd = 500 (the paper swaps the words "proportional"
+// and "derivative" when it introduces them; these are the values it means).
+#include <vector>
+
+#include "biped/control/controller.hpp"
+
+namespace biped {
+
+struct CtcParams {
+  Vec4 kp = Vec4::Constant(1000.0);  // 1/s^2
+  Vec4 kd = Vec4::Constant(500.0);   // 1/s
+  std::vector<std::string> problems(const std::string& prefix = "") const;
+};
+
+class ComputedTorqueController final : public Controller {
+ public:
+  explicit ComputedTorqueController(const CtcParams& p);  // throws std::invalid_argument
+  std::string name() const override { return "ctc"; }
+  int state_size() const override { return 0; }
+  void initial_state(std::span<double>) const override {}
+  void compute(const ControlContext& ctx, std::span<const double> x, ControlOutput& out,
+               std::span<double> dx) const override;
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<ComputedTorqueController>(*this); }
+  const CtcParams& params() const { return p_; }
+
+ private:
+  CtcParams p_;
+};
+
+}  // namespace biped

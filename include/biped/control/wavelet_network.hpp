@@ -1,0 +1,85 @@
+#pragma once
+// The wavelet neural network of the paper (eqs. 7-9), one per joint:
+//
+//   Upsilon_hat = sum_j w_j y_j,   y_j = prod_p phi((x_p - m_jp) / d_jp),
+//   phi(z) = -z exp(-z^2 / 2)      (first derivative of a Gaussian)
+//
+// Translations m_jp and dilations d_jp are drawn once from a seeded generator
+// and then fixed; only the output weights w adapt (law 15, in the controller).
+// The product of the node's Gaussian factors is computed with one exponential
+// per node: prod_p exp(-z_p^2/2) = exp(-sum_p z_p^2 / 2).
+//
+// Inputs ([decision], MODEL.md §6: the paper does not say what they are) are
+// named signals of the joint the network serves, each divided by a scale so it
+// is of order one before the translations (drawn in [centre_min, centre_max])
+// apply.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "biped/model/types.hpp"
+
+namespace biped {
+
+enum class WnnInput {
+  Error,            // e_l (rad)
+  ErrorRate,        // de_l (rad/s)
+  Position,         // q_l (rad)
+  Velocity,         // dq_l (rad/s)
+  RefPosition,      // q_d,l (rad)
+  RefVelocity,      // dq_d,l (rad/s)
+  RefAcceleration,  // ddq_d,l (rad/s^2)
+  Phase,            // 2 * phase - 1, in [-1, 1] over the step
+  AnklePosition,    // q0 (rad)
+  AnkleVelocity,    // dq0 (rad/s)
+};
+const char* to_string(WnnInput in);
+bool wnn_input_from_string(const std::string& s, WnnInput& out);
+
+struct WnnParams {
+  std::vector<WnnInput> inputs{WnnInput::Error, WnnInput::ErrorRate, WnnInput::RefPosition, WnnInput::RefVelocity,
+                               WnnInput::RefAcceleration};
+  std::vector<double> input_scale{0.01, 0.1, 0.5, 3.0, 30.0};  // divide each input by this
+  int nodes = 4;
+  double centre_min = -1.0, centre_max = 1.0;
+  double dilation_min = 0.5, dilation_max = 1.5;
+  std::uint64_t seed = 1;
+
+  static constexpr int kMaxInputs = 8;
+  static constexpr int kMaxNodes = 256;
+  std::vector<std::string> problems(const std::string& prefix = "") const;
+};
+
+// The signals a network may read, for one joint.
+struct WnnSignals {
+  double e, de, q, dq, qd, dqd, ddqd, phase, q0, dq0;
+};
+
+class WaveletNetwork {
+ public:
+  // `joint` (0..3) decorrelates the draws of the four per-joint networks.
+  WaveletNetwork(const WnnParams& p, int joint);
+
+  int nodes() const { return nodes_; }
+  int inputs() const { return inputs_; }
+  double centre(int node, int input) const { return m_[node * inputs_ + input]; }
+  double dilation(int node, int input) const { return 1.0 / inv_d_[node * inputs_ + input]; }
+
+  // Normalised input vector x (size inputs()) from the joint's signals.
+  void inputs_from(const WnnSignals& sig, double* x) const;
+  // Node outputs Gamma (size nodes()) at x; returns sum_j w_j Gamma_j.
+  double evaluate(const double* x, const double* w, double* gamma) const;
+
+ private:
+  std::vector<WnnInput> in_;
+  std::vector<double> inv_scale_;
+  int inputs_ = 0, nodes_ = 0;
+  std::vector<double> m_;      // nodes x inputs, row-major
+  std::vector<double> inv_d_;  // 1 / d, nodes x inputs
+};
+
+// Portable uniform draw in [0, 1) from a 64-bit generator (the standard
+// distributions differ between library implementations; this does not).
+double uniform01(std::uint64_t bits);
+
+}  // namespace biped

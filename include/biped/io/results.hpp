@@ -1,0 +1,43 @@
+#pragma once
+// Writing a run's results: one CSV per controller (documented columns, see
+// docs/OUTPUTS.md and trajectory_columns()), and summary.json. Every file is
+// written to a temporary name and renamed into place, so a file that exists is
+// complete, and a failed run still leaves what it recorded.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "biped/sim/scenario.hpp"
+
+namespace biped::io {
+
+struct ColumnDoc {
+  std::string name, unit, description;
+};
+// The CSV columns, in order. Changing them is a format change: update docs/OUTPUTS.md.
+const std::vector<ColumnDoc>& trajectory_columns();
+
+std::string trajectory_csv(const Trajectory& traj);
+
+// Build information baked in at compile time.
+nlohmann::ordered_json build_info();
+
+nlohmann::ordered_json metrics_json(const ControllerRun& run);
+nlohmann::ordered_json summary_json(const ScenarioResult& result);
+
+// Writes content to path via a temporary file and rename (atomic on POSIX).
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// DIR/<controller>.csv for each controller and DIR/summary.json. Returns the files written.
+std::vector<std::filesystem::path> write_results(const std::filesystem::path& dir, const ScenarioResult& result,
+                                                 const nlohmann::ordered_json& extra = {});
+
+// The paper's Table 2 (rad): max |e| per joint.
+inline constexpr double kPaperTable2Ctc[4] = {0.0835, 0.0631, 0.0233, 0.0292};
+inline constexpr double kPaperTable2Hybrid[4] = {5.7e-8, 5.7e-8, 1.3e-7, 2.6e-8};
+
+// A Table-2-style text table: max |e| per joint for each controller, beside the paper's numbers.
+std::string table2_text(const ScenarioResult& result);
+
+}  // namespace biped::io

@@ -1,0 +1,86 @@
+#pragma once
+// The closed-loop simulator for the single-support experiment (MODEL.md §7).
+//
+// Fixed-step classical RK4, h = 1 ms by default, in one of two modes:
+//  - Continuous: the controller and its adaptation are part of the ODE and are
+//    evaluated at every RK4 stage (what a Simulink fixed-step run does).
+//  - Sampled: the controller runs once per sample, its torque is held over the
+//    sample (zero-order hold, as on a real robot), its adaptive state advances
+//    by one forward-Euler step, and the plant is integrated with RK4 over
+//    `substeps` sub-intervals.
+//
+// The plant is the true robot (TruePlant); the controller sees only the nominal
+// Model. A run ends early, with a status and the time, on a non-finite state,
+// a joint leaving its range, or the hip reaching the ground; what was recorded
+// up to then is kept.
+#include <limits>
+#include <string>
+
+#include "biped/control/controller.hpp"
+#include "biped/gait/clock_gait.hpp"
+#include "biped/plant/true_plant.hpp"
+#include "biped/sim/metrics.hpp"
+#include "biped/sim/trajectory.hpp"
+
+namespace biped {
+
+enum class SimMode { Continuous, Sampled };
+const char* to_string(SimMode m);
+bool sim_mode_from_string(const std::string& s, SimMode& out);
+
+struct JointLimits {
+  // Relative joints q0..q4 (rad). Knees (q1, q4) may not hyperextend past the lower bound.
+  Vec5 lower = (Vec5() << -1.4, -0.1, -2.6, -2.6, -0.1).finished();
+  Vec5 upper = (Vec5() << 1.4, 2.8, 2.6, 2.6, 2.8).finished();
+};
+
+struct SimOptions {
+  SimMode mode = SimMode::Continuous;
+  double dt_s = 1e-3;        // RK4 step (continuous) or sample time (sampled)
+  double duration_s = 0.6;   // the paper's single step
+  int substeps = 1;          // plant RK4 steps per sample (sampled mode)
+  int record_every = 1;      // record every n-th step
+  JointLimits limits{};
+  double min_hip_height_m = 0.0;
+  // Actuator limits |u_l| <= torque_limit_l (N m); infinite by default. The
+  // applied torque is saturated; the controller is not told (as on a robot).
+  Vec4 torque_limit = Vec4::Constant(std::numeric_limits<double>::infinity());
+  // Stance-foot contact: the pinned-foot model is valid while F_y >= 0 and
+  // |F_x| <= mu F_y. Violations are always measured and reported; with
+  // stop_on_contact_violation the run also ends there with status ContactLost.
+  ContactLimits contact{};
+  bool stop_on_contact_violation = false;
+  std::vector<std::string> problems(const std::string& prefix = "") const;
+};
+
+enum class RunStatus { Completed, NonFinite, JointLimit, HipOnGround, ContactLost };
+const char* to_string(RunStatus s);
+
+struct RunResult {
+  std::string controller;
+  RunStatus status = RunStatus::Completed;
+  double end_time_s = 0.0;  // time of the last recorded state
+  std::string reason;       // empty when Completed
+  std::size_t steps = 0;
+  Trajectory trajectory;
+  bool ok() const { return status == RunStatus::Completed; }
+};
+
+struct InitialState {
+  Vec5 q, dq;
+};
+
+// Everything a run needs, by reference; nothing here is modified.
+struct ClosedLoopSetup {
+  const Model* nominal = nullptr;
+  const TruePlant* plant = nullptr;
+  const ClockGait* reference = nullptr;
+  const Controller* controller = nullptr;
+};
+
+// The initial state on the reference: q(0) = q_d(0), dq(0) = dq_d(0).
+InitialState initial_state_on_reference(const ClockGait& ref);
+
+RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const SimOptions& opt);
+
+}  // namespace biped

@@ -1,0 +1,70 @@
+#pragma once
+// A whole single-support experiment as plain data: the nominal robot, the true
+// plant's uncertainty, the reference gait, the initial state, the controllers
+// and the simulation options. `Scenario::paper()` is the paper's experiment;
+// scenario files (io/scenario_yaml) map onto this struct key for key.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "biped/control/ctc.hpp"
+#include "biped/control/hybrid_smc.hpp"
+#include "biped/gait/clock_gait.hpp"
+#include "biped/plant/uncertainty.hpp"
+#include "biped/sim/closed_loop.hpp"
+#include "biped/sim/metrics.hpp"
+
+namespace biped {
+
+enum class ControllerKind { Ctc, Smc, HybridSmc };
+const char* to_string(ControllerKind k);
+bool controller_kind_from_string(const std::string& s, ControllerKind& out);
+
+struct ControllerSpec {
+  std::string name;  // unique within a scenario; names the CSV and the summary entry
+  ControllerKind kind = ControllerKind::HybridSmc;
+  CtcParams ctc{};
+  SmcParams smc{};  // for Smc and HybridSmc (observer/compensator flags decide which)
+  std::unique_ptr<Controller> build() const;
+};
+
+struct Scenario {
+  std::string name = "paper";
+  std::string description;
+  ModelParams model = ModelParams::paper();
+  UncertaintyLaw uncertainty = UncertaintyLaw::paper();
+  GaitParams gait{};
+  // Added to the reference's start: q(0) = q_d(0) + q_offset, dq(0) = dq_d(0) + dq_offset.
+  Vec5 initial_q_offset = Vec5::Zero();
+  Vec5 initial_dq_offset = Vec5::Zero();
+  SimOptions sim{};  // includes torque limits and the contact model
+  std::vector<ControllerSpec> controllers;
+
+  // The paper's experiment: CTC, classical SMC and the hybrid WNN-SMC on the
+  // paper's uncertain plant, one 0.6 s step, continuous mode, h = 1 ms.
+  static Scenario paper();
+
+  // Every problem (empty when valid), each "path: message, got value".
+  std::vector<std::string> problems() const;
+};
+
+struct ControllerRun {
+  ControllerSpec spec;
+  RunResult result;
+  RunMetrics metrics;
+};
+
+struct ScenarioResult {
+  std::string scenario;
+  SimMode mode = SimMode::Continuous;
+  std::vector<ControllerRun> runs;
+  double wall_time_s = 0.0;
+  bool all_completed() const;
+};
+
+// Builds the plant, reference and controllers and runs each controller on the
+// same plant. Throws std::invalid_argument listing every problem when invalid.
+ScenarioResult run_scenario(const Scenario& sc);
+
+}  // namespace biped

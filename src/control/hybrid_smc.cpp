@@ -1,0 +1,96 @@
+#include "biped/control/hybrid_smc.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace biped {
+
+SmcParams SmcParams::classical() {
+  SmcParams p;
+  p.observer = false;
+  p.compensator = false;
+  return p;
+}
+
+std::vector<std::string> SmcParams::problems(const std::string& prefix) const {
+  std::vector<std::string> out;
+  auto vec_check = [&](const char* name, const Vec4& v, bool strictly) {
+    for (int l = 0; l < 4; ++l)
+      if (!std::isfinite(v[l]) || (strictly ? !(v[l] > 0.0) : v[l] < 0.0))
+        out.push_back(fmt::format("{}{}[{}]: must be {} 0, got {}", prefix, name, l, strictly ? ">" : ">=", v[l]));
+  };
+  vec_check("lambda1", lambda1, false);
+  vec_check("lambda2", lambda2, false);
+  vec_check("k", k, false);
+  vec_check("lambda_c", lambda_c, false);
+  vec_check("lambda_e", lambda_e, false);
+  if (!std::isfinite(phi) || !(phi > 0.0)) out.push_back(fmt::format("{}phi: must be > 0, got {}", prefix, phi));
+  if (observer) {
+    auto w = wnn.problems(prefix + "wnn.");
+    out.insert(out.end(), w.begin(), w.end());
+  }
+  return out;
+}
+
+SlidingModeController::SlidingModeController(const SmcParams& p, std::string name) : p_(p), name_(std::move(name)) {
+  const auto pr = p_.problems(name_ + ".");
+  if (!pr.empty()) {
+    std::string msg = "invalid " + name_ + " parameters:";
+    for (const auto& s : pr) msg += "\n  " + s;
+    throw std::invalid_argument(msg);
+  }
+  if (p_.observer) {
+    nodes_ = p_.wnn.nodes;
+    for (int l = 0; l < 4; ++l) nets_.emplace_back(p_.wnn, l);
+  }
+  state_size_ = 4 + 4 * nodes_ + 4;
+}
+
+void SlidingModeController::initial_state(std::span<double> x) const {
+  for (double& v : x) v = 0.0;  // int e = 0, w = 0, E_hat = 0 (paper)
+}
+
+void SlidingModeController::compute(const ControlContext& ctx, std::span<const double> x, ControlOutput& out,
+                                    std::span<double> dx) const {
+  const Vec5& q = *ctx.q;
+  const Vec5& dq = *ctx.dq;
+  const GaitSample& r = *ctx.ref;
+  const int eh = e_hat_offset();
+  Vec4 Ua;
+  double wnorm2 = 0.0;
+  double xin[WnnParams::kMaxInputs];
+  double gamma[WnnParams::kMaxNodes];
+  for (int l = 0; l < 4; ++l) {
+    const int j = l + 1;  // index into the 5-vectors (q0 is the ankle)
+    const double e = q[j] - r.q[j];
+    const double de = dq[j] - r.dq[j];
+    const double ie = x[l];
+    const double s = de + p_.lambda1[l] * e + p_.lambda2[l] * ie;
+    dx[l] = e;
+    double ups_hat = 0.0;
+    if (p_.observer) {
+      const WaveletNetwork& net = nets_[l];
+      const WnnSignals sig{e, de, q[j], dq[j], r.q[j], r.dq[j], r.ddq[j], r.phase, q[0], dq[0]};
+      net.inputs_from(sig, xin);
+      const double* w = x.data() + weights_offset(l);
+      ups_hat = net.evaluate(xin, w, gamma);
+      double* dw = dx.data() + weights_offset(l);
+      const double gain = p_.lambda_c[l] * s;
+      for (int n = 0; n < nodes_; ++n) {
+        dw[n] = gain * gamma[n];
+        wnorm2 += w[n] * w[n];
+      }
+    }
+    const double e_hat = p_.compensator ? x[eh + l] : 0.0;
+    dx[eh + l] = p_.compensator ? p_.lambda_e[l] * std::abs(s) : 0.0;
+    Ua[l] = r.ddq[j] - p_.lambda1[l] * de - p_.lambda2[l] * e - ups_hat - (e_hat + p_.k[l]) * sat(s / p_.phi);
+    out.s[l] = s;
+    out.upsilon_hat[l] = ups_hat;
+    out.e_hat[l] = e_hat;
+  }
+  out.wnn_weight_norm = std::sqrt(wnorm2);
+  close_unactuated_row(*ctx.nominal, Ua, out.U, out.tau_q);
+}
+
+}  // namespace biped

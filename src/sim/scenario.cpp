@@ -1,0 +1,130 @@
+#include "biped/sim/scenario.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <set>
+#include <stdexcept>
+
+namespace biped {
+
+const char* to_string(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::Ctc: return "ctc";
+    case ControllerKind::Smc: return "smc";
+    case ControllerKind::HybridSmc: return "hybrid_smc";
+  }
+  return "?";
+}
+
+bool controller_kind_from_string(const std::string& s, ControllerKind& out) {
+  if (s == "ctc") out = ControllerKind::Ctc;
+  else if (s == "smc") out = ControllerKind::Smc;
+  else if (s == "hybrid_smc") out = ControllerKind::HybridSmc;
+  else return false;
+  return true;
+}
+
+std::unique_ptr<Controller> ControllerSpec::build() const {
+  switch (kind) {
+    case ControllerKind::Ctc: return std::make_unique<ComputedTorqueController>(ctc);
+    case ControllerKind::Smc: {
+      SmcParams p = smc;
+      p.observer = false;
+      p.compensator = false;
+      return std::make_unique<SlidingModeController>(p, name);
+    }
+    case ControllerKind::HybridSmc: return std::make_unique<SlidingModeController>(smc, name);
+  }
+  throw std::logic_error("unknown controller kind");
+}
+
+Scenario Scenario::paper() {
+  Scenario s;
+  s.name = "paper";
+  s.description = "Kim et al.: CTC vs classical SMC vs hybrid WNN-SMC, paper's uncertainty, one step";
+  s.uncertainty = UncertaintyLaw::paper(s.gait.period_s);
+  s.sim.duration_s = s.gait.period_s;
+  ControllerSpec ctc;
+  ctc.name = "ctc";
+  ctc.kind = ControllerKind::Ctc;
+  ControllerSpec smc;
+  smc.name = "smc";
+  smc.kind = ControllerKind::Smc;
+  smc.smc = SmcParams::classical();
+  ControllerSpec hyb;
+  hyb.name = "hybrid_smc";
+  hyb.kind = ControllerKind::HybridSmc;
+  hyb.smc = SmcParams::paper_hybrid();
+  s.controllers = {ctc, smc, hyb};
+  return s;
+}
+
+std::vector<std::string> Scenario::problems() const {
+  std::vector<std::string> out;
+  auto add = [&](std::vector<std::string> v) { out.insert(out.end(), v.begin(), v.end()); };
+  add(model.problems("model."));
+  add(uncertainty.problems("uncertainty."));
+  add(gait.problems("gait."));
+  add(sim.problems("sim."));
+  if (out.empty()) {
+    // Reachability of the gait and validity of the true robot need valid numbers first.
+    try {
+      ClockGait g(gait, model);
+    } catch (const std::exception& e) {
+      out.push_back(e.what());
+    }
+    try {
+      TruePlant p(model, uncertainty);
+    } catch (const std::exception& e) {
+      out.push_back(e.what());
+    }
+  }
+  if (!initial_q_offset.allFinite()) out.push_back("initial.q_offset: must be finite");
+  if (!initial_dq_offset.allFinite()) out.push_back("initial.dq_offset: must be finite");
+  if (controllers.empty()) out.push_back("controllers: at least one controller is required");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const auto& c = controllers[i];
+    const std::string path = fmt::format("controllers[{}].", i);
+    if (c.name.empty()) out.push_back(path + "name: must not be empty");
+    else if (!names.insert(c.name).second) out.push_back(fmt::format("{}name: duplicate name '{}'", path, c.name));
+    if (c.kind == ControllerKind::Ctc) add(c.ctc.problems(path));
+    else add(c.smc.problems(path));
+  }
+  return out;
+}
+
+bool ScenarioResult::all_completed() const {
+  for (const auto& r : runs)
+    if (!r.result.ok()) return false;
+  return true;
+}
+
+ScenarioResult run_scenario(const Scenario& sc) {
+  const auto pr = sc.problems();
+  if (!pr.empty()) {
+    std::string msg = fmt::format("scenario '{}' is invalid ({} problem{}):", sc.name, pr.size(), pr.size() == 1 ? "" : "s");
+    for (const auto& p : pr) msg += "\n  " + p;
+    throw std::invalid_argument(msg);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Model nominal(sc.model);
+  const TruePlant plant(sc.model, sc.uncertainty);
+  const ClockGait gait(sc.gait, sc.model);
+  InitialState x0 = initial_state_on_reference(gait);
+  x0.q += sc.initial_q_offset;
+  x0.dq += sc.initial_dq_offset;
+  ScenarioResult out;
+  out.scenario = sc.name;
+  out.mode = sc.sim.mode;
+  for (const auto& spec : sc.controllers) {
+    const auto ctrl = spec.build();
+    ControllerRun run{spec, simulate({&nominal, &plant, &gait, ctrl.get()}, x0, sc.sim), {}};
+    run.metrics = compute_metrics(run.result.trajectory, sc.sim.contact);
+    out.runs.push_back(std::move(run));
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace biped
