@@ -195,7 +195,14 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
 
   Vec5 q = x0.q, dq = x0.dq;
   std::vector<double> x(nx), xt(nx), k1(nx), k2(nx), k3(nx), k4(nx), dx_rec(nx);
-  setup.controller->initial_state(x);
+  if (setup.controller_initial_state.empty()) {
+    setup.controller->initial_state(x);
+  } else {
+    if (static_cast<int>(setup.controller_initial_state.size()) != nx)
+      throw std::invalid_argument(fmt::format("simulate: controller warm start has {} values, the controller needs {}",
+                                              setup.controller_initial_state.size(), nx));
+    std::copy(setup.controller_initial_state.begin(), setup.controller_initial_state.end(), x.begin());
+  }
   Evaluation ev, ev2;
 
   auto axpy = [&](std::vector<double>& out, const std::vector<double>& k, double a) {
@@ -223,7 +230,10 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
       res.reason = why;
       return res;
     }
-    if (last) break;
+    if (last) {
+      res.final_controller_state = x;
+      break;
+    }
 
     Vec5 q_new, dq_new;
     if (opt.mode == SimMode::Continuous) {
@@ -270,6 +280,7 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
     res.status = loop.check(t + h, q_new, dq_new, x, why);
     if (!res.ok()) {
       res.reason = why;
+      res.final_controller_state = x;
       return res;  // keeps everything recorded up to t
     }
     q = q_new;

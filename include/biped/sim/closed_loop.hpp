@@ -63,6 +63,7 @@ struct RunResult {
   std::string reason;       // empty when Completed
   std::size_t steps = 0;
   Trajectory trajectory;
+  std::vector<double> final_controller_state;  // adaptive state x at end_time_s
   bool ok() const { return status == RunStatus::Completed; }
 };
 
@@ -76,6 +77,9 @@ struct ClosedLoopSetup {
   const TruePlant* plant = nullptr;
   const ClockGait* reference = nullptr;
   const Controller* controller = nullptr;
+  // Optional warm start of the controller's adaptive state (size state_size());
+  // empty: the controller's own initial_state().
+  std::span<const double> controller_initial_state{};
 };
 
 // The initial state on the reference: q(0) = q_d(0), dq(0) = dq_d(0).
