@@ -1,0 +1,66 @@
+#pragma once
+// A reference indexed by the robot's own progress, for walking (MODEL.md §8).
+//
+// A clock reference restarted every step does not walk for long with a free
+// ankle: when the robot runs late, the clock still drives the legs to their
+// landing posture and the robot falls. Here the reference is a function of the
+// phase
+//     tau = (x_hip + S/2) / S,
+// x_hip the hip's horizontal position relative to the stance foot (a function
+// of the configuration only), 0 at the start of a nominal step, 1 at its end.
+// The shape is the clock gait's, re-parameterised by tau:
+//     hip:        x_h = -S/2 + S tau,   y_h = hip height (constant)
+//     swing foot: x_e = -S + 2S (tau - sin(2 pi tau) / (2 pi))   (cycloid: lands without sliding)
+//                 y_e = 4 h tau (1 - tau)                          (parabola: lands moving down)
+//     torso:      theta3 = torso angle (default -0.07 rad, a slight backward lean)
+//     legs:       the same two-link inverse kinematics as ClockGait.
+// q_d(tau), dq_d/dtau and d2q_d/dtau2 are exact (Jet).
+//
+// Unlike the clock gait, the swing foot reaches the ground with a downward
+// velocity, so every step ends in an impact (model/impact.hpp).
+#include <string>
+#include <vector>
+
+#include "biped/gait/jet.hpp"
+#include "biped/model/model.hpp"
+
+namespace biped {
+
+struct PhaseGaitParams {
+  double step_length_m = 0.30;   // S
+  double hip_height_m = 0.60;    // y_h
+  double clearance_m = 0.04;     // h: peak of the swing-foot parabola
+  double torso_angle_rad = -0.07;
+  std::vector<std::string> problems(const std::string& prefix = "") const;
+};
+
+// Reference and its derivatives with respect to tau, relative coordinates.
+struct PhaseSample {
+  double tau = 0.0;
+  Vec5 q, dq_dtau, ddq_dtau2;
+  Vec5 theta;
+};
+
+class PhaseGait {
+ public:
+  // Checks both legs can reach for tau in [-0.1, 1.1]; throws std::invalid_argument.
+  PhaseGait(const PhaseGaitParams& p, const ModelParams& model);
+  const PhaseGaitParams& params() const { return p_; }
+  PhaseSample at(double tau) const;
+  Vec2 hip(double tau) const;
+  Vec2 swing_foot(double tau) const;
+
+ private:
+  PhaseGaitParams p_;
+  double l_[5];
+};
+
+// The phase of a state and what its derivatives need: tau_dot = grad_q . dq,
+// tau_ddot = grad_q . ddq + kappa.
+struct PhaseState {
+  double tau = 0.0, dtau = 0.0, kappa = 0.0;
+  Vec5 grad_q = Vec5::Zero();
+};
+PhaseState phase_of(const Model& model, double step_length_m, const Vec5& q, const Vec5& dq);
+
+}  // namespace biped

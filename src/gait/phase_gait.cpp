@@ -1,0 +1,120 @@
+#include "biped/gait/phase_gait.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <stdexcept>
+
+#include "biped/model/relative.hpp"
+
+namespace biped {
+namespace {
+
+struct Leg {
+  Jet shank, thigh;
+};
+// MODEL.md §5 two-link IK, knee flexed forward; (dx, dy) from foot to hip.
+Leg ik(Jet dx, Jet dy, double shank, double thigh) {
+  const Jet cosk = (dx * dx + dy * dy - shank * shank - thigh * thigh) / (2.0 * shank * thigh);
+  const Jet k = acos(cosk);
+  const Jet a_sh = atan2(dx, dy) + atan2(thigh * sin(k), shank + thigh * cos(k));
+  return {a_sh, a_sh - k};
+}
+
+struct Pts {
+  Jet xh, yh, xe, ye;
+};
+Pts points(const PhaseGaitParams& p, double tau) {
+  const double S = p.step_length_m, h = p.clearance_m;
+  const Jet t = Jet::variable(tau);
+  const double w = 2.0 * std::numbers::pi;
+  return {-S / 2.0 + S * t, Jet(p.hip_height_m), -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
+}
+
+}  // namespace
+
+std::vector<std::string> PhaseGaitParams::problems(const std::string& prefix) const {
+  std::vector<std::string> out;
+  auto pos = [&](const char* n, double v) {
+    if (!std::isfinite(v) || !(v > 0.0)) out.push_back(fmt::format("{}{}: must be > 0, got {}", prefix, n, v));
+  };
+  pos("step_length_m", step_length_m);
+  pos("hip_height_m", hip_height_m);
+  if (!std::isfinite(clearance_m) || clearance_m < 0.0)
+    out.push_back(fmt::format("{}clearance_m: must be >= 0, got {}", prefix, clearance_m));
+  if (!std::isfinite(torso_angle_rad) || std::abs(torso_angle_rad) >= 1.2)
+    out.push_back(fmt::format("{}torso_angle_rad: must lie in (-1.2, 1.2), got {}", prefix, torso_angle_rad));
+  return out;
+}
+
+PhaseGait::PhaseGait(const PhaseGaitParams& p, const ModelParams& model) : p_(p) {
+  const auto pr = p_.problems("gait.");
+  if (!pr.empty()) {
+    std::string msg = "invalid phase gait:";
+    for (const auto& s : pr) msg += "\n  " + s;
+    throw std::invalid_argument(msg);
+  }
+  for (int i = 0; i < 5; ++i) l_[i] = model.link[i].length_m;
+  for (int k = 0; k <= 240; ++k) {
+    const double tau = -0.1 + 1.2 * k / 240.0;
+    const Pts j = points(p_, tau);
+    const Vec2 legs[2] = {{j.xh.v, j.yh.v}, {j.xh.v - j.xe.v, j.yh.v - j.ye.v}};
+    const double sh[2] = {l_[0], l_[4]}, th[2] = {l_[1], l_[3]};
+    for (int g = 0; g < 2; ++g) {
+      const double r = legs[g].norm();
+      const double c = (r * r - sh[g] * sh[g] - th[g] * th[g]) / (2.0 * sh[g] * th[g]);
+      if (!(c < 1.0 - 1e-6) || !(c > -1.0 + 1e-6))
+        throw std::invalid_argument(fmt::format(
+            "invalid phase gait: the {} leg cannot span {:.4f} m at tau = {:.3f} (legs {} + {} m); change "
+            "gait.hip_height_m (= {}) or gait.step_length_m (= {})",
+            g == 0 ? "stance" : "swing", r, tau, sh[g], th[g], p_.hip_height_m, p_.step_length_m));
+    }
+  }
+}
+
+Vec2 PhaseGait::hip(double tau) const {
+  const Pts j = points(p_, tau);
+  return {j.xh.v, j.yh.v};
+}
+Vec2 PhaseGait::swing_foot(double tau) const {
+  const Pts j = points(p_, tau);
+  return {j.xe.v, j.ye.v};
+}
+
+PhaseSample PhaseGait::at(double tau) const {
+  const Pts j = points(p_, tau);
+  const Leg st = ik(j.xh, j.yh, l_[0], l_[1]);
+  const Leg sw = ik(j.xh - j.xe, j.yh - j.ye, l_[4], l_[3]);
+  const Jet th[5] = {st.shank, st.thigh, Jet(p_.torso_angle_rad), -sw.thigh, -sw.shank};
+  Vec5 v, d, dd;
+  for (int i = 0; i < 5; ++i) {
+    v[i] = th[i].v;
+    d[i] = th[i].d;
+    dd[i] = th[i].dd;
+  }
+  PhaseSample s;
+  s.tau = tau;
+  s.theta = v;
+  s.q = to_relative(v);
+  s.dq_dtau = to_relative(d);
+  s.ddq_dtau2 = to_relative(dd);
+  return s;
+}
+
+PhaseState phase_of(const Model& model, double S, const Vec5& q, const Vec5& dq) {
+  const Vec5 theta = to_absolute(q), dtheta = to_absolute(dq);
+  const Trig trig = Trig::of(theta);
+  const Vec5 coef = model.point_coefficients(Point::Hip);
+  const Vec2 hip = Model::position_from(coef, trig);
+  const Mat25 J = Model::jacobian_from(coef, trig);
+  const Vec2 jdv = Model::jdot_v_from(coef, trig, dtheta);
+  PhaseState ps;
+  ps.tau = (hip[0] + S / 2.0) / S;
+  const Vec5 grad_theta = J.row(0).transpose() / S;
+  ps.grad_q = S_matrix().transpose() * grad_theta;
+  ps.dtau = grad_theta.dot(dtheta);
+  ps.kappa = jdv[0] / S;
+  return ps;
+}
+
+}  // namespace biped
