@@ -25,6 +25,8 @@ std::vector<std::string> SmcParams::problems(const std::string& prefix) const {
   vec_check("k", k, false);
   vec_check("lambda_c", lambda_c, false);
   vec_check("lambda_e", lambda_e, false);
+  vec_check("sigma", sigma, false);
+  vec_check("dead_zone", dead_zone, false);
   if (!std::isfinite(phi) || !(phi > 0.0)) out.push_back(fmt::format("{}phi: must be > 0, got {}", prefix, phi));
   if (observer) {
     auto w = wnn.problems(prefix + "wnn.");
@@ -76,10 +78,18 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
       const double* w = x.data() + weights_offset(l);
       ups_hat = net.evaluate(xin, w, gamma);
       double* dw = dx.data() + weights_offset(l);
-      const double gain = p_.lambda_c[l] * s;
-      for (int n = 0; n < nodes_; ++n) {
-        dw[n] = gain * gamma[n];
-        wnorm2 += w[n] * w[n];
+      const double gain = std::abs(s) > p_.dead_zone[l] ? p_.lambda_c[l] * s : 0.0;
+      if (p_.sigma[l] > 0.0) {  // sigma-modification (option; off by default)
+        const double leak = p_.lambda_c[l] * p_.sigma[l];
+        for (int n = 0; n < nodes_; ++n) {
+          dw[n] = gain * gamma[n] - leak * w[n];
+          wnorm2 += w[n] * w[n];
+        }
+      } else {
+        for (int n = 0; n < nodes_; ++n) {
+          dw[n] = gain * gamma[n];
+          wnorm2 += w[n] * w[n];
+        }
       }
     }
     const double e_hat = p_.compensator ? x[eh + l] : 0.0;

@@ -54,6 +54,15 @@ std::vector<std::string> WnnParams::problems(const std::string& prefix) const {
       dilation_min > dilation_max)
     out.push_back(fmt::format("{}dilation_min/dilation_max: need 0 < dilation_min <= dilation_max, got [{}, {}]",
                               prefix, dilation_min, dilation_max));
+  for (std::size_t i = 0; i < grid_inputs.size(); ++i) {
+    const int g = grid_inputs[i];
+    if (g < 0 || g >= static_cast<int>(inputs.size()))
+      out.push_back(fmt::format("{}grid_inputs[{}]: must be an input index in 0..{}, got {}", prefix, i,
+                                static_cast<int>(inputs.size()) - 1, g));
+    for (std::size_t k = 0; k < i; ++k)
+      if (grid_inputs[k] == g)
+        out.push_back(fmt::format("{}grid_inputs[{}]: must not repeat an index, got {}", prefix, i, g));
+  }
   return out;
 }
 
@@ -74,6 +83,11 @@ WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) : in_(p.inputs) {
     const double d = p.dilation_min + (p.dilation_max - p.dilation_min) * uniform01(gen());
     inv_d_[k] = 1.0 / d;
   }
+  for (int g : p.grid_inputs)  // evenly spaced translations (option; none by default)
+    for (int j = 0; j < nodes_; ++j)
+      m_[static_cast<std::size_t>(j * inputs_ + g)] =
+          nodes_ == 1 ? 0.5 * (p.centre_min + p.centre_max)
+                      : p.centre_min + (p.centre_max - p.centre_min) * j / (nodes_ - 1);
 }
 
 void WaveletNetwork::inputs_from(const WnnSignals& sg, double* x) const {

@@ -18,6 +18,8 @@
 //  - The sign of (15) was checked against the Lyapunov argument (17)-(21):
 //    with q_dd = U + Upsilon, ds/dt = Upsilon - Upsilon_hat - (E_hat + k) sat,
 //    and dV/dt loses the C-tilde term only for dw/dt = +lambda_C s Gamma.
+//  - Optional (default off): sigma-modification and a dead zone in law (15),
+//    evenly spaced WNN translations (WnnParams::grid_inputs); see SmcParams.
 //  - The WNN inputs, their normalisation and the ranges of the random
 //    translations and dilations are not given in the paper ([decision],
 //    see WnnParams and docs/CONTROLLERS.md).
@@ -39,6 +41,15 @@ struct SmcParams {
   bool compensator = true;               // adaptive error compensator (E_hat)
   Vec4 lambda_c = Vec4::Constant(0.1);   // WNN learning rate
   Vec4 lambda_e = Vec4::Constant(0.001); // compensator learning rate
+  // [options, not in the paper; 0 = off = law (15) as printed] Robust
+  // modifications of law (15) against parameter drift over repeated steps:
+  //   dw_l/dt = lambda_C (s_l Gamma_l - sigma_l w_l)   when |s_l| > dead_zone_l,
+  //   dw_l/dt = -lambda_C sigma_l w_l                  otherwise.
+  // sigma is Ioannou's sigma-modification (leakage, 1/s per unit lambda_C, in
+  // the units of s Gamma / w); dead_zone (rad/s) stops adaptation while s is
+  // inside it. Used by the learning configuration (docs/RESULTS.md).
+  Vec4 sigma = Vec4::Zero();
+  Vec4 dead_zone = Vec4::Zero();
   WnnParams wnn{};
 
   // The paper's hybrid SMC (all of the above defaults).

@@ -44,6 +44,16 @@ struct WnnParams {
   double centre_min = -1.0, centre_max = 1.0;
   double dilation_min = 0.5, dilation_max = 1.5;
   std::uint64_t seed = 1;
+  // [option, not in the paper; default off = the paper's random draws] Indices
+  // of inputs whose translations are evenly spaced instead of random: node j
+  // gets m_jp = centre_min + (centre_max - centre_min) j / (nodes - 1) (the
+  // centre of the range for one node). Their dilations stay random in
+  // [dilation_min, dilation_max]; the generator is still drawn for every
+  // (node, input), so the other inputs get the same values as without the
+  // option. Several grid inputs share the node index (a diagonal, not a tensor
+  // grid). Used by the learning configuration (docs/RESULTS.md): a 1-D grid
+  // over the phase covers the step evenly, where random centres leave gaps.
+  std::vector<int> grid_inputs{};
 
   static constexpr int kMaxInputs = 8;
   static constexpr int kMaxNodes = 256;
