@@ -34,6 +34,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/biped)
+add_subdirectory(tools/analysis)
 if(BIPED_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
