@@ -1,0 +1,52 @@
+#pragma once
+// A walking experiment as plain data, loaded strictly from YAML (an unknown
+// key, a wrong type or an out-of-range value is an error naming its path and
+// value; all problems are reported at once). Keys and defaults: docs/WALKING.md.
+#include <filesystem>
+#include <string>
+#include <vector>
+#include <yaml-cpp/yaml.h>
+
+#include "biped/walk/walk.hpp"
+
+namespace biped {
+
+struct WalkScenario {
+  std::string name = "walk";
+  std::string description;
+  ModelParams model = ModelParams::paper();
+  UncertaintyLaw uncertainty = UncertaintyLaw::none();
+  std::string uncertainty_preset = "none";  // "none", "paper" or "custom"
+  ReferenceKind reference = ReferenceKind::Phase;
+  PhaseGaitParams phase_gait{};
+  GaitParams clock_gait{};
+  double initial_phase_rate_per_s = 2.5;  // tau_dot at the start (phase reference)
+  OutputTrackingParams controller{};
+  WalkOptions walk{};
+  std::vector<std::string> problems() const;
+};
+
+// Throws std::invalid_argument listing every problem, one per line, each with its path.
+WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& source = "<yaml>");
+WalkScenario load_walk_scenario(const std::filesystem::path& path);
+// Everything that was used, defaults included.
+std::string walk_scenario_to_yaml_text(const WalkScenario& sc);
+
+// The built objects of a scenario (owns what WalkSetup points to).
+struct WalkRig {
+  Model nominal;
+  TruePlant plant;
+  OutputTrackingController controller;
+  PhaseGait phase;
+  ClockGait clock;
+  WalkSetup setup() const;
+  explicit WalkRig(const WalkScenario& sc);
+};
+
+struct WalkRun {
+  WalkResult result;
+  Vec5 q0, dq0;
+};
+WalkRun run_walk(const WalkScenario& sc);
+
+}  // namespace biped

@@ -1,0 +1,22 @@
+# Nominal robot walking 50 steps with the paper's hybrid SMC on the phase reference.
+# Every key and its default: docs/WALKING.md.
+name: walk
+description: nominal robot, phase reference, hybrid WNN-SMC output tracking, 50 steps
+uncertainty: none
+reference: phase
+gait:
+  step_length_m: 0.30
+  hip_height_m: 0.60
+  clearance_m: 0.04
+  torso_angle_rad: -0.07
+initial:
+  phase_rate_per_s: 2.5
+controller:
+  kind: hybrid_smc
+  smc: {lambda1: 500, lambda2: 10, k: 200, phi: 0.1, lambda_c: 0.1, lambda_e: 0.001}
+  ctc: {kp: 1000, kd: 500}
+walk:
+  steps: 50
+  max_time_s: 60
+  dt_s: 0.001
+  mu: 0.7
