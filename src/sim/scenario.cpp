@@ -81,6 +81,7 @@ std::vector<std::string> Scenario::problems() const {
   }
   if (!initial_q_offset.allFinite()) out.push_back("initial.q_offset: must be finite");
   if (!initial_dq_offset.allFinite()) out.push_back("initial.dq_offset: must be finite");
+  if (trials < 1 || trials > 100000) out.push_back(fmt::format("trials: must lie in 1..100000, got {}", trials));
   if (controllers.empty()) out.push_back("controllers: at least one controller is required");
   std::set<std::string> names;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
@@ -119,8 +120,16 @@ ScenarioResult run_scenario(const Scenario& sc) {
   out.mode = sc.sim.mode;
   for (const auto& spec : sc.controllers) {
     const auto ctrl = spec.build();
-    ControllerRun run{spec, simulate({&nominal, &plant, &gait, ctrl.get()}, x0, sc.sim), {}};
-    run.metrics = compute_metrics(run.result.trajectory, sc.sim.contact);
+    ControllerRun run{spec, {}, {}, {}};
+    std::vector<double> warm;
+    for (int k = 0; k < sc.trials; ++k) {
+      ClosedLoopSetup setup{&nominal, &plant, &gait, ctrl.get(), warm};
+      run.result = simulate(setup, x0, sc.sim);
+      run.metrics = compute_metrics(run.result.trajectory, sc.sim.contact);
+      run.trial_metrics.push_back(run.metrics);
+      if (!run.result.ok()) break;
+      warm = run.result.final_controller_state;
+    }
     out.runs.push_back(std::move(run));
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

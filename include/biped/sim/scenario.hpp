@@ -39,6 +39,11 @@ struct Scenario {
   Vec5 initial_q_offset = Vec5::Zero();
   Vec5 initial_dq_offset = Vec5::Zero();
   SimOptions sim{};  // includes torque limits and the contact model
+  // Repeated-step learning: run the step this many times from the same initial
+  // state, each controller keeping its adaptive state (integral of e, WNN
+  // weights, E_hat) from one repetition to the next, as it would over steps of
+  // the impact-free periodic gait. 1 = the paper's single step.
+  int trials = 1;
   std::vector<ControllerSpec> controllers;
 
   // The paper's experiment: CTC, classical SMC and the hybrid WNN-SMC on the
@@ -51,8 +56,9 @@ struct Scenario {
 
 struct ControllerRun {
   ControllerSpec spec;
-  RunResult result;
-  RunMetrics metrics;
+  RunResult result;    // the last trial
+  RunMetrics metrics;  // of the last trial
+  std::vector<RunMetrics> trial_metrics;  // one per trial, in order (size trials)
 };
 
 struct ScenarioResult {
