@@ -23,7 +23,7 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
   const std::string dir = out_dir.empty() ? "out/reproduce-" + mode : out_dir;
   const ScenarioResult result = run_scenario(sc);
   const auto files = io::write_results(dir, result);
-  (void)plots;  // figures: see io/figures (rendered by write_figures when gnuplot is present)
+  if (plots) render_figures_cli(dir, !json);  // figures: io/figures; warns and goes on without gnuplot
   if (json) {
     std::cout << io::summary_json(result).dump(2) << "\n";
   } else {

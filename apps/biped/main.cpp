@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   commands.push_back(register_model(app));
   commands.push_back(register_gait(app));
   commands.push_back(register_reproduce(app));
+  commands.push_back(register_plot(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

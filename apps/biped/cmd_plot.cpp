@@ -1,0 +1,66 @@
+// `biped plot DIR`: (re)draw the figures of a finished run with gnuplot.
+#include <filesystem>
+#include <iostream>
+
+#include "biped/io/figures.hpp"
+#include "commands.hpp"
+
+namespace biped::cli {
+
+namespace {
+struct PlotOpts {
+  std::string dir;
+  std::string format = "both";
+};
+
+void print_figure_list(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& files) {
+  std::cout << "wrote " << files.size() << " figure files to " << (dir / "figures").string()
+            << "/ (gnuplot scripts *.gp beside them)\n";
+  for (const auto& f : files) std::cout << "  " << f.string() << "\n";
+}
+}  // namespace
+
+void render_figures_cli(const std::string& dir, bool print_list) {
+  try {
+    const auto files = io::render_figures(dir, {});
+    if (print_list) print_figure_list(dir, files);
+  } catch (const std::exception& e) {
+    std::cerr << "biped: warning: figures not drawn: " << e.what() << "\n";
+  }
+}
+
+Command register_plot(CLI::App& root) {
+  auto* app = root.add_subcommand("plot", "Draw the figures of a finished run (DIR/figures/*.png, *.svg, *.gp) with gnuplot");
+  auto o = std::make_shared<PlotOpts>();
+  app->add_option("DIR", o->dir, "run directory (holds summary.json and the controllers' CSVs)")->required();
+  app->add_option("--format", o->format, "png, svg or both")
+      ->check(CLI::IsMember({"png", "svg", "both"}))
+      ->capture_default_str();
+  return {app, [o]() {
+            namespace fs = std::filesystem;
+            if (!fs::is_directory(o->dir)) {
+              std::cerr << "biped: plot: " << o->dir << ": no such directory\n";
+              return kExitBadInput;
+            }
+            if (!fs::exists(fs::path(o->dir) / "summary.json")) {
+              std::cerr << "biped: plot: " << (fs::path(o->dir) / "summary.json").string()
+                        << ": not found (is " << o->dir << " a finished run?)\n";
+              return kExitBadInput;
+            }
+            io::FigureOptions opt;
+            if (!io::figure_format_from_string(o->format, opt.format)) {
+              std::cerr << "biped: plot: --format: must be png, svg or both, got '" << o->format << "'\n";
+              return kExitBadInput;
+            }
+            try {
+              const auto files = io::render_figures(o->dir, opt);
+              print_figure_list(o->dir, files);
+            } catch (const std::exception& e) {
+              std::cerr << "biped: plot: " << e.what() << "\n";
+              return kExitRunFailed;
+            }
+            return kExitOk;
+          }};
+}
+
+}  // namespace biped::cli
