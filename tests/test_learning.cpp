@@ -4,6 +4,8 @@
 // by the learning options (grid translations, sigma-modification, dead zone).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "../tools/analysis/learning_config.hpp"
 #include "biped/sim/scenario.hpp"
 
