@@ -24,6 +24,9 @@ Command register_model(CLI::App& root);
 Command register_gait(CLI::App& root);
 Command register_reproduce(CLI::App& root);
 Command register_plot(CLI::App& root);
+Command register_walk(CLI::App& root);
+Command register_gait_analysis(CLI::App& root);
+Command register_animate(CLI::App& root);
 
 // Draw RUN_DIR/figures/ (io/figures); without gnuplot, or when gnuplot fails, warns on
 // stderr and returns. print_list: list the files written on stdout.

@@ -1,0 +1,134 @@
+// `biped animate DIR`: the walking stick figure from DIR/run.csv as an animated
+// GIF (gnuplot), a single PNG frame, and a PNG of the limit cycle (stance-ankle
+// angle vs velocity). Drawing only: the run itself comes from `biped walk --out DIR`.
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "biped/io/results.hpp"
+#include "commands.hpp"
+
+namespace biped::cli {
+namespace {
+
+struct Csv {
+  std::map<std::string, int> col;
+  std::vector<std::vector<double>> rows;
+  double at(std::size_t r, const std::string& name) const { return rows[r][static_cast<std::size_t>(col.at(name))]; }
+};
+
+Csv read_csv(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::invalid_argument(fmt::format("{}: cannot open (run `biped walk FILE --out DIR` first)", p.string()));
+  Csv c;
+  std::string line;
+  std::getline(in, line);
+  {
+    std::stringstream ss(line);
+    std::string name;
+    int i = 0;
+    while (std::getline(ss, name, ',')) c.col[name] = i++;
+  }
+  for (const char* need : {"t", "step", "q0", "dq0", "stance_foot_x", "stance_knee_x", "hip_x", "hip_y", "torso_top_x",
+                           "swing_knee_x", "swing_foot_x", "swing_foot_y"})
+    if (!c.col.count(need)) throw std::invalid_argument(fmt::format("{}: missing column '{}'", p.string(), need));
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    if (row.size() == c.col.size()) c.rows.push_back(std::move(row));
+  }
+  if (c.rows.empty()) throw std::invalid_argument(fmt::format("{}: no samples", p.string()));
+  return c;
+}
+
+std::string figure(const Csv& c, std::size_t r) {
+  auto pt = [&](const char* name) {
+    return fmt::format("{:.5f} {:.5f}\n", c.at(r, std::string(name) + "_x"), c.at(r, std::string(name) + "_y"));
+  };
+  // stance leg + torso, then the swing leg (separate polyline).
+  return pt("stance_foot") + pt("stance_knee") + pt("hip") + pt("torso_top") + "\n" + pt("hip") + pt("swing_knee") +
+         pt("swing_foot");
+}
+
+}  // namespace
+
+Command register_animate(CLI::App& root) {
+  auto* app = root.add_subcommand("animate", "Render DIR/run.csv as walk.gif, frame.png and limit_cycle.png (gnuplot)");
+  auto dir = std::make_shared<std::string>();
+  auto fps = std::make_shared<double>(25.0);
+  auto max_frames = std::make_shared<int>(600);
+  app->add_option("dir", *dir, "output directory of `biped walk --out`")->required();
+  app->add_option("--fps", *fps, "frames per second of simulated time")->capture_default_str();
+  app->add_option("--max-frames", *max_frames, "at most this many frames")->capture_default_str();
+  return {app, [=]() {
+            if (!(*fps > 0.0) || *max_frames < 1) throw std::invalid_argument("--fps and --max-frames must be > 0");
+            const std::filesystem::path d(*dir);
+            const Csv c = read_csv(d / "run.csv");
+            // Frames at 1/fps of simulated time.
+            std::vector<std::size_t> frames;
+            double next = c.at(0, "t");
+            for (std::size_t r = 0; r < c.rows.size(); ++r)
+              if (c.at(r, "t") >= next - 1e-12) {
+                frames.push_back(r);
+                next += 1.0 / *fps;
+              }
+            if (static_cast<int>(frames.size()) > *max_frames) frames.resize(static_cast<std::size_t>(*max_frames));
+            // Footprints: where each stance foot was, and from when.
+            std::vector<std::pair<double, double>> prints;  // (x, t first planted)
+            for (std::size_t r = 0; r < c.rows.size(); ++r)
+              if (prints.empty() || std::abs(prints.back().first - c.at(r, "stance_foot_x")) > 1e-9)
+                prints.emplace_back(c.at(r, "stance_foot_x"), c.at(r, "t"));
+            std::string data;
+            for (std::size_t r : frames) data += figure(c, r) + "\n\n";
+            io::write_file_atomic(d / "anim_frames.dat", data);
+            std::string fp;
+            for (const auto& [x, t] : prints) fp += fmt::format("{:.5f} {:.5f}\n", x, t);
+            io::write_file_atomic(d / "footprints.dat", fp);
+
+            auto frame_cmd = [&](std::size_t i) {
+              const std::size_t r = frames[i];
+              const double xh = c.at(r, "hip_x"), t = c.at(r, "t");
+              return fmt::format(
+                  "set xrange [{:.4f}:{:.4f}]; set label 1 't = {:.2f} s   step {}' at graph 0.03, graph 0.92; "
+                  "plot 0 w l lc rgb '#606060' lw 2 notitle, "
+                  "'footprints.dat' u 1:($2 <= {:.6f} ? 0 : 1/0) w p pt 5 ps 1.2 lc rgb '#b03030' notitle, "
+                  "'anim_frames.dat' index {} w lp lw 4 pt 7 ps 0.8 lc rgb '#2050a0' notitle\n",
+                  xh - 0.8, xh + 0.8, t, static_cast<int>(c.at(r, "step")), t, i);
+            };
+            std::string sc = "set size ratio -1\nset yrange [-0.05:1.2]\nset grid\nunset key\nset xlabel 'x (m)'\n"
+                             "set ylabel 'y (m)'\n";
+            std::string gif = sc + fmt::format("set terminal gif animate delay {} size 640,480\nset output 'walk.gif'\n",
+                                               std::max(1, static_cast<int>(std::lround(100.0 / *fps))));
+            for (std::size_t i = 0; i < frames.size(); ++i) gif += frame_cmd(i);
+            gif += "unset output\n";
+            std::string png = sc + "set terminal png size 640,480\nset output 'frame.png'\n" +
+                              frame_cmd(frames.size() / 2) + "unset output\n";
+            std::string lc =
+                "set terminal png size 640,480\nset output 'limit_cycle.png'\nset datafile separator ','\n"
+                "set xlabel 'stance ankle angle q0 = theta1 (rad)'\nset ylabel 'dq0 (rad/s)'\nset grid\n"
+                "set title 'limit cycle: stance ankle over all steps'\n" +
+                fmt::format("plot 'run.csv' u {}:{} w l lw 1 lc rgb '#2050a0' notitle\n", c.col.at("q0") + 1,
+                            c.col.at("dq0") + 1) +
+                "unset output\n";
+            io::write_file_atomic(d / "walk.gp", gif);
+            io::write_file_atomic(d / "frame.gp", png);
+            io::write_file_atomic(d / "limit_cycle.gp", lc);
+            for (const char* s : {"frame.gp", "limit_cycle.gp", "walk.gp"}) {
+              const std::string cmd = fmt::format("cd '{}' && gnuplot {}", d.string(), s);
+              if (std::system(cmd.c_str()) != 0) {
+                std::cerr << "biped animate: gnuplot failed on " << (d / s).string() << "\n";
+                return kExitRunFailed;
+              }
+            }
+            std::cout << fmt::format("{} frames; wrote {}, {}, {}\n", frames.size(), (d / "walk.gif").string(),
+                                     (d / "frame.png").string(), (d / "limit_cycle.png").string());
+            return kExitOk;
+          }};
+}
+
+}  // namespace biped::cli
