@@ -79,7 +79,24 @@ FixedPointResult find_fixed_point(const ReturnMap& map, const Vec9& z0, int max_
       res.message = "a finite-difference step failed";
       return res;
     }
-    z -= (J - Mat9::Identity()).fullPivLu().solve(F);
+    // Damped Newton: the slow (zero-dynamics) direction has an eigenvalue near
+    // 1, where a full step can jump to another gait or to a fall; halve the step
+    // until the residual decreases.
+    const Vec9 dz = (J - Mat9::Identity()).fullPivLu().solve(F);
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 30 && !accepted; ++k, alpha *= 0.5) {
+      const Vec9 zt = z - alpha * dz;
+      const auto pt = map(zt);
+      if (pt && (*pt - zt).norm() < res.residual) {
+        z = zt;
+        accepted = true;
+      }
+    }
+    if (!accepted) {
+      res.message = fmt::format("no Newton step decreased |P(z) - z| at iteration {}", it);
+      break;
+    }
   }
   if (!res.converged) {
     res.message = fmt::format("Newton did not converge: |P(z) - z| = {:.3g} after {} iterations", res.residual,

@@ -1,0 +1,189 @@
+// Walking: the phase reference, the output-tracking controller, touchdown
+// location, impacts inside a run, falls, the return map and the scenario loader.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "biped/walk/poincare.hpp"
+#include "biped/walk/walk_scenario.hpp"
+
+namespace biped {
+namespace {
+
+TEST(PhaseGait, DerivativesMatchFiniteDifferences) {
+  const PhaseGait g(PhaseGaitParams{}, ModelParams::paper());
+  const double h = 1e-5;
+  for (double tau : {0.05, 0.3, 0.5, 0.77, 0.95}) {
+    const PhaseSample s = g.at(tau), p = g.at(tau + h), m = g.at(tau - h);
+    EXPECT_LT((s.dq_dtau - (p.q - m.q) / (2 * h)).norm(), 1e-7);
+    EXPECT_LT((s.ddq_dtau2 - (p.dq_dtau - m.dq_dtau) / (2 * h)).norm(), 1e-5);
+  }
+}
+
+TEST(PhaseGait, PhaseOfReferenceIsTauAndLegsExchange) {
+  const Model m(ModelParams::paper());
+  const PhaseGait g(PhaseGaitParams{}, ModelParams::paper());
+  for (double tau : {0.0, 0.4, 1.0}) {
+    const PhaseSample s = g.at(tau);
+    const PhaseState ps = phase_of(m, 0.30, s.q, s.dq_dtau);
+    EXPECT_NEAR(ps.tau, tau, 1e-12);
+    EXPECT_NEAR(ps.dtau, 1.0, 1e-12);  // d tau / d tau along the reference
+  }
+  // The landing posture, relabelled, is the starting posture.
+  EXPECT_LT((relabel_relative(g.at(1.0).q) - g.at(0.0).q).norm(), 1e-12);
+  EXPECT_NEAR(m.position(Point::SwingFoot, g.at(1.0).theta)[1], 0.0, 1e-12);
+  EXPECT_NEAR(m.position(Point::SwingFoot, g.at(1.0).theta)[0], 0.30, 1e-12);
+}
+
+// y_ddot computed by finite differences of y_dot along the commanded motion
+// must equal the PD law's v: the input-output linearisation is exact on the nominal model.
+TEST(OutputTracking, NominalModelGivesExactOutputDynamics) {
+  const Model m(ModelParams::paper());
+  const PhaseGait g(PhaseGaitParams{}, ModelParams::paper());
+  OutputTrackingParams p;
+  p.law = TrackingLaw::Pd;
+  p.pd.kp = Vec4(100, 200, 300, 400);
+  p.pd.kd = Vec4(10, 20, 30, 40);
+  const OutputTrackingController c(p);
+  const PhaseSample r0 = g.at(0.4);
+  const Vec5 q = r0.q + Vec5(0.01, -0.02, 0.015, 0.01, -0.01);
+  const Vec5 dq = r0.dq_dtau * 2.0 + Vec5(0.1, 0.2, -0.1, 0.05, 0.3);
+  auto ref = [&](const Vec5& qq, const Vec5& dd) {
+    const PhaseState ps = phase_of(m, 0.30, qq, dd);
+    const PhaseSample s = g.at(ps.tau);
+    OutputReference r;
+    r.tau = ps.tau, r.dtau = ps.dtau, r.kappa = ps.kappa, r.grad_q = ps.grad_q;
+    r.hd = s.q.tail<4>(), r.hd1 = s.dq_dtau.tail<4>(), r.hd2 = s.ddq_dtau2.tail<4>();
+    return r;
+  };
+  auto ydot = [&](const Vec5& qq, const Vec5& dd) {
+    const OutputReference r = ref(qq, dd);
+    return Vec4(dd.tail<4>() - r.hd1 * r.dtau);
+  };
+  const RelativeDynamics n = relative_dynamics(m, q, dq);
+  std::vector<double> x(c.state_size()), dx(c.state_size());
+  OutputTrackingOutput out;
+  c.compute(n, q, dq, ref(q, dq), x, out, dx);
+  EXPECT_EQ(out.tau_q[0], 0.0);
+  const Vec5 ddq = relative_forward_dynamics(m, q, dq, out.tau_q);
+  EXPECT_LT((ddq - out.U).norm(), 1e-8);
+  const double e = 1e-6;
+  const Vec4 yddot = (ydot(q + e * dq, dq + e * ddq) - ydot(q - e * dq, dq - e * ddq)) / (2 * e);
+  const Vec4 v = -p.pd.kd.cwiseProduct(out.dy) - p.pd.kp.cwiseProduct(out.y);
+  EXPECT_LT((yddot - v).norm(), 1e-5 * (1.0 + v.norm()));
+  EXPECT_GT(v.norm(), 1.0);  // not a trivial case
+}
+
+WalkScenario nominal(TrackingLaw law, int steps) {
+  WalkScenario sc;
+  sc.controller.law = law;
+  sc.walk.max_steps = steps;
+  return sc;
+}
+
+TEST(Walking, NominalHybridSmcWalksWithValidImpactsAndLocatedTouchdowns) {
+  const WalkRun run = run_walk(nominal(TrackingLaw::HybridSmc, 8));
+  const WalkResult& r = run.result;
+  ASSERT_EQ(r.status, WalkStatus::Completed) << r.reason;
+  ASSERT_EQ(r.steps.size(), 8u);
+  for (const auto& s : r.steps) {
+    EXPECT_TRUE(s.impact_valid) << s.impact_problem;
+    EXPECT_LT(s.momentum_error, 1e-9);
+    EXPECT_GT(s.ke_before_J - s.ke_after_J, 0.0);
+    EXPECT_GT(s.impulse[1], 0.0);
+    EXPECT_NEAR(s.length_m, 0.30, 2e-3);
+    EXPECT_GT(s.duration_s, 0.3);
+    EXPECT_LT(s.duration_s, 0.8);
+    EXPECT_LT(s.max_abs_y_late, 1e-3);
+    EXPECT_FALSE(s.scuffed);
+  }
+  // The touchdown sample of each step has the swing foot on the ground to far
+  // better than the 1 ms step would give (1e-9 s at ~0.2 m/s is 2e-10 m).
+  int checked = 0;
+  for (std::size_t i = 0; i + 1 < r.rows.size(); ++i)
+    if (r.rows[i + 1].step != r.rows[i].step) {
+      EXPECT_LT(std::abs(r.rows[i].swing_foot[1]), 1e-10) << "step " << r.rows[i].step;
+      EXPECT_GT(r.rows[i].hip[0] - r.rows[i].stance_foot[0], 0.0);
+      ++checked;
+    }
+  EXPECT_EQ(checked, 7);
+}
+
+TEST(Walking, TooSlowAStartFallsBackAndIsReported) {
+  WalkScenario sc = nominal(TrackingLaw::HybridSmc, 5);
+  sc.initial_phase_rate_per_s = 0.5;
+  const WalkRun run = run_walk(sc);
+  EXPECT_NE(run.result.status, WalkStatus::Completed);
+  EXPECT_FALSE(run.result.reason.empty());
+  EXPECT_TRUE(run.result.steps.empty());
+}
+
+TEST(Walking, UncertainPlantHybridSmcWalks) {
+  WalkScenario sc = nominal(TrackingLaw::HybridSmc, 6);
+  sc.uncertainty = UncertaintyLaw::paper();
+  const WalkRun run = run_walk(sc);
+  ASSERT_EQ(run.result.status, WalkStatus::Completed) << run.result.reason;
+  for (const auto& s : run.result.steps) {
+    EXPECT_TRUE(s.impact_valid);
+    EXPECT_LT(s.momentum_error, 1e-9);
+    EXPECT_NEAR(s.length_m, 0.33, 5e-3);  // the true legs are 10 % longer
+  }
+}
+
+TEST(Walking, ReturnMapFixedPointIsStableForNominalHybridSmc) {
+  const WalkScenario sc = nominal(TrackingLaw::HybridSmc, 1);
+  const WalkRig rig(sc);
+  WalkSetup setup = rig.setup();
+  const PhaseSample s0 = rig.phase.at(0.0);
+  ReturnMap map{&setup, sc.walk};
+  // Start near the cycle: the reference start with the measured post-impact rate scale.
+  WalkOptions o = sc.walk;
+  o.max_steps = 3;
+  o.record = false;
+  const WalkResult warm = simulate_walk(setup, s0.q, s0.dq_dtau * 2.5, o);
+  ASSERT_EQ(warm.steps.size(), 3u);
+  const FixedPointResult fp =
+      find_fixed_point(map, ReturnMap::project(warm.steps.back().q_plus, warm.steps.back().dq_plus));
+  ASSERT_TRUE(fp.converged) << fp.message;
+  EXPECT_LT(fp.residual, 1e-9);
+  EXPECT_LT(fp.spectral_radius, 1.0);
+  // P(z*) = z*: one more step returns to the same state.
+  const auto z1 = map(fp.z);
+  ASSERT_TRUE(z1.has_value());
+  EXPECT_LT((*z1 - fp.z).norm(), 1e-8);
+}
+
+TEST(WalkScenario, StrictLoaderReportsEveryProblemWithItsPath) {
+  const YAML::Node y = YAML::Load(R"(
+name: bad
+uncertainty: sometimes
+gait: {step_length_m: -0.3, colour: red}
+controller: {kind: pid, smc: {phi: x}}
+walk: {steps: 10, speed: 3}
+)");
+  try {
+    (void)walk_scenario_from_yaml(y, "bad.yaml");
+    FAIL() << "should have thrown";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("uncertainty: must be none, paper"), std::string::npos) << m;
+    EXPECT_NE(m.find("gait.colour: unknown key"), std::string::npos) << m;
+    EXPECT_NE(m.find("controller.kind: must be ctc, smc or hybrid_smc, got 'pid'"), std::string::npos) << m;
+    EXPECT_NE(m.find("controller.smc.phi: must be a number"), std::string::npos) << m;
+    EXPECT_NE(m.find("walk.speed: unknown key"), std::string::npos) << m;
+  }
+  // Range errors are reported too.
+  EXPECT_THROW((void)walk_scenario_from_yaml(YAML::Load("gait: {step_length_m: -0.3}")), std::invalid_argument);
+}
+
+TEST(WalkScenario, ShippedScenariosLoad) {
+  for (const char* f : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml"}) {
+    const WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + f);
+    EXPECT_EQ(sc.walk.max_steps, 50);
+    const std::string text = walk_scenario_to_yaml_text(sc);
+    EXPECT_FALSE(text.empty());
+  }
+}
+
+}  // namespace
+}  // namespace biped
