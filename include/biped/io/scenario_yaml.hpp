@@ -30,6 +30,13 @@ class ScenarioError : public std::invalid_argument {
 Scenario scenario_from_yaml(const YAML::Node& root, const std::string& source = "<yaml>");
 Scenario load_scenario_file(const std::filesystem::path& path);
 
+// The YAML tree of a file (exactly one document). Throws ScenarioError; a syntax
+// error is reported as "FILE:LINE:COLUMN: YAML syntax error: ..." (1-based).
+YAML::Node load_yaml_file(const std::filesystem::path& path);
+// load_yaml_file, then every override (all malformed ones reported at once), then
+// scenario_from_yaml. A file without `name` is named after the file's stem.
+Scenario load_scenario_file(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+
 // Apply "path=value" overrides (e.g. "controllers[2].smc.phi=0.05",
 // "sim.mode=sampled") to a YAML tree before it is parsed. Throws ScenarioError
 // for a malformed override.

@@ -1,0 +1,117 @@
+// `biped run FILE [--set path=value ...] [--out DIR] [--json] [--no-plots]`:
+// load a scenario strictly (nothing runs when it is invalid: exit 2), run every
+// controller, write DIR/scenario.resolved.yaml, DIR/summary.json and one CSV per
+// controller (docs/OUTPUTS.md). Exit 1 when a controller's run ended early; what
+// it recorded up to then is still written.
+#include <fmt/format.h>
+#include <iostream>
+
+#include "biped/io/results.hpp"
+#include "biped/io/scenario_yaml.hpp"
+#include "commands.hpp"
+#if __has_include("biped/io/figures.hpp")
+#include "biped/io/figures.hpp"
+#define BIPED_HAVE_FIGURES 1
+#endif
+
+namespace biped::cli {
+
+namespace {
+struct RunOpts {
+  std::string file;
+  std::vector<std::string> overrides;
+  std::string out;
+  bool json = false;
+  bool plots = true;
+};
+
+// "valid" or where the pinned-foot assumption broke, from the run's metrics.
+std::string contact_verdict(const ControllerRun& run, double mu) {
+  const RunMetrics& m = run.metrics;
+  if (m.contact_valid)
+    return fmt::format("valid (min F_y = {:.1f} N, max |F_x|/F_y = {:.3f} <= mu = {})", m.min_normal_force,
+                       m.max_friction_ratio, mu);
+  std::string what;
+  if (m.time_normal_violated > 0.0) what += fmt::format("F_y < 0 for {:.3f} s", m.time_normal_violated);
+  if (m.time_friction_violated > 0.0)
+    what += fmt::format("{}|F_x| > mu F_y for {:.3f} s", what.empty() ? "" : ", ", m.time_friction_violated);
+  return fmt::format("VIOLATED from t = {:.4f} s ({}; min F_y = {:.1f} N, max |F_x|/F_y = {:.3f}, mu = {})",
+                     m.first_contact_violation_t, what.empty() ? "at one sample" : what, m.min_normal_force,
+                     m.max_friction_ratio, mu);
+}
+
+int run_file(const RunOpts& o) {
+  // Loading throws io::ScenarioError (an std::invalid_argument): exit 2, nothing written.
+  const Scenario sc = io::load_scenario_file(o.file, o.overrides);
+  const std::filesystem::path dir = o.out.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(o.out);
+  const ScenarioResult result = run_scenario(sc);
+
+  nlohmann::ordered_json extra;
+  extra["scenario_file"] = o.file;
+  extra["overrides"] = o.overrides;
+  nlohmann::ordered_json seeds = nlohmann::ordered_json::object();
+  for (const auto& c : sc.controllers)
+    if (c.kind == ControllerKind::HybridSmc && c.smc.observer) seeds[c.name] = c.smc.wnn.seed;
+  extra["wnn_seeds"] = seeds;
+  extra["resolved_scenario"] = "scenario.resolved.yaml";
+
+  std::filesystem::create_directories(dir);
+  io::write_file_atomic(dir / "scenario.resolved.yaml", io::scenario_to_yaml_text(sc));
+  auto files = io::write_results(dir, result, extra);
+  files.push_back(dir / "scenario.resolved.yaml");
+
+  std::vector<std::string> figure_notes;
+#ifdef BIPED_HAVE_FIGURES
+  if (o.plots) {
+    try {
+      io::FigureOptions fo;
+      fo.warn = [&](const std::string& w) { figure_notes.push_back("warning: " + w); };
+      const auto figs = io::render_figures(dir, fo);
+      figure_notes.push_back(fmt::format("{} figures in {}/figures/", figs.size(), dir.string()));
+    } catch (const std::exception& e) {
+      // Figures are a convenience: the run's data is written; say why there are none.
+      figure_notes.push_back(std::string("figures skipped: ") + e.what());
+    }
+  }
+#endif
+
+  if (o.json) {
+    auto j = io::summary_json(result);
+    for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "scenario " << sc.name << " (" << o.file << ")";
+    if (!o.overrides.empty()) {
+      std::cout << " with";
+      for (const auto& s : o.overrides) std::cout << " " << s;
+    }
+    std::cout << ", " << to_string(sc.sim.mode) << " mode\n\n";
+    std::cout << io::table2_text(result) << "\n";
+    for (const auto& run : result.runs) {
+      std::cout << run.spec.name << ": " << to_string(run.result.status);
+      if (!run.result.ok()) std::cout << " at t = " << run.result.end_time_s << " s (" << run.result.reason << ")";
+      std::cout << "\n  contact: " << contact_verdict(run, sc.sim.contact.mu) << "\n";
+    }
+    std::cout << "\nwrote " << files.size() << " files to " << dir.string() << "/ (wall time "
+              << static_cast<int>(result.wall_time_s * 1e3 + 0.5) << " ms)\n";
+  }
+  for (const auto& n : figure_notes) std::cerr << "biped: " << n << "\n";
+  return result.all_completed() ? kExitOk : kExitRunFailed;
+}
+}  // namespace
+
+Command register_run(CLI::App& root) {
+  auto* app = root.add_subcommand("run", "Run a scenario file (docs/SCENARIO.md); outputs in docs/OUTPUTS.md");
+  auto o = std::make_shared<RunOpts>();
+  app->add_option("file", o->file, "scenario YAML file")->required();
+  app->add_option("--set", o->overrides,
+                  "override a key before loading: path=value, e.g. --set sim.mode=sampled "
+                  "--set controllers[2].smc.phi=0.05 --set sim.torque_limit=[50,50,50,50] (repeatable)")
+      ->allow_extra_args(false);
+  app->add_option("--out", o->out, "output directory (default out/<scenario name>)");
+  app->add_flag("--json", o->json, "print summary.json to stdout instead of the table");
+  app->add_flag("!--no-plots", o->plots, "skip the figures");
+  return {app, [o]() { return run_file(*o); }};
+}
+
+}  // namespace biped::cli

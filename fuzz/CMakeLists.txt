@@ -1,0 +1,32 @@
+# libFuzzer targets for the scenario loader (clang only). Built on its own:
+#   fuzz/run.sh [seconds]        (or: make fuzz FUZZ_TIME=60)
+# Every biped source is compiled with -fsanitize=fuzzer-no-link,address,undefined
+# so the loader's branches are instrumented; yaml-cpp is the system library.
+cmake_minimum_required(VERSION 3.25)
+project(biped_fuzz LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+set(BIPED_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+file(GLOB_RECURSE BIPED_SOURCES CONFIGURE_DEPENDS ${BIPED_ROOT}/src/*.cpp)
+set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+add_library(biped_fuzz_lib STATIC ${BIPED_SOURCES})
+target_include_directories(biped_fuzz_lib PUBLIC ${BIPED_ROOT}/include)
+target_link_libraries(biped_fuzz_lib PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(biped_fuzz_lib PUBLIC BIPED_VERSION="fuzz" BIPED_GIT_REVISION="fuzz" BIPED_BUILD_TYPE="fuzz")
+target_compile_options(biped_fuzz_lib PUBLIC ${SAN} -fsanitize=fuzzer-no-link)
+target_link_options(biped_fuzz_lib PUBLIC -fsanitize=address,undefined)
+
+foreach(t fuzz_scenario_yaml fuzz_apply_override)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE biped_fuzz_lib)
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Builds the scenario-loader fuzzers in build/fuzz and runs each for a bounded
+# time. Usage: fuzz/run.sh [seconds per target, default 60]
+# The corpus starts from scenarios/*.yaml, tests/malformed/*.yaml and
+# fuzz/regressions/ (inputs that once crashed); new crashes are written to
+# build/fuzz/crashes/ and make this script fail: move each into
+# fuzz/regressions/ once fixed (tests/test_scenario_yaml.cpp replays them).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_PER_TARGET="${1:-60}"
+CXX_FUZZ="${CXX_FUZZ:-$(command -v clang++-14 || command -v clang++)}"
+BUILD=build/fuzz
+cmake -S fuzz -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$BUILD" -j "$(nproc)"
+
+bash fuzz/make_corpus.sh "$BUILD/corpus"
+mkdir -p "$BUILD/crashes"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+status=0
+for t in fuzz_scenario_yaml fuzz_apply_override; do
+  echo "== $t: ${SECONDS_PER_TARGET}s"
+  mkdir -p "$BUILD/work/$t"
+  if ! "$BUILD/$t" "$BUILD/work/$t" "$BUILD/corpus/$t" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 \
+      -rss_limit_mb=2048 -max_len=4096 -dict=fuzz/scenario.dict -print_final_stats=1 \
+      -artifact_prefix="$BUILD/crashes/$t-" 2>"$BUILD/$t.log"; then
+    status=1
+    echo "!! $t found a problem (see $BUILD/$t.log and $BUILD/crashes/)"
+    tail -n 40 "$BUILD/$t.log"
+  fi
+  grep -E "stat::number_of_executed_units|stat::peak_rss_mb|cov:" "$BUILD/$t.log" | tail -n 3 || true
+done
+exit $status

@@ -1,0 +1,5 @@
+# expect: model.links.torso.mass_kg: must be > 0, got -14.79
+name: negative_mass
+model:
+  links:
+    torso: {mass_kg: -14.79}

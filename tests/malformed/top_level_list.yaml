@@ -1,0 +1,3 @@
+# expect: <top level>: must be a map, got a list of 2 items
+- name: a
+- name: b

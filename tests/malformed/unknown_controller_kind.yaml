@@ -1,0 +1,4 @@
+# expect: controllers[0].kind: must be one of ctc, smc, hybrid_smc, got 'pid'
+name: unknown_controller_kind
+controllers:
+  - {name: pid1, kind: pid}
