@@ -25,6 +25,14 @@ Command register_gait(CLI::App& root);
 Command register_reproduce(CLI::App& root);
 Command register_run(CLI::App& root);
 Command register_validate(CLI::App& root);
+Command register_plot(CLI::App& root);
+Command register_walk(CLI::App& root);
+Command register_gait_analysis(CLI::App& root);
+Command register_animate(CLI::App& root);
+
+// Draw RUN_DIR/figures/ (io/figures); without gnuplot, or when gnuplot fails, warns on
+// stderr and returns. print_list: list the files written on stdout.
+void render_figures_cli(const std::string& dir, bool print_list);
 
 // The paper's experiment; also what `biped` with no arguments runs.
 int run_reproduce(const std::string& mode, const std::string& out_dir, bool json, bool plots);

@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
   commands.push_back(register_reproduce(app));
   commands.push_back(register_run(app));
   commands.push_back(register_validate(app));
+  commands.push_back(register_plot(app));
+  commands.push_back(register_walk(app));
+  commands.push_back(register_gait_analysis(app));
+  commands.push_back(register_animate(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
