@@ -27,6 +27,41 @@ Trig Trig::of(const Vec5& theta) {
   return t;
 }
 
+Model::Inertial Model::Inertial::plus_scaled(const Inertial& d, double w) const {
+  Inertial r;
+  r.total_mass = total_mass + w * d.total_mass;
+  for (int i = 0; i < 5; ++i) {
+    r.mu[i] = mu[i] + w * d.mu[i];
+    r.h_diag[i] = h_diag[i] + w * d.h_diag[i];
+  }
+  for (int k = 0; k < 8; ++k) r.coupling[k] = coupling[k] + w * d.coupling[k];
+  return r;
+}
+
+Model::Inertial Model::inertial_of(const ModelParams& p) {
+  const auto& L = p.link;
+  double m[5], l[5], a[5];
+  for (int i = 0; i < 5; ++i) {
+    m[i] = L[i].mass_kg;
+    l[i] = L[i].length_m;
+  }
+  a[0] = L[0].com_m;
+  a[1] = L[1].com_m;
+  a[2] = L[2].com_m;
+  a[3] = l[3] - L[3].com_m;
+  a[4] = l[4] - L[4].com_m;
+  Inertial k;
+  k.total_mass = m[0] + m[1] + m[2] + m[3] + m[4];
+  // Mass carried beyond each link along the chain (stance foot -> hip -> {torso, swing leg}).
+  const double beyond[5] = {m[1] + m[2] + m[3] + m[4], m[2] + m[3] + m[4], 0.0, m[4], 0.0};
+  for (int i = 0; i < 5; ++i) {
+    k.mu[i] = m[i] * a[i] + l[i] * beyond[i];
+    k.h_diag[i] = L[i].inertia_kgm2 + m[i] * a[i] * a[i] + l[i] * l[i] * beyond[i];
+  }
+  for (int c = 0; c < 8; ++c) k.coupling[c] = l[kPairs[c].i] * k.mu[kPairs[c].j];
+  return k;
+}
+
 Model::Model(const ModelParams& params) : p_(params) {
   const auto problems = p_.problems("model.");
   if (!problems.empty()) {
@@ -35,48 +70,40 @@ Model::Model(const ModelParams& params) : p_(params) {
     throw InvalidModel(msg);
   }
   const auto& L = p_.link;
-  double m[5], l[5];
-  for (int i = 0; i < 5; ++i) {
-    m[i] = L[i].mass_kg;
-    l[i] = L[i].length_m;
-  }
-  total_mass_ = m[0] + m[1] + m[2] + m[3] + m[4];
   a_[0] = L[0].com_m;
   a_[1] = L[1].com_m;
   a_[2] = L[2].com_m;
-  a_[3] = l[3] - L[3].com_m;
-  a_[4] = l[4] - L[4].com_m;
-  // Mass carried beyond each link along the chain (stance foot -> hip -> {torso, swing leg}).
-  const double beyond[5] = {m[1] + m[2] + m[3] + m[4], m[2] + m[3] + m[4], 0.0, m[4], 0.0};
-  for (int i = 0; i < 5; ++i) {
-    mu_[i] = m[i] * a_[i] + l[i] * beyond[i];
-    h_diag_[i] = L[i].inertia_kgm2 + m[i] * a_[i] * a_[i] + l[i] * l[i] * beyond[i];
-  }
-  for (int k = 0; k < 8; ++k) coupling_[k] = l[kPairs[k].i] * mu_[kPairs[k].j];
+  a_[3] = L[3].length_m - L[3].com_m;
+  a_[4] = L[4].length_m - L[4].com_m;
+  k_ = inertial_of(p_);
 }
 
 void Model::dynamics(const Trig& t, const Vec5& dth, Dynamics& out) const {
-  const double g = p_.gravity_mps2;
-  Vec5 w2 = dth.cwiseProduct(dth);
-  out.B.setZero();
+  dynamics_with(k_, p_.gravity_mps2, t, dth, out);
+}
+
+void Model::dynamics_with(const Inertial& k, double g, const Trig& t, const Vec5& dth, Dynamics& out) {
+  double w2[5];
   for (int i = 0; i < 5; ++i) {
-    out.H(i, i) = h_diag_[i];
-    out.G[i] = -g * mu_[i] * kLinkUp[i] * t.s[i];
+    w2[i] = dth[i] * dth[i];
+    out.B[i] = 0.0;
+    out.H(i, i) = k.h_diag[i];
+    out.G[i] = -g * k.mu[i] * kLinkUp[i] * t.s[i];
   }
   out.H(2, 3) = out.H(3, 2) = 0.0;
   out.H(2, 4) = out.H(4, 2) = 0.0;
-  for (int k = 0; k < 8; ++k) {
-    const int i = kPairs[k].i, j = kPairs[k].j;
-    const double sg = kPairs[k].sigma;
+  for (int c = 0; c < 8; ++c) {
+    const int i = kPairs[c].i, j = kPairs[c].j;
+    const double sg = kPairs[c].sigma;
     // cos / sin of (theta_i - sigma theta_j)
     const double cij = t.c[i] * t.c[j] + sg * t.s[i] * t.s[j];
     const double sij = t.s[i] * t.c[j] - sg * t.c[i] * t.s[j];
-    const double hij = coupling_[k] * cij;
+    const double hij = k.coupling[c] * cij;
     out.H(i, j) = hij;
     out.H(j, i) = hij;
     // B_i = sum_j dH_ij/dtheta_j * dtheta_j^2 (MODEL.md §2)
-    out.B[i] += coupling_[k] * sg * sij * w2[j];
-    out.B[j] -= coupling_[k] * sij * w2[i];
+    out.B[i] += k.coupling[c] * sg * sij * w2[j];
+    out.B[j] -= k.coupling[c] * sij * w2[i];
   }
 }
 
@@ -101,7 +128,7 @@ double Model::kinetic_energy(const Vec5& theta, const Vec5& dtheta) const {
 
 double Model::potential_energy(const Vec5& theta) const {
   double v = 0.0;
-  for (int i = 0; i < 5; ++i) v += mu_[i] * kLinkUp[i] * std::cos(theta[i]);
+  for (int i = 0; i < 5; ++i) v += k_.mu[i] * kLinkUp[i] * std::cos(theta[i]);
   return p_.gravity_mps2 * v;
 }
 
@@ -118,7 +145,7 @@ Vec5 Model::point_coefficients(Point p) const {
     case Point::SwingKnee: c << l0, l1, 0, l3, 0; break;
     case Point::SwingFoot: c << l0, l1, 0, l3, l4; break;
     case Point::Com:
-      for (int i = 0; i < 5; ++i) c[i] = mu_[i] / total_mass_;
+      for (int i = 0; i < 5; ++i) c[i] = k_.mu[i] / k_.total_mass;
       break;
   }
   return c;

@@ -1,5 +1,10 @@
 #include "biped/sim/closed_loop.hpp"
 
+#include <algorithm>
+#include <limits>
+
+#include "biped/sim/stepper.hpp"
+
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -54,237 +59,297 @@ InitialState initial_state_on_reference(const ClockGait& ref) {
 
 namespace {
 
-// Everything evaluated at one (t, q, dq, x): the closed-loop right-hand side.
-struct Evaluation {
-  GaitSample ref;
-  Trig trig;
-  Dynamics abs;
-  RelativeDynamics nominal, truth;
-  ControlOutput control;
-  Vec5 ddq;  // true acceleration
-  unsigned saturated = 0;
-};
-
-class Loop {
- public:
-  Loop(const ClosedLoopSetup& s, const SimOptions& o)
-      : s_(s), opt_(o), true0_(s.plant->model_at(0.0)), nx_(s.controller->state_size()) {}
-
-  int nx() const { return nx_; }
-
-  // Plant dynamics at (t, q, dq): fills trig, nominal and true relative dynamics.
-  void dynamics(double t, const Vec5& q, const Vec5& dq, Evaluation& ev) const {
-    ev.trig = Trig::of(to_absolute(q));
-    s_.nominal->dynamics(ev.trig, to_absolute(dq), ev.abs);
-    to_relative(ev.abs, ev.nominal);
-    s_.plant->relative_dynamics(ev.trig, dq, t, ev.truth);
-  }
-
-  // Full closed-loop evaluation; dx receives the adaptation rates.
-  void evaluate(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Evaluation& ev,
-                std::span<double> dx) const {
-    ev.ref = s_.reference->at(t);
-    dynamics(t, q, dq, ev);
-    const ControlContext ctx{t, &q, &dq, &ev.ref, &ev.nominal};
-    s_.controller->compute(ctx, x, ev.control, dx);
-    ev.saturated = 0;
-    for (int l = 0; l < 4; ++l) {
-      const double lim = opt_.torque_limit[l];
-      double& u = ev.control.tau_q[l + 1];
-      if (u > lim || u < -lim) {
-        u = u > lim ? lim : -lim;
-        ev.saturated |= 1u << l;
-      }
-    }
-    ev.ddq = true_acceleration(t, ev.truth, ev.control.tau_q);
-  }
-
-  Vec5 true_acceleration(double t, const RelativeDynamics& truth, const Vec5& tau_q) const {
-    return truth.H.llt().solve(tau_q - s_.plant->disturbance(t) - truth.B - truth.G);
-  }
-
-  // Ground reaction from linear momentum balance of the true robot: F = M (a_com + g).
-  Vec2 ground_reaction(double t, const Vec5& dq, const Evaluation& ev) const {
-    const Model m = s_.plant->law().time_varying() ? s_.plant->model_at(t) : true0_;
-    const Vec5 com = m.point_coefficients(Point::Com);
-    const Vec5 dth = to_absolute(dq), ddth = to_absolute(ev.ddq);
-    const Vec2 a_com = Model::jacobian_from(com, ev.trig) * ddth + Model::jdot_v_from(com, ev.trig, dth);
-    return m.total_mass() * (a_com + Vec2(0.0, m.params().gravity_mps2));
-  }
-
-  // Empty when the contact holds, else why not.
-  bool contact_violated(const Vec2& f, std::string& why, double t) const {
-    if (f[1] < 0.0) {
-      why = fmt::format("stance foot would be pulled: normal force {:.3f} N < 0 at t = {:.6f} s", f[1], t);
-      return true;
-    }
-    if (std::abs(f[0]) > opt_.contact.mu * f[1]) {
-      why = fmt::format("stance foot would slip: |F_x| / F_y = {:.3f} > mu = {} at t = {:.6f} s",
-                        std::abs(f[0]) / f[1], opt_.contact.mu, t);
-      return true;
-    }
-    return false;
-  }
-
-  void record(double t, const Vec5& q, const Vec5& dq, const Evaluation& ev, Trajectory& out) const {
-    Sample sm;
-    sm.t = t;
-    sm.q = q;
-    sm.dq = dq;
-    sm.qd = ev.ref.q;
-    sm.dqd = ev.ref.dq;
-    sm.tau_q = ev.control.tau_q;
-    sm.s = ev.control.s;
-    sm.upsilon_hat = ev.control.upsilon_hat;
-    sm.upsilon = ev.ddq - ev.control.U;  // q_dd = H^-1(tau - B - G) + Upsilon and H^-1(tau - B - G) = U
-    sm.e_hat = ev.control.e_hat;
-    sm.wnn_weight_norm = ev.control.wnn_weight_norm;
-    sm.grf = ground_reaction(t, dq, ev);
-    sm.saturated = ev.saturated;
-    sm.hip = Model::position_from(true0_.point_coefficients(Point::Hip), ev.trig);
-    sm.swing_foot = Model::position_from(true0_.point_coefficients(Point::SwingFoot), ev.trig);
-    out.samples.push_back(sm);
-  }
-
-  // Returns Completed when (q, dq, x) is a valid state, else the failure and a reason.
-  RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, std::string& why) const {
-    bool finite = q.allFinite() && dq.allFinite();
-    for (double v : x) finite = finite && std::isfinite(v);
-    if (!finite) {
-      why = fmt::format("non-finite state at t = {:.6f} s", t);
-      return RunStatus::NonFinite;
-    }
-    for (int i = 0; i < 5; ++i)
-      if (q[i] < opt_.limits.lower[i] || q[i] > opt_.limits.upper[i]) {
-        why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.6f} s", i, q[i],
-                          opt_.limits.lower[i], opt_.limits.upper[i], t);
-        return RunStatus::JointLimit;
-      }
-    const Vec2 hip = Model::position_from(true0_.point_coefficients(Point::Hip), Trig::of(to_absolute(q)));
-    if (hip[1] <= opt_.min_hip_height_m) {
-      why = fmt::format("hip height {:.4f} m reached the limit {} m at t = {:.6f} s", hip[1], opt_.min_hip_height_m,
-                        t);
-      return RunStatus::HipOnGround;
-    }
-    return RunStatus::Completed;
-  }
-
- private:
-  const ClosedLoopSetup& s_;
-  const SimOptions& opt_;
-  Model true0_;  // true robot at t = 0: kinematics (lengths do not vary in time)
-  int nx_;
-};
+// theta = S q with S's structure (MODEL.md §3): theta1 = q0, theta2 = theta1 - q1,
+// theta3 = theta2 - q2, theta4 = q3 - theta3, theta5 = theta4 - q4.
+inline Vec5 absolute_of(const Vec5& q) {
+  Vec5 th;
+  th[0] = q[0];
+  th[1] = q[0] - q[1];
+  th[2] = th[1] - q[2];
+  th[3] = q[3] - th[2];
+  th[4] = th[3] - q[4];
+  return th;
+}
 
 }  // namespace
 
-RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const SimOptions& opt) {
-  if (!setup.nominal || !setup.plant || !setup.reference || !setup.controller)
+ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOptions& opt) : s_(setup), opt_(opt) {
+  if (!s_.nominal || !s_.plant || !s_.reference || !s_.controller)
     throw std::invalid_argument("simulate: incomplete setup");
-  const auto pr = opt.problems("sim.");
+  const auto pr = opt_.problems("sim.");
   if (!pr.empty()) throw std::invalid_argument("invalid simulation options: " + pr.front());
+  nx_ = s_.controller->state_size();
+  n_steps_ = static_cast<std::size_t>(std::llround(opt_.duration_s / opt_.dt_s));
+  const Model& true0 = s_.plant->model_at_zero();
+  hip_coef_ = true0.point_coefficients(Point::Hip);
+  foot_coef_ = true0.point_coefficients(Point::SwingFoot);
+  const auto n = static_cast<std::size_t>(nx_);
+  x_.assign(n, 0.0);
+  xt_.assign(n, 0.0);
+  k1_.assign(n, 0.0);
+  k2_.assign(n, 0.0);
+  k3_.assign(n, 0.0);
+  k4_.assign(n, 0.0);
+  for (int k = 0; k < 3; ++k) ref_cache_.t[k] = plant_cache_.t[k] = std::numeric_limits<double>::quiet_NaN();
+  ev_.ref = &ref_;
+}
 
-  const Loop loop(setup, opt);
-  const int nx = loop.nx();
-  const double h = opt.dt_s;
-  const auto n_steps = static_cast<std::size_t>(std::llround(opt.duration_s / h));
+const GaitSample& ClosedLoopStepper::ref_at(double t) {
+  for (int k = 0; k < 3; ++k)
+    if (ref_cache_.t[k] == t) return ref_cache_.v[k];
+  const int k = ref_cache_.next;
+  ref_cache_.next = (k + 1) % 3;
+  ref_cache_.t[k] = t;
+  ref_cache_.v[k] = s_.reference->at(t);
+  return ref_cache_.v[k];
+}
+
+const ClosedLoopStepper::PlantTerms& ClosedLoopStepper::plant_at(double t) {
+  for (int k = 0; k < 3; ++k)
+    if (plant_cache_.t[k] == t) return plant_cache_.v[k];
+  const int k = plant_cache_.next;
+  plant_cache_.next = (k + 1) % 3;
+  plant_cache_.t[k] = t;
+  plant_cache_.v[k].disturbance = s_.plant->disturbance(t);
+  plant_cache_.v[k].inertial = s_.plant->inertial_at(t);
+  return plant_cache_.v[k];
+}
+
+RunStatus ClosedLoopStepper::reset(const InitialState& x0, std::string& why) {
+  if (s_.controller_initial_state.empty()) {
+    s_.controller->initial_state(x_);
+  } else {
+    if (static_cast<int>(s_.controller_initial_state.size()) != nx_)
+      throw std::invalid_argument(fmt::format("simulate: controller warm start has {} values, the controller needs {}",
+                                              s_.controller_initial_state.size(), nx_));
+    std::copy(s_.controller_initial_state.begin(), s_.controller_initial_state.end(), x_.begin());
+  }
+  n_ = 0;
+  q_ = x0.q;
+  dq_ = x0.dq;
+  return check(0.0, q_, dq_, x_, trig_, why);
+}
+
+void ClosedLoopStepper::dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal) {
+  const Vec5 dth = absolute_of(dq);
+  Dynamics d;
+  if (with_nominal) {
+    s_.nominal->dynamics(ev.trig, dth, d);
+    to_relative(d, ev.nominal);
+  }
+  Model::dynamics_with(plant_at(t).inertial, s_.plant->gravity(), ev.trig, dth, d);
+  to_relative(d, ev.truth);
+}
+
+Vec5 ClosedLoopStepper::true_acceleration(const RelativeDynamics& truth, const Vec5& disturbance,
+                                          const Vec5& tau_q) const {
+  return truth.H.llt().solve(tau_q - disturbance - truth.B - truth.G);
+}
+
+void ClosedLoopStepper::evaluate_at(double t, const Vec5& q, const Vec5& dq, std::span<const double> x,
+                                    StepEvaluation& ev, std::span<double> dx) {
+  ev.t = t;
+  const GaitSample& ref = ref_at(t);
+  dynamics(t, dq, ev, true);
+  const ControlContext ctx{t, &q, &dq, &ref, &ev.nominal};
+  s_.controller->compute(ctx, x, ev.control, dx);
+  ev.saturated = 0;
+  for (int l = 0; l < 4; ++l) {
+    const double lim = opt_.torque_limit[l];
+    double& u = ev.control.tau_q[l + 1];
+    if (u > lim || u < -lim) {
+      u = u > lim ? lim : -lim;
+      ev.saturated |= 1u << l;
+    }
+  }
+  ev.ddq = true_acceleration(ev.truth, plant_at(t).disturbance, ev.control.tau_q);
+}
+
+void ClosedLoopStepper::evaluate() {
+  ev_.trig = trig_;
+  const double t = time();
+  evaluate_at(t, q_, dq_, x_, ev_, k1_);
+  ref_ = ref_at(t);
+  ev_.ref = &ref_;
+}
+
+RunStatus ClosedLoopStepper::advance(std::string& why) {
+  const double h = opt_.dt_s;
+  const double t = time();
+  const int nx = nx_;
+  auto axpy = [&](std::vector<double>& out, const std::vector<double>& k, double a) {
+    for (int i = 0; i < nx; ++i) out[i] = x_[i] + a * k[i];
+  };
+  Vec5 q_new, dq_new;
+  if (opt_.mode == SimMode::Continuous) {
+    const Vec5& kq1 = dq_;
+    const Vec5 kv1 = ev_.ddq;
+    axpy(xt_, k1_, 0.5 * h);
+    const Vec5 q2 = q_ + 0.5 * h * kq1, v2 = dq_ + 0.5 * h * kv1;
+    ev2_.trig = Trig::of(absolute_of(q2));
+    evaluate_at(t + 0.5 * h, q2, v2, xt_, ev2_, k2_);
+    const Vec5 kq2 = v2, kv2 = ev2_.ddq;
+    axpy(xt_, k2_, 0.5 * h);
+    const Vec5 q3 = q_ + 0.5 * h * kq2, v3 = dq_ + 0.5 * h * kv2;
+    ev2_.trig = Trig::of(absolute_of(q3));
+    evaluate_at(t + 0.5 * h, q3, v3, xt_, ev2_, k3_);
+    const Vec5 kq3 = v3, kv3 = ev2_.ddq;
+    axpy(xt_, k3_, h);
+    const Vec5 q4 = q_ + h * kq3, v4 = dq_ + h * kv3;
+    ev2_.trig = Trig::of(absolute_of(q4));
+    evaluate_at(t + h, q4, v4, xt_, ev2_, k4_);
+    const Vec5 kq4 = v4, kv4 = ev2_.ddq;
+    q_new = q_ + (h / 6.0) * (kq1 + 2.0 * kq2 + 2.0 * kq3 + kq4);
+    dq_new = dq_ + (h / 6.0) * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
+    for (int i = 0; i < nx; ++i) x_[i] += (h / 6.0) * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
+  } else {
+    // Zero-order hold of tau over the sample; plant RK4 with substeps.
+    const Vec5 tau = ev_.control.tau_q;
+    const double hs = h / opt_.substeps;
+    q_new = q_;
+    dq_new = dq_;
+    for (int k = 0; k < opt_.substeps; ++k) {
+      const double ts = t + k * hs;
+      auto acc = [&](double tt, const Vec5& qq, const Vec5& vv) {
+        ev2_.trig = Trig::of(absolute_of(qq));
+        dynamics(tt, vv, ev2_, false);  // the held torque needs no nominal model
+        return true_acceleration(ev2_.truth, plant_at(tt).disturbance, tau);
+      };
+      const Vec5 a1 = acc(ts, q_new, dq_new);
+      const Vec5 qa = q_new + 0.5 * hs * dq_new, va = dq_new + 0.5 * hs * a1;
+      const Vec5 a2 = acc(ts + 0.5 * hs, qa, va);
+      const Vec5 qb = q_new + 0.5 * hs * va, vb = dq_new + 0.5 * hs * a2;
+      const Vec5 a3 = acc(ts + 0.5 * hs, qb, vb);
+      const Vec5 qc = q_new + hs * vb, vc = dq_new + hs * a3;
+      const Vec5 a4 = acc(ts + hs, qc, vc);
+      q_new += (hs / 6.0) * (dq_new + 2.0 * va + 2.0 * vb + vc);
+      dq_new += (hs / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    }
+    for (int i = 0; i < nx; ++i) x_[i] += h * k1_[i];  // adaptation: forward Euler per sample
+  }
+  Trig trig_new;
+  const RunStatus st = check(t + h, q_new, dq_new, x_, trig_new, why);
+  if (st != RunStatus::Completed) return st;
+  q_ = q_new;
+  dq_ = dq_new;
+  trig_ = trig_new;
+  ++n_;
+  return st;
+}
+
+Vec2 ClosedLoopStepper::ground_reaction() const {
+  // F = M (a_com + g) of the true robot at the evaluation's time.
+  const Model::Inertial k = s_.plant->inertial_at(ev_.t);
+  Vec5 com;
+  for (int i = 0; i < 5; ++i) com[i] = k.mu[i] / k.total_mass;
+  const Vec5 dth = absolute_of(dq_), ddth = absolute_of(ev_.ddq);
+  const Vec2 a_com = Model::jacobian_from(com, ev_.trig) * ddth + Model::jdot_v_from(com, ev_.trig, dth);
+  return k.total_mass * (a_com + Vec2(0.0, s_.plant->gravity()));
+}
+
+bool ClosedLoopStepper::contact_violated(const Vec2& f, std::string& why) const {
+  const double t = ev_.t;
+  if (f[1] < 0.0) {
+    why = fmt::format("stance foot would be pulled: normal force {:.3f} N < 0 at t = {:.6f} s", f[1], t);
+    return true;
+  }
+  if (std::abs(f[0]) > opt_.contact.mu * f[1]) {
+    why = fmt::format("stance foot would slip: |F_x| / F_y = {:.3f} > mu = {} at t = {:.6f} s",
+                      std::abs(f[0]) / f[1], opt_.contact.mu, t);
+    return true;
+  }
+  return false;
+}
+
+Sample ClosedLoopStepper::sample() const {
+  const StepEvaluation& ev = ev_;
+  Sample sm;
+  sm.t = ev.t;
+  sm.q = q_;
+  sm.dq = dq_;
+  sm.qd = ev.ref->q;
+  sm.dqd = ev.ref->dq;
+  sm.tau_q = ev.control.tau_q;
+  sm.s = ev.control.s;
+  sm.upsilon_hat = ev.control.upsilon_hat;
+  sm.upsilon = ev.ddq - ev.control.U;  // q_dd = H^-1(tau - B - G) + Upsilon and H^-1(tau - B - G) = U
+  sm.e_hat = ev.control.e_hat;
+  sm.wnn_weight_norm = ev.control.wnn_weight_norm;
+  sm.grf = ground_reaction();
+  sm.saturated = ev.saturated;
+  sm.hip = Model::position_from(hip_coef_, ev.trig);
+  sm.swing_foot = Model::position_from(foot_coef_, ev.trig);
+  return sm;
+}
+
+RunStatus ClosedLoopStepper::check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
+                                   std::string& why) const {
+  bool finite = q.allFinite() && dq.allFinite();
+  for (double v : x) finite = finite && std::isfinite(v);
+  if (!finite) {
+    why = fmt::format("non-finite state at t = {:.6f} s", t);
+    return RunStatus::NonFinite;
+  }
+  for (int i = 0; i < 5; ++i)
+    if (q[i] < opt_.limits.lower[i] || q[i] > opt_.limits.upper[i]) {
+      why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.6f} s", i, q[i],
+                        opt_.limits.lower[i], opt_.limits.upper[i], t);
+      return RunStatus::JointLimit;
+    }
+  trig = Trig::of(absolute_of(q));  // also the next step's stage-1 trig
+  const Vec2 hip = Model::position_from(hip_coef_, trig);
+  if (hip[1] <= opt_.min_hip_height_m) {
+    why = fmt::format("hip height {:.4f} m reached the limit {} m at t = {:.6f} s", hip[1], opt_.min_hip_height_m, t);
+    return RunStatus::HipOnGround;
+  }
+  return RunStatus::Completed;
+}
+
+RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const SimOptions& opt) {
+  ClosedLoopStepper st(setup, opt);  // validates the setup and the options
+  const std::size_t n_steps = st.total_steps();
+  const auto every = static_cast<std::size_t>(opt.record_every);
 
   RunResult res;
   res.controller = setup.controller->name();
-  res.trajectory.reserve(n_steps / static_cast<std::size_t>(opt.record_every) + 2);
-
-  Vec5 q = x0.q, dq = x0.dq;
-  std::vector<double> x(nx), xt(nx), k1(nx), k2(nx), k3(nx), k4(nx), dx_rec(nx);
-  if (setup.controller_initial_state.empty()) {
-    setup.controller->initial_state(x);
-  } else {
-    if (static_cast<int>(setup.controller_initial_state.size()) != nx)
-      throw std::invalid_argument(fmt::format("simulate: controller warm start has {} values, the controller needs {}",
-                                              setup.controller_initial_state.size(), nx));
-    std::copy(setup.controller_initial_state.begin(), setup.controller_initial_state.end(), x.begin());
-  }
-  Evaluation ev, ev2;
-
-  auto axpy = [&](std::vector<double>& out, const std::vector<double>& k, double a) {
-    for (int i = 0; i < nx; ++i) out[i] = x[i] + a * k[i];
-  };
+  res.trajectory.reserve(n_steps / every + 2);  // appending below never reallocates
 
   std::string why;
-  res.status = loop.check(0.0, q, dq, x, why);
+  res.status = st.reset(x0, why);
   if (!res.ok()) {
     res.reason = "initial state: " + why;
     return res;
   }
+  auto final_state = [&] {
+    const auto xs = st.controller_state();
+    res.final_controller_state.assign(xs.begin(), xs.end());
+  };
 
   for (std::size_t n = 0; n <= n_steps; ++n) {
-    const double t = static_cast<double>(n) * h;
+    const double t = st.time();
     const bool last = n == n_steps;
     // Stage 1 (also the record at t): controller at the current state.
-    loop.evaluate(t, q, dq, x, ev, k1);
-    if (n % static_cast<std::size_t>(opt.record_every) == 0 || last) loop.record(t, q, dq, ev, res.trajectory);
+    st.evaluate();
+    if (n % every == 0 || last) res.trajectory.samples.push_back(st.sample());
     res.end_time_s = t;
     res.steps = n;
-    if (opt.stop_on_contact_violation && loop.contact_violated(loop.ground_reaction(t, dq, ev), why, t)) {
-      if (res.trajectory.samples.empty() || res.trajectory.samples.back().t != t) loop.record(t, q, dq, ev, res.trajectory);
+    if (opt.stop_on_contact_violation && st.contact_violated(st.ground_reaction(), why)) {
+      if (res.trajectory.samples.empty() || res.trajectory.samples.back().t != t)
+        res.trajectory.samples.push_back(st.sample());
       res.status = RunStatus::ContactLost;
       res.reason = why;
       return res;
     }
     if (last) {
-      res.final_controller_state = x;
+      final_state();
       break;
     }
-
-    Vec5 q_new, dq_new;
-    if (opt.mode == SimMode::Continuous) {
-      const Vec5 kq1 = dq, kv1 = ev.ddq;
-      axpy(xt, k1, 0.5 * h);
-      const Vec5 q2 = q + 0.5 * h * kq1, v2 = dq + 0.5 * h * kv1;
-      loop.evaluate(t + 0.5 * h, q2, v2, xt, ev2, k2);
-      const Vec5 kq2 = v2, kv2 = ev2.ddq;
-      axpy(xt, k2, 0.5 * h);
-      const Vec5 q3 = q + 0.5 * h * kq2, v3 = dq + 0.5 * h * kv2;
-      loop.evaluate(t + 0.5 * h, q3, v3, xt, ev2, k3);
-      const Vec5 kq3 = v3, kv3 = ev2.ddq;
-      axpy(xt, k3, h);
-      const Vec5 q4 = q + h * kq3, v4 = dq + h * kv3;
-      loop.evaluate(t + h, q4, v4, xt, ev2, k4);
-      const Vec5 kq4 = v4, kv4 = ev2.ddq;
-      q_new = q + (h / 6.0) * (kq1 + 2.0 * kq2 + 2.0 * kq3 + kq4);
-      dq_new = dq + (h / 6.0) * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
-      for (int i = 0; i < nx; ++i) x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    } else {
-      // Zero-order hold of tau over the sample; plant RK4 with substeps.
-      const Vec5 tau = ev.control.tau_q;
-      const double hs = h / opt.substeps;
-      q_new = q;
-      dq_new = dq;
-      for (int k = 0; k < opt.substeps; ++k) {
-        const double ts = t + k * hs;
-        auto acc = [&](double tt, const Vec5& qq, const Vec5& vv) {
-          loop.dynamics(tt, qq, vv, ev2);
-          return loop.true_acceleration(tt, ev2.truth, tau);
-        };
-        const Vec5 a1 = acc(ts, q_new, dq_new);
-        const Vec5 qa = q_new + 0.5 * hs * dq_new, va = dq_new + 0.5 * hs * a1;
-        const Vec5 a2 = acc(ts + 0.5 * hs, qa, va);
-        const Vec5 qb = q_new + 0.5 * hs * va, vb = dq_new + 0.5 * hs * a2;
-        const Vec5 a3 = acc(ts + 0.5 * hs, qb, vb);
-        const Vec5 qc = q_new + hs * vb, vc = dq_new + hs * a3;
-        const Vec5 a4 = acc(ts + hs, qc, vc);
-        q_new += (hs / 6.0) * (dq_new + 2.0 * va + 2.0 * vb + vc);
-        dq_new += (hs / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-      }
-      for (int i = 0; i < nx; ++i) x[i] += h * k1[i];  // adaptation: forward Euler per sample
-    }
-    res.status = loop.check(t + h, q_new, dq_new, x, why);
+    res.status = st.advance(why);
     if (!res.ok()) {
       res.reason = why;
-      res.final_controller_state = x;
+      final_state();
       return res;  // keeps everything recorded up to t
     }
-    q = q_new;
-    dq = dq_new;
   }
   return res;
 }

@@ -47,12 +47,31 @@ inline constexpr double kLinkUp[5] = {1.0, 1.0, 1.0, -1.0, -1.0};
 
 class Model {
  public:
+  // The mass-dependent constants of H, B, G (MODEL.md §2). Each is affine in
+  // every link mass, so a time-varying mass is a cheap blend of two of these
+  // (see TruePlant) instead of a new Model per evaluation.
+  struct Inertial {
+    double total_mass = 0.0;
+    double mu[5] = {};
+    double h_diag[5] = {};
+    double coupling[8] = {};  // l_i mu_j for the coupled pairs
+    // this + w * d, member by member
+    Inertial plus_scaled(const Inertial& d, double w) const;
+  };
+
   explicit Model(const ModelParams& params);  // throws InvalidModel
 
+  // The constants of `params` without validating them (for derivatives / blends).
+  static Inertial inertial_of(const ModelParams& params);
+  const Inertial& inertial() const { return k_; }
+  // dynamics with other inertial constants (same kinematics and gravity).
+  static void dynamics_with(const Inertial& k, double gravity, const Trig& trig, const Vec5& dtheta,
+                            Dynamics& out);
+
   const ModelParams& params() const { return p_; }
-  double total_mass() const { return total_mass_; }
+  double total_mass() const { return k_.total_mass; }
   // mu_i of MODEL.md §2: the first moment that link i's angle carries.
-  double first_moment(int i) const { return mu_[i]; }
+  double first_moment(int i) const { return k_.mu[i]; }
 
   // --- dynamics (absolute angles) ---
   void dynamics(const Trig& trig, const Vec5& dtheta, Dynamics& out) const;
@@ -86,12 +105,9 @@ class Model {
 
  private:
   ModelParams p_;
-  double total_mass_ = 0.0;
-  double mu_[5] = {};
+  // couplings in k_ are for the pairs (0,1),(0,2),(0,3),(0,4),(1,2),(1,3),(1,4),(3,4)
+  Inertial k_;
   double a_[5] = {};      // COM distance from the joint nearer the stance foot
-  double h_diag_[5] = {};
-  // couplings l_i mu_j for the pairs (0,1),(0,2),(0,3),(0,4),(1,2),(1,3),(1,4),(3,4)
-  double coupling_[8] = {};
 };
 
 }  // namespace biped

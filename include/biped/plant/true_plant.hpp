@@ -20,10 +20,19 @@ class TruePlant {
 
   // The true robot's model at time t (differs from model_at(0) only when the torso mass varies).
   Model model_at(double t) const;
+  // Its inertial constants at time t without building a Model (no allocation):
+  // they are affine in the torso mass, so this is a blend of two precomputed sets.
+  Model::Inertial inertial_at(double t) const;
+  double gravity() const { return constant_model_.params().gravity_mps2; }
+  // The true robot at t = 0 (kinematics; lengths do not vary in time).
+  const Model& model_at_zero() const { return constant_model_; }
   Vec5 disturbance(double t) const { return law_.disturbance_torque(t); }
 
   // True relative dynamics at (q, dq, t) sharing a precomputed Trig of theta = S q.
   void relative_dynamics(const Trig& trig, const Vec5& dq, double t, RelativeDynamics& out) const;
+  // The same with the inertial constants at t already evaluated (inertial_at(t)).
+  void relative_dynamics(const Trig& trig, const Vec5& dq, const Model::Inertial& inertial_t,
+                         RelativeDynamics& out) const;
 
   // True acceleration q_dd under joint-space torque tau_q (row 0 must be 0 for a real robot).
   Vec5 acceleration(const Vec5& q, const Vec5& dq, const Vec5& tau_q, double t) const;
@@ -35,6 +44,9 @@ class TruePlant {
   ModelParams nominal_;
   UncertaintyLaw law_;
   Model constant_model_;  // used when the law is not time-varying
+  // Torso mass without the time-varying factor, and d(constants)/d(torso mass).
+  double torso_mass_base_ = 0.0;
+  Model::Inertial d_inertial_dm3_{};
 };
 
 }  // namespace biped

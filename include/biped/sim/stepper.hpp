@@ -1,0 +1,110 @@
+#pragma once
+// The closed loop one RK4 step at a time: what simulate() runs, exposed for
+// benchmarks, tests and callers that drive the loop themselves.
+//
+// All buffers are allocated by the constructor; reset(), evaluate(), advance()
+// and sample() never allocate (tests/test_no_alloc.cpp). Failure reasons are
+// formatted only when a run fails.
+//
+// Time-dependent terms that do not depend on the state (the clock reference,
+// the disturbance torque and the true torso mass) are evaluated once per
+// distinct time and reused by the RK4 stages that share it (stages 2 and 3 at
+// t + h/2, stage 4 at t + h and the next step's stage 1): a small cache keyed
+// by the exact time, so the results are those of evaluating them every time.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "biped/sim/closed_loop.hpp"
+
+namespace biped {
+
+// Everything evaluated at one (t, q, dq, x): the closed-loop right-hand side.
+struct StepEvaluation {
+  double t = 0.0;
+  const GaitSample* ref = nullptr;  // the reference at t (owned by the stepper)
+  Trig trig;
+  RelativeDynamics nominal, truth;
+  ControlOutput control;
+  Vec5 ddq = Vec5::Zero();  // true acceleration
+  unsigned saturated = 0;   // bit l: u_{l+1} was clipped
+};
+
+class ClosedLoopStepper {
+ public:
+  // Throws std::invalid_argument for an incomplete setup or invalid options.
+  ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOptions& opt);
+  ClosedLoopStepper(const ClosedLoopStepper&) = delete;
+  ClosedLoopStepper& operator=(const ClosedLoopStepper&) = delete;
+
+  // Back to t = 0 at x0 with the controller state of the setup (warm start) or
+  // the controller's initial_state(). Returns Completed, or why x0 is invalid.
+  // Throws std::invalid_argument when the warm start has the wrong size.
+  RunStatus reset(const InitialState& x0, std::string& why);
+
+  // Closed loop at the current state (RK4 stage 1); read by sample(),
+  // ground_reaction() and the next advance().
+  void evaluate();
+  // One step from the current state (evaluate() must have been called there).
+  // On success the state moves to t + h. On failure the plant state and time
+  // stay (as simulate() keeps the last valid state) and the controller state
+  // has advanced, as simulate()'s final_controller_state reports it.
+  RunStatus advance(std::string& why);
+  // evaluate() then advance().
+  RunStatus step(std::string& why) {
+    evaluate();
+    return advance(why);
+  }
+
+  double time() const { return static_cast<double>(n_) * opt_.dt_s; }
+  std::size_t step_index() const { return n_; }
+  std::size_t total_steps() const { return n_steps_; }  // steps of duration_s
+  const Vec5& q() const { return q_; }
+  const Vec5& dq() const { return dq_; }
+  std::span<const double> controller_state() const { return x_; }
+  const StepEvaluation& evaluation() const { return ev_; }
+
+  // Ground reaction of the true robot at the current evaluation (linear momentum balance).
+  Vec2 ground_reaction() const;
+  // The recorded row of the current evaluation.
+  Sample sample() const;
+  // True (with the reason) when the contact force f violates the contact model.
+  bool contact_violated(const Vec2& f, std::string& why) const;
+
+ private:
+  struct PlantTerms {
+    Vec5 disturbance;
+    Model::Inertial inertial;
+  };
+  template <typename V>
+  struct TimeCache {
+    double t[3];
+    V v[3];
+    int next = 0;
+  };
+  const GaitSample& ref_at(double t);
+  const PlantTerms& plant_at(double t);
+  // Plant dynamics at (t, q, dq, trig): nominal (if wanted) and true relative dynamics.
+  void dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal);
+  void evaluate_at(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, StepEvaluation& ev,
+                   std::span<double> dx);
+  Vec5 true_acceleration(const RelativeDynamics& truth, const Vec5& disturbance, const Vec5& tau_q) const;
+  RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
+                  std::string& why) const;
+
+  ClosedLoopSetup s_;
+  SimOptions opt_;
+  int nx_ = 0;
+  std::size_t n_steps_ = 0;
+  Vec5 hip_coef_, foot_coef_;  // true robot kinematics (lengths do not vary in time)
+  TimeCache<GaitSample> ref_cache_;
+  TimeCache<PlantTerms> plant_cache_;
+  std::size_t n_ = 0;
+  Vec5 q_ = Vec5::Zero(), dq_ = Vec5::Zero();
+  Trig trig_;  // of the current q
+  std::vector<double> x_, xt_, k1_, k2_, k3_, k4_;
+  StepEvaluation ev_, ev2_;
+  GaitSample ref_;  // ev_'s reference, kept while the cache moves on
+};
+
+}  // namespace biped
