@@ -1,10 +1,11 @@
-# One library; each module (model, plant, gait, control, sim, io, ...) is a folder.
-# Dependencies flow one way: model -> plant/gait -> control -> sim -> io.
+# One library; each module (model, plant, gait, control, sim, walk, io) is a folder.
+# Dependencies flow one way: model -> plant/gait -> control -> sim/walk -> io.
 file(GLOB_RECURSE BIPED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(biped_lib STATIC ${BIPED_SOURCES})
 target_include_directories(biped_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(biped_lib PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
-target_compile_definitions(biped_lib PUBLIC
-  BIPED_VERSION="${PROJECT_VERSION}"
-  BIPED_GIT_REVISION="${BIPED_GIT_REVISION}"
-  BIPED_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_compile_definitions(biped_lib PUBLIC BIPED_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# The version and git revision reach only the file that reports them, so a new
+# commit recompiles one file, not the whole project.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/io/results.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BIPED_VERSION=\"${PROJECT_VERSION}\";BIPED_GIT_REVISION=\"${BIPED_GIT_REVISION}\"")
