@@ -23,16 +23,23 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
   const std::string dir = out_dir.empty() ? "out/reproduce-" + mode : out_dir;
   const ScenarioResult result = run_scenario(sc);
   const auto files = io::write_results(dir, result);
-  if (plots) render_figures_cli(dir, !json);  // figures: io/figures; warns and goes on without gnuplot
   if (json) {
     std::cout << io::summary_json(result).dump(2) << "\n";
   } else {
-    std::cout << io::table2_text(result);
+    std::cout << io::table2_text(result) << "\n";
+    for (const auto& run : result.runs) {
+      const RunMetrics& m = run.metrics;
+      std::cout << run.spec.name << ": contact "
+                << (m.contact_valid ? "valid" : "VIOLATED from t = " + std::to_string(m.first_contact_violation_t) + " s")
+                << " (min normal force " << m.min_normal_force << " N, max |Fx|/Fy " << m.max_friction_ratio
+                << ", mu " << sc.sim.contact.mu << ")";
+      if (!run.result.ok()) std::cout << "; run ended: " << run.result.reason;
+      std::cout << "\n";
+    }
     std::cout << "\nwrote " << files.size() << " files to " << dir << "/ (wall time "
               << static_cast<int>(result.wall_time_s * 1e3 + 0.5) << " ms)\n";
-    for (const auto& run : result.runs)
-      if (!run.result.ok()) std::cout << run.spec.name << ": " << run.result.reason << "\n";
   }
+  if (plots) render_figures_cli(dir, !json);  // io/figures; warns and goes on without gnuplot
   return result.all_completed() ? kExitOk : kExitRunFailed;
 }
 
