@@ -29,6 +29,8 @@ Command register_plot(CLI::App& root);
 Command register_walk(CLI::App& root);
 Command register_gait_analysis(CLI::App& root);
 Command register_animate(CLI::App& root);
+Command register_mc(CLI::App&);
+Command register_mc_merge(CLI::App&);
 
 // Draw RUN_DIR/figures/ (io/figures); without gnuplot, or when gnuplot fails, warns on
 // stderr and returns. print_list: list the files written on stdout.

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   commands.push_back(register_walk(app));
   commands.push_back(register_gait_analysis(app));
   commands.push_back(register_animate(app));
+  commands.push_back(register_mc(app));
+  commands.push_back(register_mc_merge(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,71 @@
+#pragma once
+// Distributions in campaign files (docs/MONTE_CARLO.md): any numeric scalar of a
+// scenario file may instead be `{uniform: [a, b]}` or `{normal: {mean: m, std: s}}`.
+// Draws are portable: std::mt19937_64 (fully specified by the standard) seeded
+// from a splitmix64 of (campaign seed, sample index), a uniform from its top 53
+// bits and a Box-Muller normal -- no std:: distributions, whose output differs
+// between standard libraries.
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include <yaml-cpp/yaml.h>
+
+namespace biped::campaign {
+
+// Thrown by the campaign loaders; what() lists every problem, one per line.
+class CampaignError : public std::invalid_argument {
+ public:
+  CampaignError(std::string source, std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+std::uint64_t splitmix64(std::uint64_t& state);
+
+// The generator of one sample: a function of (seed, index) alone.
+class SampleRng {
+ public:
+  SampleRng(std::uint64_t seed, std::uint64_t index);
+  double uniform01();                      // [0, 1), 53 bits
+  double uniform(double a, double b);      // [a, b); a when a == b
+  double normal(double mean, double std);  // Box-Muller
+
+ private:
+  std::mt19937_64 gen_;
+  bool have_spare_ = false;
+  double spare_ = 0.0;
+};
+
+enum class DistKind { Uniform, Normal };
+
+struct Distribution {
+  std::string path;  // e.g. "uncertainty.mass_factor[0]"
+  DistKind kind = DistKind::Uniform;
+  double a = 0.0, b = 0.0;  // uniform: [a, b]; normal: mean a, std b
+  double draw(SampleRng& rng) const;
+  std::string describe() const;  // "uniform [1.5, 2.5]" / "normal(mean 1, std 0.1)"
+};
+
+// True when `node` is written as a distribution (a map with a key `uniform` or
+// `normal`, or a one-key map whose key names a distribution we do not know).
+bool looks_like_distribution(const YAML::Node& node);
+
+// Every distribution in the tree, in document order (maps in key order, lists
+// by index). Malformed ones are appended to `problems` as "path: message, got ...".
+std::vector<Distribution> find_distributions(const YAML::Node& root, std::vector<std::string>& problems);
+
+struct SampledValue {
+  std::string path;
+  double value = 0.0;
+};
+
+// A deep copy of `root` (YAML::Clone) with every distribution replaced by a draw
+// from SampleRng(seed, index), in the order of `dists`. Returns the values drawn.
+YAML::Node sample_tree(const YAML::Node& root, const std::vector<Distribution>& dists, std::uint64_t seed,
+                       std::uint64_t index, std::vector<SampledValue>& values);
+
+}  // namespace biped::campaign
