@@ -1,13 +1,17 @@
 # Nominal robot walking 50 steps with the paper's hybrid SMC on the phase reference.
 # Every key and its default: docs/WALKING.md.
+# Gait: hip 0.58 m, clearance 0.08 m (defaults 0.60 / 0.04). With the defaults the
+# hybrid SMC's return map has |lambda|max = 1.007 (slow speed drift); with this gait
+# the swing leg lands moving down faster, the impact removes more angular momentum
+# and the fixed point is stable, |lambda|max = 0.888 (docs/WALKING.md).
 name: walk
 description: nominal robot, phase reference, hybrid WNN-SMC output tracking, 50 steps
 uncertainty: none
 reference: phase
 gait:
   step_length_m: 0.30
-  hip_height_m: 0.60
-  clearance_m: 0.04
+  hip_height_m: 0.58
+  clearance_m: 0.08
   torso_angle_rad: -0.07
 initial:
   phase_rate_per_s: 2.5

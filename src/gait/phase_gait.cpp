@@ -28,7 +28,7 @@ Pts points(const PhaseGaitParams& p, double tau) {
   const double S = p.step_length_m, h = p.clearance_m;
   const Jet t = Jet::variable(tau);
   const double w = 2.0 * std::numbers::pi;
-  return {-S / 2.0 + S * t, Jet(p.hip_height_m), -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
+  return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t), -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
 }
 
 }  // namespace
@@ -42,6 +42,9 @@ std::vector<std::string> PhaseGaitParams::problems(const std::string& prefix) co
   pos("hip_height_m", hip_height_m);
   if (!std::isfinite(clearance_m) || clearance_m < 0.0)
     out.push_back(fmt::format("{}clearance_m: must be >= 0, got {}", prefix, clearance_m));
+  if (!std::isfinite(hip_bob_m) || std::abs(hip_bob_m) >= 0.5 * hip_height_m)
+    out.push_back(fmt::format("{}hip_bob_m: must be finite with |hip_bob_m| < hip_height_m / 2, got {}", prefix,
+                              hip_bob_m));
   if (!std::isfinite(torso_angle_rad) || std::abs(torso_angle_rad) >= 1.2)
     out.push_back(fmt::format("{}torso_angle_rad: must lie in (-1.2, 1.2), got {}", prefix, torso_angle_rad));
   return out;

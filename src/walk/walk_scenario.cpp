@@ -144,7 +144,7 @@ WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& 
       else r.problems.push_back(fmt::format("uncertainty: must be none, paper or a mapping, got '{}'", s));
     } else if (r.is_map(u, "uncertainty")) {
       r.keys(u, "uncertainty", {"preset", "mass_factor", "length_factor", "torso_mass_amplitude",
-                                "torso_mass_period_s", "disturbance_scale"});
+                                "torso_mass_period_s", "disturbance", "disturbance_scale"});
       std::string preset = "none";
       r.str(u, "preset", "uncertainty", preset);
       if (preset == "paper") sc.uncertainty = UncertaintyLaw::paper();
@@ -154,6 +154,28 @@ WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& 
       r.arr5(u, "length_factor", "uncertainty", sc.uncertainty.length_factor);
       r.num(u, "torso_mass_amplitude", "uncertainty", sc.uncertainty.torso_mass_amplitude);
       r.num(u, "torso_mass_period_s", "uncertainty", sc.uncertainty.torso_mass_period_s);
+      // The full disturbance (what scenario.resolved.yaml writes): five rows q0..q4,
+      // each {amplitude_Nm, omega_radps, phase_rad}; it replaces the preset's.
+      if (const YAML::Node d = u["disturbance"]; d) {
+        if (!d.IsSequence() || d.size() != 5) {
+          r.problems.push_back(fmt::format("uncertainty.disturbance: must be a list of 5 rows {{amplitude_Nm, "
+                                           "omega_radps, phase_rad}}, got '{}'",
+                                           Reader::dump(d)));
+        } else {
+          for (std::size_t i = 0; i < 5; ++i) {
+            const std::string path = fmt::format("uncertainty.disturbance[{}]", i);
+            if (!r.is_map(d[i], path)) {
+              if (!d[i] || d[i].IsNull()) r.problems.push_back(path + ": must be a mapping");
+              continue;
+            }
+            r.keys(d[i], path, {"amplitude_Nm", "omega_radps", "phase_rad"});
+            Sinusoid& sn = sc.uncertainty.disturbance[i];
+            r.num(d[i], "amplitude_Nm", path, sn.amplitude);
+            r.num(d[i], "omega_radps", path, sn.omega_radps);
+            r.num(d[i], "phase_rad", path, sn.phase_rad);
+          }
+        }
+      }
       double ds = 1.0;
       r.num(u, "disturbance_scale", "uncertainty", ds);
       if (!std::isfinite(ds) || ds < 0.0)
@@ -168,7 +190,8 @@ WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& 
     else r.problems.push_back(fmt::format("reference: must be phase or clock, got '{}'", Reader::dump(ref)));
   }
   if (const YAML::Node g = root["gait"]; r.is_map(g, "gait")) {
-    r.keys(g, "gait", {"step_length_m", "hip_height_m", "clearance_m", "torso_angle_rad"});
+    r.keys(g, "gait", {"step_length_m", "hip_height_m", "clearance_m", "torso_angle_rad", "hip_bob_m"});
+    r.num(g, "hip_bob_m", "gait", sc.phase_gait.hip_bob_m);
     r.num(g, "step_length_m", "gait", sc.phase_gait.step_length_m);
     r.num(g, "hip_height_m", "gait", sc.phase_gait.hip_height_m);
     r.num(g, "clearance_m", "gait", sc.phase_gait.clearance_m);
@@ -289,14 +312,25 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc) {
   a5(sc.uncertainty.length_factor);
   e << YAML::Key << "torso_mass_amplitude" << YAML::Value << sc.uncertainty.torso_mass_amplitude;
   e << YAML::Key << "torso_mass_period_s" << YAML::Value << sc.uncertainty.torso_mass_period_s;
-  e << YAML::Key << "disturbance_amplitudes_Nm" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (const auto& d : sc.uncertainty.disturbance) e << d.amplitude;
+  // Written as the loader reads it (this file must load back to the same scenario).
+  e << YAML::Key << "disturbance" << YAML::Value << YAML::BeginSeq;
+  for (const auto& d : sc.uncertainty.disturbance)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "amplitude_Nm" << YAML::Value << d.amplitude << YAML::Key
+      << "omega_radps" << YAML::Value << d.omega_radps << YAML::Key << "phase_rad" << YAML::Value << d.phase_rad
+      << YAML::EndMap;
   e << YAML::EndSeq << YAML::EndMap;
   e << YAML::Key << "reference" << YAML::Value << to_string(sc.reference);
   e << YAML::Key << "gait" << YAML::Value << YAML::BeginMap << YAML::Key << "step_length_m" << YAML::Value
     << sc.phase_gait.step_length_m << YAML::Key << "hip_height_m" << YAML::Value << sc.phase_gait.hip_height_m
     << YAML::Key << "clearance_m" << YAML::Value << sc.phase_gait.clearance_m << YAML::Key << "torso_angle_rad"
-    << YAML::Value << sc.phase_gait.torso_angle_rad << YAML::EndMap;
+    << YAML::Value << sc.phase_gait.torso_angle_rad << YAML::Key << "hip_bob_m" << YAML::Value
+    << sc.phase_gait.hip_bob_m << YAML::EndMap;
+  const GaitParams& cg = sc.clock_gait;
+  e << YAML::Key << "clock_gait" << YAML::Value << YAML::BeginMap << YAML::Key << "step_length_m" << YAML::Value
+    << cg.step_length_m << YAML::Key << "period_s" << YAML::Value << cg.period_s << YAML::Key << "hip_height_m"
+    << YAML::Value << cg.hip_height_m << YAML::Key << "clearance_m" << YAML::Value << cg.clearance_m << YAML::Key
+    << "torso_angle_rad" << YAML::Value << cg.torso_angle_rad << YAML::Key << "pendulum_length_m" << YAML::Value
+    << cg.pendulum_length_m << YAML::EndMap;
   e << YAML::Key << "initial" << YAML::Value << YAML::BeginMap << YAML::Key << "phase_rate_per_s" << YAML::Value
     << sc.initial_phase_rate_per_s << YAML::EndMap;
   e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value
@@ -317,6 +351,8 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc) {
   v4(sc.controller.smc.lambda_c);
   e << YAML::Key << "lambda_e" << YAML::Value;
   v4(sc.controller.smc.lambda_e);
+  e << YAML::Key << "wnn_seed" << YAML::Value << static_cast<long long>(sc.controller.smc.wnn.seed);
+  e << YAML::Key << "wnn_nodes" << YAML::Value << sc.controller.smc.wnn.nodes;
   e << YAML::EndMap << YAML::EndMap;
   const WalkOptions& o = sc.walk;
   e << YAML::Key << "walk" << YAML::Value << YAML::BeginMap << YAML::Key << "steps" << YAML::Value << o.max_steps
@@ -325,6 +361,7 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc) {
     << o.min_hip_height_m << YAML::Key << "knee_min_rad" << YAML::Value << o.knee_min_rad << YAML::Key
     << "scuff_report_m" << YAML::Value << o.scuff_report_m << YAML::Key << "scuff_fall_m" << YAML::Value
     << o.scuff_fall_m << YAML::Key << "max_step_time_s" << YAML::Value << o.max_step_time_s << YAML::Key
+    << "event_tol_s" << YAML::Value << o.event_tol_s << YAML::Key
     << "reset_integral_at_impact" << YAML::Value << o.reset_integral_at_impact << YAML::Key
     << "stop_on_invalid_impact" << YAML::Value << o.stop_on_invalid_impact << YAML::Key << "record_every"
     << YAML::Value << o.record_every << YAML::EndMap;

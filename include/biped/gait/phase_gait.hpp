@@ -9,7 +9,10 @@
 // x_hip the hip's horizontal position relative to the stance foot (a function
 // of the configuration only), 0 at the start of a nominal step, 1 at its end.
 // The shape is the clock gait's, re-parameterised by tau:
-//     hip:        x_h = -S/2 + S tau,   y_h = hip height (constant)
+//     hip:        x_h = -S/2 + S tau,   y_h = hip height + b sin(pi tau)
+//                 (b = hip_bob_m, default 0: constant height; b > 0 vaults like an
+//                 inverted pendulum and lands with the hip moving down, which
+//                 makes the impact remove angular momentum: docs/WALKING.md)
 //     swing foot: x_e = -S + 2S (tau - sin(2 pi tau) / (2 pi))   (cycloid: lands without sliding)
 //                 y_e = 4 h tau (1 - tau)                          (parabola: lands moving down)
 //     torso:      theta3 = torso angle (default -0.07 rad, a slight backward lean)
@@ -31,6 +34,7 @@ struct PhaseGaitParams {
   double hip_height_m = 0.60;    // y_h
   double clearance_m = 0.04;     // h: peak of the swing-foot parabola
   double torso_angle_rad = -0.07;
+  double hip_bob_m = 0.0;        // b: hip rises by b at mid-step (y_h + b sin(pi tau))
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 
