@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fmt/format.h>
 
 #include "biped/walk/poincare.hpp"
+#include "biped/walk/walk_output.hpp"
 #include "biped/walk/walk_scenario.hpp"
 
 namespace biped {
@@ -106,7 +109,10 @@ TEST(Walking, NominalHybridSmcWalksWithValidImpactsAndLocatedTouchdowns) {
       EXPECT_GT(r.rows[i].hip[0] - r.rows[i].stance_foot[0], 0.0);
       ++checked;
     }
-  EXPECT_EQ(checked, 7);
+  // All 8 touchdowns: after the 8th impact the run records the first sample of
+  // step 8 before it stops, so the last touchdown is followed by a step change too
+  // (the test used to expect 7, which missed that row; not a code bug).
+  EXPECT_EQ(checked, 8);
 }
 
 TEST(Walking, TooSlowAStartFallsBackAndIsReported) {
@@ -155,6 +161,35 @@ TEST(Walking, ReturnMapFixedPointIsStableForNominalCtc) {
   EXPECT_LT((*z1 - fp.z).norm(), 1e-8);
 }
 
+// The shipped nominal scenario (hybrid SMC, hip 0.58 m, clearance 0.08 m) walks
+// 50 steps onto a limit cycle whose return map is stable. With the default gait
+// (hip 0.60 m, clearance 0.04 m) |lambda|max = 1.007 (docs/WALKING.md).
+TEST(Walking, ShippedNominalHybridSmcWalks50StepsOntoAStableLimitCycle) {
+  const WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk.yaml");
+  ASSERT_EQ(sc.controller.law, TrackingLaw::HybridSmc);
+  ASSERT_EQ(sc.uncertainty_preset, "none");
+  const WalkRig rig(sc);
+  WalkSetup setup = rig.setup();
+  setup.reference = sc.reference;
+  Vec5 q, dq;
+  initial_state_for_walk(setup, sc.initial_phase_rate_per_s, q, dq);
+  WalkOptions o = sc.walk;
+  o.record = false;
+  const WalkResult walk = simulate_walk(setup, q, dq, o);
+  ASSERT_EQ(walk.status, WalkStatus::Completed) << walk.reason;
+  ASSERT_EQ(walk.steps.size(), 50u);
+  for (const auto& s : walk.steps) EXPECT_TRUE(s.impact_valid) << s.impact_problem;
+  // Converging: the last steps repeat (speed settled to 1e-4 m/s).
+  EXPECT_NEAR(walk.steps[48].speed_mps, walk.steps[49].speed_mps, 1e-4);
+  const ReturnMap map{&setup, sc.walk};
+  const FixedPointResult fp =
+      find_fixed_point(map, ReturnMap::project(walk.steps[19].q_plus, walk.steps[19].dq_plus));
+  ASSERT_TRUE(fp.converged) << fp.message;
+  EXPECT_LT(fp.spectral_radius, 1.0);  // measured 0.888
+  // The walk reached the fixed point.
+  EXPECT_LT((ReturnMap::project(walk.steps.back().q_plus, walk.steps.back().dq_plus) - fp.z).norm(), 1e-3);
+}
+
 TEST(WalkScenario, StrictLoaderReportsEveryProblemWithItsPath) {
   const YAML::Node y = YAML::Load(R"(
 name: bad
@@ -184,6 +219,53 @@ TEST(WalkScenario, ShippedScenariosLoad) {
     EXPECT_EQ(sc.walk.max_steps, 50);
     const std::string text = walk_scenario_to_yaml_text(sc);
     EXPECT_FALSE(text.empty());
+  }
+}
+
+// The resolved scenario a run writes must load back to the same scenario
+// (it used to write a disturbance key the loader rejected).
+TEST(WalkScenario, ResolvedYamlRoundTrips) {
+  for (const char* f : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml"}) {
+    WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + f);
+    // Non-default values everywhere the writer has a key.
+    sc.walk.event_tol_s = 1e-11;
+    sc.walk.max_steps = 1;
+    sc.controller.smc.wnn.seed = 7;
+    sc.clock_gait.period_s = 0.55;
+    sc.uncertainty.disturbance[3].phase_rad = 0.25;
+    const WalkRun run = run_walk(sc);
+    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                      fmt::format("walk_roundtrip_{}", sc.name);
+    (void)write_walk_results(dir, sc, run.result);
+    const WalkScenario back = load_walk_scenario(dir / "scenario.resolved.yaml");
+    EXPECT_EQ(walk_scenario_to_yaml_text(back), walk_scenario_to_yaml_text(sc)) << f;
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_EQ(back.uncertainty.disturbance[i].amplitude, sc.uncertainty.disturbance[i].amplitude);
+      EXPECT_EQ(back.uncertainty.disturbance[i].omega_radps, sc.uncertainty.disturbance[i].omega_radps);
+      EXPECT_EQ(back.uncertainty.disturbance[i].phase_rad, sc.uncertainty.disturbance[i].phase_rad);
+      EXPECT_EQ(back.uncertainty.mass_factor[i], sc.uncertainty.mass_factor[i]);
+      EXPECT_EQ(back.uncertainty.length_factor[i], sc.uncertainty.length_factor[i]);
+    }
+    EXPECT_EQ(back.uncertainty.torso_mass_amplitude, sc.uncertainty.torso_mass_amplitude);
+    EXPECT_EQ(back.phase_gait.hip_bob_m, sc.phase_gait.hip_bob_m);
+    EXPECT_EQ(back.walk.event_tol_s, sc.walk.event_tol_s);
+    EXPECT_EQ(back.controller.smc.wnn.seed, sc.controller.smc.wnn.seed);
+    EXPECT_EQ(back.clock_gait.period_s, sc.clock_gait.period_s);
+    EXPECT_EQ(back.controller.law, sc.controller.law);
+    // The same scenario walks the same step.
+    const WalkRun again = run_walk(back);
+    ASSERT_EQ(again.result.steps.size(), run.result.steps.size());
+    EXPECT_EQ(again.result.steps.back().dq_plus, run.result.steps.back().dq_plus);
+    std::filesystem::remove_all(dir);
+  }
+  // A malformed disturbance row is reported with its path.
+  try {
+    (void)walk_scenario_from_yaml(YAML::Load("uncertainty: {disturbance: [{amplitude_Nm: x}, {}, {}, {}, {}]}"));
+    FAIL() << "should have thrown";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("uncertainty.disturbance[0].amplitude_Nm: must be a number"),
+              std::string::npos)
+        << e.what();
   }
 }
 
