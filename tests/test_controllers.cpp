@@ -117,8 +117,11 @@ TEST(HybridSmc, LearnsARepresentableUncertaintyAndLyapunovNeverIncreases) {
   p.wnn.inputs = {WnnInput::Phase};
   p.wnn.input_scale = {1.0};
   p.wnn.nodes = 3;
-  p.wnn.dilation_min = 0.3;
-  p.wnn.dilation_max = 0.6;
+  p.wnn.grid_inputs = {0};  // evenly spaced translations: a well-conditioned basis
+  p.wnn.centre_min = -0.8;
+  p.wnn.centre_max = 0.8;
+  p.wnn.dilation_min = 0.5;
+  p.wnn.dilation_max = 0.5;
   const SlidingModeController ctrl(p, "hybrid_smc");
   const Model model(ModelParams::paper());
   const int n = ctrl.nodes();
@@ -177,7 +180,7 @@ TEST(HybridSmc, LearnsARepresentableUncertaintyAndLyapunovNeverIncreases) {
   double v_prev = lyapunov(st, sv);
   const double w_err0 = weight_error(st);
   double worst_increase = 0.0;
-  for (int step = 0; step < 40000; ++step) {
+  for (int step = 0; step < 60000; ++step) {
     const double t = step * h;
     // RK4 on (q, dq, x)
     auto add = [&](const State& s, const Vec5& dq, const Vec5& ddq, const std::vector<double>& d, double c) {
