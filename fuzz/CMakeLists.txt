@@ -15,7 +15,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 
 set(BIPED_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
-file(GLOB_RECURSE BIPED_SOURCES CONFIGURE_DEPENDS ${BIPED_ROOT}/src/*.cpp)
+# Only what the scenario loader links against (model -> sim, and io/scenario_yaml):
+# fewer sources keep the CI's fuzz build short.
+file(GLOB BIPED_SOURCES CONFIGURE_DEPENDS ${BIPED_ROOT}/src/model/*.cpp ${BIPED_ROOT}/src/plant/*.cpp
+     ${BIPED_ROOT}/src/gait/*.cpp ${BIPED_ROOT}/src/control/*.cpp ${BIPED_ROOT}/src/sim/*.cpp)
+list(APPEND BIPED_SOURCES ${BIPED_ROOT}/src/io/scenario_yaml.cpp)
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 add_library(biped_fuzz_lib STATIC ${BIPED_SOURCES})
 target_include_directories(biped_fuzz_lib PUBLIC ${BIPED_ROOT}/include)

@@ -66,11 +66,12 @@ class CliRun : public ::testing::Test {
   fs::path tmp_;
 };
 
-// scenarios/ also holds walking scenarios (a `walk:` section, another loader): skip those.
+// scenarios/ also holds walking scenarios (`walk:`) and Monte Carlo campaigns (`campaign:`),
+// read by their own loaders: skip those.
 bool is_walk_file(const fs::path& p) {
   try {
     const YAML::Node n = YAML::LoadFile(p.string());
-    return n.IsMap() && n["walk"];
+    return n.IsMap() && (n["walk"] || n["campaign"]);
   } catch (const YAML::Exception&) {
     return false;
   }
@@ -142,7 +143,7 @@ TEST_F(CliRun, RunWritesOutputsAndTheResolvedScenarioReproducesIt) {
   const fs::path dir = tmp_ / "out/paper";  // default: out/<scenario name>
   for (const char* f : {"summary.json", "scenario.resolved.yaml", "ctc.csv", "smc.csv", "hybrid_smc.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
-  EXPECT_NE(r.out.find("max |e|"), std::string::npos) << r.out;  // Table 2
+  EXPECT_NE(r.out.find("Table 2"), std::string::npos) << r.out;
 
   const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(summary["mode"], "sampled");

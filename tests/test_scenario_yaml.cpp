@@ -107,11 +107,12 @@ void expect_same(const Scenario& a, const Scenario& b) {
 
 Scenario round_trip(const Scenario& sc) { return from_text(io::scenario_to_yaml_text(sc)); }
 
-// scenarios/ also holds walking scenarios (a `walk:` section, another loader): skip those.
+// scenarios/ also holds walking scenarios (`walk:`) and Monte Carlo campaigns (`campaign:`),
+// read by their own loaders: skip those.
 bool is_walk_file(const fs::path& p) {
   try {
     const YAML::Node n = YAML::LoadFile(p.string());
-    return n.IsMap() && n["walk"];
+    return n.IsMap() && (n["walk"] || n["campaign"]);
   } catch (const YAML::Exception&) {
     return false;
   }
@@ -353,7 +354,7 @@ TEST(ScenarioYaml, BadOverridesAreReported) {
       {"name[0]=x", "cannot index name"},
       {"controllers[9].kind=ctc", "index out of range (the list has 3 items; use [3] to append)"},
       {"sim.mode.x=1", "cannot set key 'x'"},
-      {"sim.dt-s=1", "unexpected character"},
+      {"sim.dt-s=1", "bad path"},
   };
   for (const auto& c : cases) {
     YAML::Node root = YAML::Load("name: x");

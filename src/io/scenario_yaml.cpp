@@ -940,8 +940,11 @@ std::vector<Segment> parse_path(const std::string& path, std::string& err) {
   return segs;
 }
 
+// A default that can stand in for a missing node (not null, not undefined).
+bool usable(const YAML::Node& n) { return n.IsDefined() && !n.IsNull(); }
+
 YAML::Node child_of_default(const YAML::Node& def, const Segment& s) {
-  if (!def) return YAML::Node();
+  if (!usable(def)) return YAML::Node();
   if (s.is_index) {
     if (def.IsSequence() && s.idx < def.size()) return def[s.idx];
     return YAML::Node();
@@ -1082,11 +1085,16 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     if (i == 1 && segs[0].key == "controllers" && s.is_index)
       next_def = default_controller_yaml(cur.IsSequence() && s.idx < cur.size() ? cur[s.idx] : YAML::Node(), next_def);
     if (s.is_index) {
-      if (cur.IsScalar() && def && def.IsSequence()) {
-        // One number standing for all entries: expand it first.
+      double ignored = 0.0;
+      const bool def_is_list = usable(def) && def.IsSequence();
+      const bool def_is_vec4_number =
+          usable(def) && def.IsScalar() && def.Tag() != "!" && parse_number(def.Scalar(), ignored);
+      if (cur.IsScalar() && (def_is_list || def_is_vec4_number)) {
+        // One number standing for all entries (a vec4 written as one number): expand it first.
         const YAML::Node one = YAML::Clone(cur);
         YAML::Node seq(YAML::NodeType::Sequence);
-        for (std::size_t k = 0; k < def.size(); ++k) seq.push_back(YAML::Clone(one));
+        const std::size_t n = def_is_list ? def.size() : 4;
+        for (std::size_t k = 0; k < n; ++k) seq.push_back(YAML::Clone(one));
         seq.SetStyle(YAML::EmitterStyle::Flow);
         cur = seq;
       }
@@ -1104,7 +1112,8 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
       YAML::Node child;
       child.reset(cur[s.idx]);
       if (!child || child.IsNull()) {
-        cur[s.idx] = next_def ? YAML::Clone(next_def) : YAML::Node(YAML::NodeType::Map);
+        cur[s.idx] = usable(next_def) ? YAML::Clone(next_def)
+                                      : YAML::Node(segs[i + 1].is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
         child.reset(cur[s.idx]);
       }
       cur.reset(child);
@@ -1116,6 +1125,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
         if (cur.Scalar() == "none") base.uncertainty = UncertaintyLaw::none();
         cur = YAML::Clone(scenario_to_yaml(base)["uncertainty"]);
       }
+      if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
       if (!cur.IsMap())
         throw ScenarioError(src, {fmt::format("{}: cannot set key '{}', {} is {}", here, s.key,
                                               segments_text(segs, i), describe(cur))});
@@ -1132,7 +1142,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
       }
       if (!have || !found || found.IsNull()) {
         const bool next_is_index = segs[i + 1].is_index;
-        cur[s.key] = next_def ? YAML::Clone(next_def)
+        cur[s.key] = usable(next_def) ? YAML::Clone(next_def)
                               : YAML::Node(next_is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
         found.reset(cur[s.key]);
       }
