@@ -31,3 +31,9 @@ sanitize: deps
 
 clean:
 	rm -rf build
+
+# Scenario-loader fuzzers (clang + libFuzzer, ASan + UBSan) in build/fuzz,
+# each run for FUZZ_TIME seconds; a crash fails the target (fuzz/run.sh).
+FUZZ_TIME ?= 60
+fuzz:
+	@bash fuzz/run.sh $(FUZZ_TIME)
