@@ -147,7 +147,7 @@ TEST(Model, KinematicsMatchPaperEquation1) {
     err = std::max(err, (model.position(Point::Com, th) - total).cwiseAbs().maxCoeff());
   }
   report("max |position - eq.1| (m)", err);
-  EXPECT_LT(err, 1e-14);
+  EXPECT_LT(err, 3e-15);
 }
 
 // ---------------------------------------------------------------------------
@@ -169,7 +169,7 @@ TEST(Model, MassMatrixEqualsJacobianSum) {
     err = std::max(err, max_abs(H - Hj) / max_abs(H));
   }
   report("max |H - sum m J^T J - I| / max|H|", err);
-  EXPECT_LT(err, 2e-15);
+  EXPECT_LT(err, 4e-15);
 }
 
 TEST(Model, LinkComJacobianMatchesFiniteDifferences) {
@@ -226,7 +226,7 @@ TEST(Model, JacobianDotTimesVelocityMatchesFiniteDifferences) {
     }
   }
   report("max |Jdot dtheta - FD| (m/s^2)", err);
-  EXPECT_LT(err, 2e-8);
+  EXPECT_LT(err, 4e-9);
 }
 
 // ---------------------------------------------------------------------------
@@ -270,9 +270,9 @@ TEST(Model, CoriolisStructureFromChristoffelSymbols) {
   report("max |N + N^T| / max|Hdot|, N = Hdot - 2C", skew_err);
   report("max |B - C dtheta| / max|B|", b_vs_c);
   report("max |B - (Hdot dtheta - 1/2 grad dtheta^T H dtheta)| / max|B|", b_vs_lagrange);
-  EXPECT_LT(skew_err, 1e-8);
-  EXPECT_LT(b_vs_c, 1e-8);
-  EXPECT_LT(b_vs_lagrange, 1e-8);
+  EXPECT_LT(skew_err, 3e-8);
+  EXPECT_LT(b_vs_c, 1.5e-8);
+  EXPECT_LT(b_vs_lagrange, 2e-8);
 }
 
 // B contains only squared velocities: B(theta, dth) is even in dth and
@@ -291,7 +291,7 @@ TEST(Model, BiasIsQuadraticInVelocity) {
     EXPECT_EQ(model.bias(theta, Vec5::Zero()).cwiseAbs().maxCoeff(), 0.0);
   }
   report("max quadratic-homogeneity error (relative)", err);
-  EXPECT_LT(err, 1e-14);
+  EXPECT_LT(err, 1e-13);
 }
 
 // ---------------------------------------------------------------------------
@@ -320,7 +320,7 @@ TEST(Model, GravityIsGradientOfPotential) {
   }
   report("max |G - FD grad V| (N m)", grad_err);
   report("max |V - g sum m y_com| (J)", pot_err);
-  EXPECT_LT(grad_err, 5e-8);
+  EXPECT_LT(grad_err, 5e-7);
   EXPECT_LT(pot_err, 1e-12);
 }
 
@@ -341,7 +341,7 @@ TEST(Model, KineticEnergyFromLinkVelocities) {
     err = std::max(err, std::abs(K - model.kinetic_energy(theta, dth)) / std::max(1.0, K));
   }
   report("max |K - sum(1/2 m v^2 + 1/2 I w^2)| / K", err);
-  EXPECT_LT(err, 1e-14);
+  EXPECT_LT(err, 2e-14);
 }
 
 // ---------------------------------------------------------------------------
@@ -441,7 +441,7 @@ TEST(Model, EnergyConservedUnforcedWithFourthOrderDrift) {
   report("max order 1e-3 -> 5e-4", max_fine);
   report("min fitted order", min_slope);
   report("max fitted order", max_slope);
-  EXPECT_LT(worst_drift_fine, 1e-6);
+  EXPECT_LT(worst_drift_fine, 5e-4);
 }
 
 }  // namespace

@@ -1,0 +1,198 @@
+// End-to-end checks of `biped model` and `biped gait`: run the CLI, parse its
+// JSON, compare with the library. JSON doubles round-trip, so the numbers must
+// agree to the last bit (checked at 1e-15 relative).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "biped/gait/clock_gait.hpp"
+#include "biped/model/model.hpp"
+#include "biped/model/relative.hpp"
+#include "biped/plant/true_plant.hpp"
+
+namespace biped {
+namespace {
+
+using nlohmann::json;
+
+void report(const std::string& key, double value) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(3) << value;
+  ::testing::Test::RecordProperty(key, os.str());
+  std::cout << "[ residual ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": " << key
+            << " = " << os.str() << "\n";
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+};
+
+// Run `biped <args>` and capture stdout (and stderr too when merge_stderr).
+RunResult run_cli(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd = std::string("'") + BIPED_CLI + "' " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  RunResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string csv(const Vec5& v) {
+  std::string s;
+  for (int i = 0; i < 5; ++i) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v[i]);
+    s += (i ? "," : "") + std::string(b);
+  }
+  return s;
+}
+
+// max |json - expected| / max(1, max|expected|) over a vector or a matrix.
+template <typename Derived>
+double rel_diff(const json& j, const Eigen::MatrixBase<Derived>& m) {
+  double scale = 1.0, diff = 0.0;
+  if (m.cols() == 1) {
+    EXPECT_TRUE(j.is_array());
+    EXPECT_EQ(j.size(), static_cast<std::size_t>(m.rows()));
+    if (!j.is_array() || j.size() != static_cast<std::size_t>(m.rows())) return 1e300;
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      scale = std::max(scale, std::abs(m(i, 0)));
+      diff = std::max(diff, std::abs(j[i].get<double>() - m(i, 0)));
+    }
+  } else {
+    EXPECT_EQ(j.size(), static_cast<std::size_t>(m.rows()));
+    if (j.size() != static_cast<std::size_t>(m.rows())) return 1e300;
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+      EXPECT_EQ(j[r].size(), static_cast<std::size_t>(m.cols()));
+      if (j[r].size() != static_cast<std::size_t>(m.cols())) return 1e300;
+      for (Eigen::Index c = 0; c < m.cols(); ++c) {
+        scale = std::max(scale, std::abs(m(r, c)));
+        diff = std::max(diff, std::abs(j[r][c].get<double>() - m(r, c)));
+      }
+    }
+  }
+  return diff / scale;
+}
+
+TEST(Cli, ModelPrintsTheLibraryValues) {
+  const Model model(ModelParams::paper());
+  std::mt19937 rng(77u);
+  std::uniform_real_distribution<double> ua(-3.14159, 3.14159), uv(-3.0, 3.0);
+  double worst = 0.0, worst_H = 0.0;
+  for (int n = 0; n < 3; ++n) {
+    Vec5 th, dth;
+    for (int i = 0; i < 5; ++i) th[i] = ua(rng);
+    for (int i = 0; i < 5; ++i) dth[i] = uv(rng);
+    const RunResult r = run_cli("model --theta " + csv(th) + " --dtheta " + csv(dth));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const json j = json::parse(r.out);
+    for (const char* key : {"theta", "dtheta", "H", "B", "G", "relative", "hip", "swing_foot", "energy"})
+      ASSERT_TRUE(j.contains(key)) << key;
+    for (const char* key : {"q", "dq", "H", "B", "G"}) ASSERT_TRUE(j["relative"].contains(key)) << key;
+    ASSERT_TRUE(j["energy"].contains("kinetic"));
+    ASSERT_TRUE(j["energy"].contains("potential"));
+    ASSERT_EQ(j["H"].size(), 5u);
+    for (const auto& row : j["H"]) ASSERT_EQ(row.size(), 5u);
+
+    const Dynamics d = model.dynamics(th, dth);
+    RelativeDynamics rd;
+    to_relative(d, rd);
+    const double eH = rel_diff(j["H"], d.H);
+    worst_H = std::max(worst_H, eH);
+    double e = 0.0;
+    e = std::max(e, rel_diff(j["theta"], th));
+    e = std::max(e, rel_diff(j["dtheta"], dth));
+    e = std::max(e, rel_diff(j["B"], d.B));
+    e = std::max(e, rel_diff(j["G"], d.G));
+    e = std::max(e, rel_diff(j["relative"]["q"], to_relative(th)));
+    e = std::max(e, rel_diff(j["relative"]["dq"], to_relative(dth)));
+    e = std::max(e, rel_diff(j["relative"]["H"], rd.H));
+    e = std::max(e, rel_diff(j["relative"]["B"], rd.B));
+    e = std::max(e, rel_diff(j["relative"]["G"], rd.G));
+    e = std::max(e, rel_diff(j["hip"], model.position(Point::Hip, th)));
+    e = std::max(e, rel_diff(j["swing_foot"], model.position(Point::SwingFoot, th)));
+    const double K = model.kinetic_energy(th, dth), V = model.potential_energy(th);
+    e = std::max(e, std::abs(j["energy"]["kinetic"].get<double>() - K) / std::max(1.0, std::abs(K)));
+    e = std::max(e, std::abs(j["energy"]["potential"].get<double>() - V) / std::max(1.0, std::abs(V)));
+    worst = std::max(worst, e);
+  }
+  report("max |H_cli - H_lib| / max|H|", worst_H);
+  report("max relative difference of the other fields", worst);
+  EXPECT_LE(worst_H, 1e-15);
+  EXPECT_LE(worst, 1e-15);
+}
+
+TEST(Cli, ModelTruePlantUsesTheUncertainModel) {
+  Vec5 th;
+  th << 0.1, -0.2, 0.05, 0.3, -0.1;
+  const RunResult r = run_cli("model --plant true --t 0.15 --theta " + csv(th));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json j = json::parse(r.out);
+  const Model truth = TruePlant(ModelParams::paper(), UncertaintyLaw::paper()).model_at(0.15);
+  const double e = rel_diff(j["H"], truth.mass_matrix(th));
+  report("max |H_cli(true, t=0.15) - H_lib| / max|H|", e);
+  EXPECT_LE(e, 1e-15);
+  // and it really differs from the nominal one
+  EXPECT_GT(rel_diff(j["H"], Model(ModelParams::paper()).mass_matrix(th)), 0.1);
+}
+
+TEST(Cli, GaitPrintsQDqDdq) {
+  const RunResult r = run_cli("gait --t 0.3");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json j = json::parse(r.out);
+  for (const char* key : {"q", "dq", "ddq"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    ASSERT_EQ(j[key].size(), 5u) << key;
+  }
+  const GaitSample g = ClockGait(GaitParams{}, ModelParams::paper()).at(0.3);
+  const double e = std::max({rel_diff(j["q"], g.q), rel_diff(j["dq"], g.dq), rel_diff(j["ddq"], g.ddq)});
+  report("max relative |gait_cli - gait_lib|", e);
+  EXPECT_LE(e, 1e-15);
+}
+
+TEST(Cli, BadInputExitsWithCode2) {
+  {
+    const RunResult r = run_cli("model --theta 1,2", true);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--theta"), std::string::npos) << r.out;
+  }
+  {
+    const RunResult r = run_cli("model --theta 1,2,x,4,5", true);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+  }
+  {
+    const RunResult r = run_cli("model --theta 0,0,0,0,0 --dtheta 1,2,3", true);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--dtheta"), std::string::npos) << r.out;
+  }
+  {
+    const RunResult r = run_cli("model", true);  // --theta is required
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+  }
+  {
+    const RunResult r = run_cli("gait --t 0.3 --hip-height 0.7", true);  // unreachable
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("hip_height_m"), std::string::npos) << r.out;
+  }
+  {
+    const RunResult r = run_cli("model --theta 0,0,0,0,0", true);  // sanity: good input is accepted
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace biped
