@@ -76,6 +76,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.sim.torque_limit, b.sim.torque_limit);
   EXPECT_EQ(a.sim.contact.mu, b.sim.contact.mu);
   EXPECT_EQ(a.sim.stop_on_contact_violation, b.sim.stop_on_contact_violation);
+  EXPECT_EQ(a.trials, b.trials);
   ASSERT_EQ(a.controllers.size(), b.controllers.size());
   for (std::size_t i = 0; i < a.controllers.size(); ++i) {
     const auto &x = a.controllers[i], &y = b.controllers[i];
@@ -289,6 +290,7 @@ TEST(ScenarioYaml, RoundTripOfUnusualValues) {
   sc.initial_q_offset << 1e-300, -0.0, 1.0 / 3.0, 5e-324, -2.5e-7;
   sc.sim.torque_limit << 1.0, std::numeric_limits<double>::infinity(), 3e8, 0.25;
   sc.controllers[2].smc.wnn.seed = 18446744073709551615ull;
+  sc.trials = 3;
   sc.controllers[2].smc.k << 1, 2, 3, 4;
   sc.controllers[2].smc.wnn.inputs = {WnnInput::Phase, WnnInput::AnkleVelocity};
   sc.controllers[2].smc.wnn.input_scale = {1.0, 2.0};

@@ -980,7 +980,7 @@ Scenario scenario_from_yaml(const YAML::Node& root, const std::string& source) {
   Scenario sc = Scenario::paper();
   sc.description.clear();
   MapReader r(ctx, root, "",
-              {"name", "description", "model", "uncertainty", "gait", "initial", "sim", "controllers"});
+              {"name", "description", "model", "uncertainty", "gait", "initial", "sim", "trials", "controllers"});
   if (!r.ok()) throw ScenarioError(source, ctx.problems);
   if (auto v = r.get("name")) read_name(ctx, *v, "name", sc.name);
   if (auto v = r.get("description")) read_string(ctx, *v, "description", sc.description);
@@ -994,8 +994,10 @@ Scenario scenario_from_yaml(const YAML::Node& root, const std::string& source) {
   if (auto v = r.get("uncertainty")) read_uncertainty(ctx, *v, period, sc.uncertainty);
   if (auto v = r.get("initial")) read_initial(ctx, *v, sc.initial_q_offset, sc.initial_dq_offset);
   if (auto v = r.get("sim")) read_sim(ctx, *v, sc.sim);
+  if (auto v = r.get("trials")) read_int(ctx, *v, "trials", sc.trials);
   if (auto v = r.get("controllers")) read_controllers(ctx, *v, sc.controllers);
   r.finish();
+  if (sc.trials < 1 || sc.trials > 100000) ctx.add("trials", fmt::format("must lie in 1..100000, got {}", sc.trials));
   cross_checks(ctx, sc);
   if (!ctx.problems.empty()) throw ScenarioError(source, ctx.problems);
   return sc;
@@ -1217,6 +1219,7 @@ YAML::Node scenario_to_yaml(const Scenario& sc) {
   sim["stop_on_contact_violation"] = s.stop_on_contact_violation ? "true" : "false";
   root["sim"] = sim;
 
+  root["trials"] = std::to_string(sc.trials);
   YAML::Node ctrls(YAML::NodeType::Sequence);
   for (const auto& c : sc.controllers) ctrls.push_back(controller_yaml(c));
   root["controllers"] = ctrls;
