@@ -116,6 +116,30 @@ TEST(Relative, ForwardDynamicsMatchesAbsoluteModel) {
   EXPECT_LT(err, 1e-12);
 }
 
+// to_relative is a structured product; compare it with the dense S^T H S, S^T B, S^T G.
+TEST(Relative, ToRelativeEqualsDenseProducts) {
+  const Model& model = paper_model();
+  const Mat5& S = S_matrix();
+  std::mt19937 rng(7u);
+  double err = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const Vec5 th = uniform_vec<5>(rng, -kPi, kPi);
+    const Vec5 dth = uniform_vec<5>(rng, -3.0, 3.0);
+    const Dynamics d = model.dynamics(th, dth);
+    RelativeDynamics r;
+    to_relative(d, r);
+    const Mat5 Hq = S.transpose() * d.H * S;
+    err = std::max(err, max_abs(r.H - Hq) / max_abs(Hq));
+    err = std::max(err, (r.B - S.transpose() * d.B).cwiseAbs().maxCoeff() / std::max(1.0, d.B.cwiseAbs().maxCoeff()));
+    err = std::max(err, (r.G - S.transpose() * d.G).cwiseAbs().maxCoeff() / std::max(1.0, d.G.cwiseAbs().maxCoeff()));
+    // relative_dynamics evaluates the same thing from (q, dq)
+    const RelativeDynamics r2 = relative_dynamics(model, to_relative(th), to_relative(dth));
+    err = std::max(err, max_abs(r2.H - Hq) / max_abs(Hq));
+  }
+  report("max |to_relative - dense S^T (H S, B, G)| (relative)", err);
+  EXPECT_LT(err, 1e-14);
+}
+
 // H_q, G_q from energy, independently of S^T H S: 1/2 dq^T H_q dq is the kinetic
 // energy and G_q the gradient of V(S q).
 TEST(Relative, RelativeDynamicsFromEnergy) {
