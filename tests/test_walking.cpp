@@ -214,7 +214,7 @@ walk: {steps: 10, speed: 3}
 }
 
 TEST(WalkScenario, ShippedScenariosLoad) {
-  for (const char* f : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml"}) {
+  for (const char* f : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml", "/scenarios/walk_uncertain_blend.yaml"}) {
     const WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + f);
     EXPECT_EQ(sc.walk.max_steps, 50);
     const std::string text = walk_scenario_to_yaml_text(sc);
@@ -233,6 +233,7 @@ TEST(WalkScenario, ResolvedYamlRoundTrips) {
     sc.controller.smc.wnn.seed = 7;
     sc.clock_gait.period_s = 0.55;
     sc.uncertainty.disturbance[3].phase_rad = 0.25;
+    sc.walk.post_impact_blend_tau = 0.25;
     const WalkRun run = run_walk(sc);
     const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
                                       fmt::format("walk_roundtrip_{}", sc.name);
@@ -249,6 +250,7 @@ TEST(WalkScenario, ResolvedYamlRoundTrips) {
     EXPECT_EQ(back.uncertainty.torso_mass_amplitude, sc.uncertainty.torso_mass_amplitude);
     EXPECT_EQ(back.phase_gait.hip_bob_m, sc.phase_gait.hip_bob_m);
     EXPECT_EQ(back.walk.event_tol_s, sc.walk.event_tol_s);
+    EXPECT_EQ(back.walk.post_impact_blend_tau, 0.25);
     EXPECT_EQ(back.controller.smc.wnn.seed, sc.controller.smc.wnn.seed);
     EXPECT_EQ(back.clock_gait.period_s, sc.clock_gait.period_s);
     EXPECT_EQ(back.controller.law, sc.controller.law);
@@ -266,6 +268,149 @@ TEST(WalkScenario, ResolvedYamlRoundTrips) {
     EXPECT_NE(std::string(e.what()).find("uncertainty.disturbance[0].amplitude_Nm: must be a number"),
               std::string::npos)
         << e.what();
+  }
+}
+
+// The blend correction: at tau0 it cancels the output jump (y - c = 0 and
+// d/dt (y - c) = 0), its tau-derivatives are exact, and it is zero, with zero
+// first and second derivatives, from tau0 + width on.
+TEST(Walking, PostImpactBlendValuesAndDerivatives) {
+  OutputReference r;
+  r.tau = -0.02;
+  r.dtau = 2.3;
+  r.hd = Vec4(0.3, -0.2, 0.1, 0.4);
+  r.hd1 = Vec4(1.0, -0.5, 0.7, 0.2);
+  Vec5 q, dq;
+  q << -0.3, 0.35, -0.25, 0.05, 0.42;
+  dq << 1.2, 0.4, 3.1, -2.2, 0.9;
+  const double w = 0.3;
+  const PostImpactBlend b = PostImpactBlend::start(r, q, dq, w);
+  ASSERT_TRUE(b.active(r.tau));
+  Vec4 c, c1, c2;
+  b.at(r.tau, c, c1, c2);
+  const Vec4 y0 = q.tail<4>() - r.hd, dy0 = dq.tail<4>() - r.hd1 * r.dtau;
+  EXPECT_GT(y0.norm(), 0.05);
+  EXPECT_GT(dy0.norm(), 1.0);
+  EXPECT_LT((c - y0).norm(), 1e-15);
+  EXPECT_LT((c1 * r.dtau - dy0).norm(), 1e-13);
+  EXPECT_LT(c2.norm(), 1e-15);
+  // The blended reference seen by the controller: zero output and output rate.
+  OutputReference rb = r;
+  b.apply(rb);
+  EXPECT_LT((q.tail<4>() - rb.hd).norm(), 1e-15);
+  EXPECT_LT((dq.tail<4>() - rb.hd1 * rb.dtau).norm(), 1e-13);
+  // Exact derivatives inside the blend.
+  const double e = 1e-6;
+  for (double tau : {r.tau + 0.03, r.tau + 0.15, r.tau + 0.27}) {
+    Vec4 p, p1, p2, m, m1, m2;
+    b.at(tau, c, c1, c2);
+    b.at(tau + e, p, p1, p2);
+    b.at(tau - e, m, m1, m2);
+    EXPECT_LT((c1 - (p - m) / (2 * e)).norm(), 1e-7 * (1 + c1.norm())) << tau;
+    EXPECT_LT((c2 - (p1 - m1) / (2 * e)).norm(), 1e-5 * (1 + c2.norm())) << tau;
+    EXPECT_GT(c.norm() + c1.norm(), 1e-6) << tau;  // not trivially zero
+  }
+  // C2 join at the end, nothing after it.
+  // (c2 ~ 0.07 per 1e-4 of tau here: c2 is continuous, its slope is not)
+  b.at(r.tau + w - 1e-7, c, c1, c2);
+  EXPECT_LT(c.norm(), 1e-15);
+  EXPECT_LT(c1.norm(), 1e-10);
+  EXPECT_LT(c2.norm(), 1e-3);
+  for (double tau : {r.tau + w, r.tau + w + 0.1, 1.0}) {
+    EXPECT_FALSE(b.active(tau));
+    b.at(tau, c, c1, c2);
+    EXPECT_EQ(c.norm() + c1.norm() + c2.norm(), 0.0);
+    OutputReference rr = r;
+    rr.tau = tau;
+    b.apply(rr);
+    EXPECT_EQ(rr.hd, r.hd);
+  }
+  // Off: zero width, or no phase rate to divide by.
+  EXPECT_FALSE(PostImpactBlend::start(r, q, dq, 0.0).active(r.tau));
+  OutputReference still = r;
+  still.dtau = 0.0;
+  EXPECT_FALSE(PostImpactBlend::start(still, q, dq, w).active(r.tau));
+}
+
+WalkScenario shipped(const char* file) { return load_walk_scenario(std::string(BIPED_SOURCE_DIR) + file); }
+
+// The paper's approach under the paper's uncertainty: the first sample after the
+// first impact already asks the ground to pull (measured F_y ~ -875 N at step 1);
+// the verdict names the step, the time and the value, and summary.json carries it.
+TEST(Walking, ContactVerdictReportsTheFirstPostImpactViolation) {
+  WalkScenario sc = shipped("/scenarios/walk_uncertain.yaml");
+  ASSERT_EQ(sc.walk.post_impact_blend_tau, 0.0);
+  sc.walk.max_steps = 3;
+  const WalkRun run = run_walk(sc);
+  ASSERT_EQ(run.result.status, WalkStatus::Completed) << run.result.reason;
+  ASSERT_EQ(run.result.steps.size(), 3u);
+  EXPECT_TRUE(run.result.steps[0].contact_valid);  // starts on the reference: no jump
+  const StepStats& s1 = run.result.steps[1];
+  EXPECT_FALSE(s1.contact_valid);
+  EXPECT_EQ(s1.first_violation.step, 1);
+  EXPECT_EQ(s1.first_violation.which, "normal_force");
+  EXPECT_LT(s1.first_violation.value, -100.0);
+  EXPECT_NEAR(s1.first_violation.t_s, s1.t_start_s, 1e-12);  // right at the impact
+  EXPECT_GT(s1.time_normal_violated_s, 0.0);
+  ASSERT_TRUE(run.result.unfinished.has_value());  // step 3's first sample
+  EXPECT_EQ(run.result.unfinished->index, 3);
+  const WalkContact c = run.result.contact();
+  EXPECT_FALSE(c.valid);
+  EXPECT_EQ(c.first_violation.step, 1);
+  EXPECT_EQ(c.steps_with_violation, (std::vector<int>{1, 2, 3}));
+  EXPECT_LT(c.min_normal_force_N, s1.first_violation.value + 1e-9);
+  const auto j = walk_summary_json(sc, run.result);
+  ASSERT_TRUE(j.contains("contact"));
+  const auto& jc = j["contact"];
+  EXPECT_FALSE(jc["contact_valid"].get<bool>());
+  EXPECT_EQ(jc["first_violation"]["step"].get<int>(), 1);
+  EXPECT_EQ(jc["first_violation"]["which"].get<std::string>(), "normal_force");
+  EXPECT_DOUBLE_EQ(jc["first_violation"]["t_s"].get<double>(), s1.first_violation.t_s);
+  EXPECT_DOUBLE_EQ(jc["min_normal_force_N"].get<double>(), c.min_normal_force_N);
+  for (const char* k : {"mu", "max_normal_force_N", "max_friction_ratio", "time_normal_violated_s",
+                        "time_friction_violated_s", "steps_with_violation_count"})
+    EXPECT_TRUE(jc.contains(k)) << k;
+  EXPECT_EQ(jc["steps_with_violation_count"].get<int>(), 3);
+  ASSERT_EQ(jc["per_step"].size(), 4u);
+  EXPECT_TRUE(jc["per_step"][0]["contact_valid"].get<bool>());
+  EXPECT_FALSE(jc["per_step"][3]["finished"].get<bool>());
+  EXPECT_NE(walk_contact_verdict(run.result, sc.walk.mu).find("VIOLATED in 3 of 4 step(s), first at step 1"),
+            std::string::npos)
+      << walk_contact_verdict(run.result, sc.walk.mu);
+}
+
+// The remedy: the shipped blend scenario (paper uncertainty, hybrid SMC, blend
+// over 0.4 of the phase) keeps the stance foot in contact for all 50 steps.
+TEST(Walking, PostImpactBlendKeepsContactFor50StepsUnderPaperUncertainty) {
+  WalkScenario sc = shipped("/scenarios/walk_uncertain_blend.yaml");
+  ASSERT_EQ(sc.uncertainty_preset, "paper");
+  ASSERT_EQ(sc.controller.law, TrackingLaw::HybridSmc);
+  ASSERT_GT(sc.walk.post_impact_blend_tau, 0.0);
+  sc.walk.record = false;
+  const WalkRun run = run_walk(sc);
+  ASSERT_EQ(run.result.status, WalkStatus::Completed) << run.result.reason;
+  ASSERT_EQ(run.result.steps.size(), 50u);
+  const WalkContact c = run.result.contact();
+  EXPECT_TRUE(c.valid) << walk_contact_verdict(run.result, sc.walk.mu);
+  EXPECT_GT(c.min_normal_force_N, 100.0);  // measured 286.8 N
+  EXPECT_LT(c.max_friction_ratio, sc.walk.mu);  // measured 0.502
+  for (const auto& s : run.result.steps) {
+    EXPECT_TRUE(s.impact_valid) << s.impact_problem;
+    EXPECT_TRUE(s.contact_valid) << "step " << s.index;
+    EXPECT_NEAR(s.length_m, 0.33, 5e-3);
+  }
+}
+
+TEST(WalkScenario, PostImpactBlendKeyIsChecked) {
+  EXPECT_EQ(walk_scenario_from_yaml(YAML::Load("walk: {post_impact_blend_tau: 0.4}")).walk.post_impact_blend_tau, 0.4);
+  for (const char* bad : {"walk: {post_impact_blend_tau: -0.1}", "walk: {post_impact_blend_tau: 1.5}",
+                          "walk: {post_impact_blend_tau: soft}"}) {
+    try {
+      (void)walk_scenario_from_yaml(YAML::Load(bad));
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("walk.post_impact_blend_tau: must be"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -1,5 +1,6 @@
 // `biped walk FILE`: a walking run (single support + impacts), per-step table and status.
 #include <fmt/format.h>
+#include <filesystem>
 #include <iostream>
 
 #include "biped/walk/walk_output.hpp"
@@ -14,11 +15,19 @@ Command register_walk(CLI::App& root) {
   auto steps = std::make_shared<int>(0);
   auto kind = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
+  auto blend = std::make_shared<double>(0.0);
+  auto compare = std::make_shared<double>(0.0);
   app->add_option("file", *file, "walk scenario YAML")->required();
   app->add_option("--out", *out, "write run.csv, steps.csv, summary.json here");
   app->add_option("--steps", *steps, "number of steps (overrides walk.steps)");
   app->add_option("--controller", *kind, "ctc, smc or hybrid_smc (overrides controller.kind)");
   app->add_flag("--quiet", *quiet, "summary only, no per-step table");
+  auto* blend_opt = app->add_option("--post-impact-blend", *blend,
+                  "blend the reference from the post-impact state back to the gait over this phase length "
+                  "(overrides walk.post_impact_blend_tau; 0 = off)");
+  app->add_option("--compare-blend", *compare,
+                  "run twice, without the blend and with it over this phase length; write DIR/before, DIR/after "
+                  "and DIR/contact_before_after.png (needs --out)");
   return {app, [=]() {
             WalkScenario sc = load_walk_scenario(*file);
             if (*steps != 0) {
@@ -27,26 +36,62 @@ Command register_walk(CLI::App& root) {
             }
             if (!kind->empty() && !tracking_law_from_string(*kind, sc.controller.law))
               throw std::invalid_argument(fmt::format("--controller: must be ctc, smc or hybrid_smc, got '{}'", *kind));
+            if (blend_opt->count() > 0) sc.walk.post_impact_blend_tau = *blend;
+            const auto pr = sc.problems();
+            if (!pr.empty()) throw std::invalid_argument(pr.front());
+            if (*compare > 0.0 && out->empty())
+              throw std::invalid_argument("--compare-blend needs --out DIR (both runs and the figure go there)");
             sc.walk.record = !out->empty();
+            auto report = [&](const WalkScenario& c, const WalkResult& r) {
+              if (!*quiet) {
+                std::cout << fmt::format(
+                    "{:>4} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>8} {:>10} {:>5} {:>9} {:>9} {:>7}\n", "step", "t0 (s)",
+                    "T (s)", "L (m)", "v (m/s)", "Fx (N s)", "Fy (N s)", "dE (J)", "max|y|late", "valid", "minFy (N)",
+                    "max Fx/Fy", "contact");
+                for (const auto& s : r.steps)
+                  std::cout << fmt::format(
+                      "{:>4} {:>8.4f} {:>8.5f} {:>7.4f} {:>7.4f} {:>9.4f} {:>9.4f} {:>8.4f} {:>10.2e} {:>5} {:>9.1f} "
+                      "{:>9.3f} {:>7}{}\n",
+                      s.index, s.t_start_s, s.duration_s, s.length_m, s.speed_mps, s.impulse[0], s.impulse[1],
+                      s.ke_before_J - s.ke_after_J, s.max_abs_y_late, s.impact_valid ? "yes" : "NO",
+                      s.min_normal_force_N, s.max_friction_ratio, s.contact_valid ? "ok" : "LOST",
+                      s.scuffed ? " scuff" : "");
+              }
+              std::cout << fmt::format(
+                  "{} [{} / {} reference / uncertainty {} / post-impact blend {}]: {} after {} step(s), t = {:.3f} s, "
+                  "distance {:.3f} m, mean speed {:.4f} m/s, scuffs {}{}\n",
+                  c.name, to_string(c.controller.law), to_string(c.reference), c.uncertainty_preset,
+                  c.walk.post_impact_blend_tau > 0.0 ? fmt::format("{} (tau)", c.walk.post_impact_blend_tau) : "off",
+                  to_string(r.status), r.steps.size(), r.end_time_s, r.distance_m(), r.mean_speed_mps(),
+                  r.scuff_count, r.reason.empty() ? "" : " (" + r.reason + ")");
+              std::cout << "  stance contact: " << walk_contact_verdict(r, c.walk.mu) << "\n";
+            };
+            if (*compare > 0.0) {
+              // Before: the scenario without the blend (the paper's approach); after: with it.
+              WalkScenario before = sc, after = sc;
+              before.walk.post_impact_blend_tau = 0.0;
+              after.walk.post_impact_blend_tau = *compare;
+              if (const auto p = after.problems(); !p.empty()) throw std::invalid_argument("--compare-blend: " + p.front());
+              const WalkRun rb = run_walk(before), ra = run_walk(after);
+              report(before, rb.result);
+              report(after, ra.result);
+              const std::filesystem::path d(*out);
+              for (const auto& p : write_walk_results(d / "before", before, rb.result)) std::cout << "wrote " << p.string() << "\n";
+              for (const auto& p : write_walk_results(d / "after", after, ra.result)) std::cout << "wrote " << p.string() << "\n";
+              const std::string law = sc.controller.law == TrackingLaw::Pd    ? "CTC (PD)"
+                                      : sc.controller.law == TrackingLaw::Smc ? "SMC"
+                                                                              : "hybrid WNN-SMC";
+              const ContactFigureText text{
+                  fmt::format("{}, {} uncertainty, {} steps: stance contact without / with the post-impact blend", law,
+                              sc.uncertainty_preset, sc.walk.max_steps),
+                  "paper approach (no blend)", fmt::format("post-impact blend over {} of the phase", *compare)};
+              std::cout << "wrote " << write_walk_contact_figure(d, rb.result, ra.result, text, sc.walk.mu).string()
+                        << "\n";
+              return rb.result.ok() && ra.result.ok() ? kExitOk : kExitRunFailed;
+            }
             const WalkRun run = run_walk(sc);
             const WalkResult& r = run.result;
-            if (!*quiet) {
-              std::cout << fmt::format("{:>4} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>8} {:>10} {:>5}\n", "step",
-                                       "t0 (s)", "T (s)", "L (m)", "v (m/s)", "Fx (N s)", "Fy (N s)", "dE (J)",
-                                       "max|y|late", "valid");
-              for (const auto& s : r.steps)
-                std::cout << fmt::format("{:>4} {:>8.4f} {:>8.5f} {:>7.4f} {:>7.4f} {:>9.4f} {:>9.4f} {:>8.4f} {:>10.2e} "
-                                         "{:>5}{}\n",
-                                         s.index, s.t_start_s, s.duration_s, s.length_m, s.speed_mps, s.impulse[0],
-                                         s.impulse[1], s.ke_before_J - s.ke_after_J, s.max_abs_y_late,
-                                         s.impact_valid ? "yes" : "NO", s.scuffed ? " scuff" : "");
-            }
-            std::cout << fmt::format(
-                "{} [{} / {} reference / uncertainty {}]: {} after {} step(s), t = {:.3f} s, distance {:.3f} m, mean "
-                "speed {:.4f} m/s, scuffs {}{}\n",
-                sc.name, to_string(sc.controller.law), to_string(sc.reference), sc.uncertainty_preset,
-                to_string(r.status), r.steps.size(), r.end_time_s, r.distance_m(), r.mean_speed_mps(),
-                r.scuff_count, r.reason.empty() ? "" : " (" + r.reason + ")");
+            report(sc, r);
             if (!out->empty()) {
               for (const auto& p : write_walk_results(*out, sc, r)) std::cout << "wrote " << p.string() << "\n";
             }

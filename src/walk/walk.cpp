@@ -36,13 +36,76 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (!(scuff_report_m >= 0.0)) out.push_back(fmt::format("{}scuff_report_m: must be >= 0, got {}", prefix, scuff_report_m));
   if (!(scuff_fall_m >= scuff_report_m))
     out.push_back(fmt::format("{}scuff_fall_m: must be >= scuff_report_m, got {}", prefix, scuff_fall_m));
+  if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
+    out.push_back(fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix,
+                              post_impact_blend_tau));
   return out;
+}
+
+PostImpactBlend PostImpactBlend::start(const OutputReference& r, const Vec5& q, const Vec5& dq, double width) {
+  PostImpactBlend b;
+  if (!(width > 0.0) || !(r.dtau > 1e-6)) return b;
+  b.tau0 = r.tau;
+  b.width = width;
+  b.y0 = q.tail<4>() - r.hd;
+  b.dy0_dtau = (dq.tail<4>() - r.hd1 * r.dtau) / r.dtau;
+  return b;
+}
+
+void PostImpactBlend::at(double tau, Vec4& c, Vec4& c1, Vec4& c2) const {
+  c.setZero();
+  c1.setZero();
+  c2.setZero();
+  if (!active(tau)) return;
+  // Below tau0 (the robot rolling back) the quintic is extended as it is.
+  const double w = width, s = (tau - tau0) / w, s2 = s * s, s3 = s2 * s;
+  const double h0 = 1.0 - s3 * (10.0 - 15.0 * s + 6.0 * s2), h0d = -s2 * (30.0 - 60.0 * s + 30.0 * s2),
+               h0dd = -s * (60.0 - 180.0 * s + 120.0 * s2);
+  const double h1 = s - s3 * (6.0 - 8.0 * s + 3.0 * s2), h1d = 1.0 - s2 * (18.0 - 32.0 * s + 15.0 * s2),
+               h1dd = -s * (36.0 - 96.0 * s + 60.0 * s2);
+  const Vec4 v = w * dy0_dtau;
+  c = y0 * h0 + v * h1;
+  c1 = (y0 * h0d + v * h1d) / w;
+  c2 = (y0 * h0dd + v * h1dd) / (w * w);
+}
+
+void PostImpactBlend::apply(OutputReference& r) const {
+  if (!active(r.tau)) return;
+  Vec4 c, c1, c2;
+  at(r.tau, c, c1, c2);
+  r.hd += c;
+  r.hd1 += c1;
+  r.hd2 += c2;
 }
 
 double WalkResult::distance_m() const {
   double d = 0.0;
   for (const auto& s : steps) d += s.length_m;
   return d;
+}
+
+WalkContact WalkResult::contact() const {
+  WalkContact c;
+  if (steps.empty() && !unfinished) return c;
+  c.min_normal_force_N = 1e300;
+  c.max_normal_force_N = -1e300;
+  std::vector<const StepStats*> all;
+  for (const auto& s : steps) all.push_back(&s);
+  if (unfinished) all.push_back(&*unfinished);
+  for (const StepStats* p : all) {
+    const StepStats& s = *p;
+    c.min_normal_force_N = std::min(c.min_normal_force_N, s.min_normal_force_N);
+    c.max_normal_force_N = std::max(c.max_normal_force_N, s.max_normal_force_N);
+    c.max_friction_ratio = std::max(c.max_friction_ratio, s.max_friction_ratio);
+    c.time_normal_violated_s += s.time_normal_violated_s;
+    c.time_friction_violated_s += s.time_friction_violated_s;
+    if (!s.contact_valid) {
+      if (!c.first_violation.any()) c.first_violation = s.first_violation;
+      c.steps_with_violation.push_back(s.index);
+    }
+  }
+  c.valid = c.steps_with_violation.empty();
+  return c;
 }
 
 double WalkResult::mean_speed_mps() const {
@@ -69,8 +132,20 @@ class Loop {
   }
   int nx() const { return nx_; }
   const Model& true0() const { return true0_; }
+  // Starts (or, with width 0, clears) the post-impact blend from the state the step starts at.
+  void start_blend(const Vec5& q, const Vec5& dq) {
+    blend_ = PostImpactBlend{};
+    if (o_.post_impact_blend_tau > 0.0) 
+      blend_ = PostImpactBlend::start(gait_reference(0.0, q, dq), q, dq, o_.post_impact_blend_tau);
+  }
 
   OutputReference reference(double t_step, const Vec5& q, const Vec5& dq) const {
+    OutputReference r = gait_reference(t_step, q, dq);
+    blend_.apply(r);
+    return r;
+  }
+
+  OutputReference gait_reference(double t_step, const Vec5& q, const Vec5& dq) const {
     OutputReference r;
     if (s_.reference == ReferenceKind::Phase) {
       const double S = s_.phase->params().step_length_m;
@@ -184,6 +259,7 @@ class Loop {
   const WalkOptions& o_;
   Model true0_;
   int nx_;
+  PostImpactBlend blend_;
   mutable std::vector<double> ctrl_dx_, tmp_x_, k2_, k3_, k4_;
 };
 
@@ -218,10 +294,30 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
   double t = 0.0, t_step = 0.0, xs = 0.0;
   int step = 0;
   long n = 0;
-  StepStats cur;
-  cur.min_foot_before_mid_m = 0.0;
-  cur.min_normal_force_N = 1e300;
   const double h = opt.dt_s;
+  auto new_step = [](StepStats& c) {
+    c = StepStats{};
+    c.min_normal_force_N = 1e300;
+    c.max_normal_force_N = -1e300;
+  };
+  StepStats cur;
+  new_step(cur);
+  // One stance-contact sample at (t, tau) standing for `weight` seconds.
+  auto contact_sample = [&](const Vec2& f, double tt, double tau, double weight) {
+    cur.min_normal_force_N = std::min(cur.min_normal_force_N, f[1]);
+    cur.max_normal_force_N = std::max(cur.max_normal_force_N, f[1]);
+    const double ratio = f[1] > 0.0 ? std::abs(f[0]) / f[1] : 0.0;
+    if (f[1] > 0.0) cur.max_friction_ratio = std::max(cur.max_friction_ratio, ratio);
+    const bool normal_bad = f[1] < 0.0, friction_bad = f[1] > 0.0 && ratio > opt.mu;
+    if (normal_bad) cur.time_normal_violated_s += weight;
+    if (friction_bad) cur.time_friction_violated_s += weight;
+    if ((normal_bad || friction_bad) && cur.contact_valid) {
+      cur.contact_valid = false;
+      cur.first_violation = ContactViolation{step, tt, tau, normal_bad ? f[1] : ratio,
+                                             normal_bad ? "normal_force" : "friction_ratio"};
+    }
+  };
+  loop.start_blend(s.q, s.dq);
 
   auto finish = [&](WalkStatus st, std::string why) {
     res.status = st;
@@ -229,6 +325,12 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     res.end_time_s = t;
     res.q_final = s.q;
     res.dq_final = s.dq;
+    if (cur.min_normal_force_N < 1e300) {  // the step in progress had samples
+      cur.index = step;
+      cur.t_start_s = t_step;
+      cur.duration_s = t - t_step;
+      res.unfinished = cur;
+    }
   };
 
   for (;;) {
@@ -239,9 +341,7 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     if (!finite) return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), res;
     const Vec2 hip = loop.point(Point::Hip, s.q);
     const Vec2 foot = loop.point(Point::SwingFoot, s.q);
-    const Vec2 f = loop.grf(t, s.dq, ev);
-    cur.min_normal_force_N = std::min(cur.min_normal_force_N, f[1]);
-    if (f[1] > 0.0) cur.max_friction_ratio = std::max(cur.max_friction_ratio, std::abs(f[0]) / f[1]);
+    contact_sample(loop.grf(t, s.dq, ev), t, ev.ref.tau, h);
     const double ymax = ev.ctrl.y.cwiseAbs().maxCoeff();
     cur.max_abs_y = std::max(cur.max_abs_y, ymax);
     if (ev.ref.tau > 0.25) cur.max_abs_y_late = std::max(cur.max_abs_y_late, ymax);
@@ -340,6 +440,7 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     const double te = t + sig;
     loop.evaluate(te, te - t_step, se.q, se.dq, se.x, eve, dxe);
     if (opt.record) res.rows.push_back(loop.row(te, step, xs, se, eve));
+    contact_sample(loop.grf(te, se.dq, eve), te, eve.ref.tau, 0.0);
     // --- impact on the TRUE robot ---
     const Model mt = setup.plant->law().time_varying() ? setup.plant->model_at(te) : loop.true0();
     const ImpactTransition tr = impact_and_relabel(mt, se.q, se.dq, opt.mu);
@@ -374,8 +475,8 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     xs += pfoot[0];
     ++step;
     t_step = te;
-    cur = StepStats{};
-    cur.min_normal_force_N = 1e300;
+    new_step(cur);
+    loop.start_blend(s.q, s.dq);
   }
 }
 

@@ -1,6 +1,11 @@
 #include "biped/walk/walk_output.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <fmt/format.h>
+#include <stdexcept>
+
+#include "biped/io/figures.hpp"
 
 #include "biped/io/json_util.hpp"
 #include "biped/io/results.hpp"
@@ -31,16 +36,72 @@ std::string walk_steps_csv(const WalkResult& r) {
   std::string s =
       "step,t_start,duration,length,speed,impulse_x,impulse_y,ke_before,ke_after,energy_lost,impact_valid,"
       "max_abs_y,max_abs_y_late,min_foot_before_mid,scuffed,min_normal_force,max_friction_ratio,momentum_error,"
-      "x_stance_world,q0_plus,dq0_plus\n";
+      "x_stance_world,q0_plus,dq0_plus,max_normal_force,contact_valid,time_normal_violated,time_friction_violated,"
+      "first_violation_t\n";
   for (const StepStats& st : r.steps)
     s += fmt::format("{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
-                     "{:.6g},{:.6g},{:.3g},{:.9g},{:.9g},{:.9g}\n",
+                     "{:.6g},{:.6g},{:.3g},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{}\n",
                      st.index, st.t_start_s, st.duration_s, st.length_m, st.speed_mps, st.impulse[0], st.impulse[1],
                      st.ke_before_J, st.ke_after_J, st.ke_before_J - st.ke_after_J, st.impact_valid ? 1 : 0,
                      st.max_abs_y, st.max_abs_y_late, st.min_foot_before_mid_m, st.scuffed ? 1 : 0,
                      st.min_normal_force_N, st.max_friction_ratio, st.momentum_error, st.x_stance_world_m,
-                     st.q_plus[0], st.dq_plus[0]);
+                     st.q_plus[0], st.dq_plus[0], st.max_normal_force_N, st.contact_valid ? 1 : 0,
+                     st.time_normal_violated_s, st.time_friction_violated_s,
+                     st.first_violation.any() ? fmt::format("{:.9f}", st.first_violation.t_s) : std::string());
   return s;
+}
+
+namespace {
+
+nlohmann::ordered_json violation_json(const ContactViolation& v) {
+  if (!v.any()) return nullptr;
+  return {{"step", v.step}, {"t_s", v.t_s}, {"tau", v.tau}, {"which", v.which}, {"value", v.value}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json walk_contact_json(const WalkResult& r, double mu) {
+  const WalkContact c = r.contact();
+  nlohmann::ordered_json per_step = nlohmann::ordered_json::array();
+  auto add = [&](const StepStats& s, bool finished) {
+    per_step.push_back({{"step", s.index},
+                        {"finished", finished},
+                        {"contact_valid", s.contact_valid},
+                        {"min_normal_force_N", s.min_normal_force_N},
+                        {"max_normal_force_N", s.max_normal_force_N},
+                        {"max_friction_ratio", s.max_friction_ratio},
+                        {"first_violation", violation_json(s.first_violation)}});
+  };
+  for (const auto& s : r.steps) add(s, true);
+  if (r.unfinished) add(*r.unfinished, false);
+  return {{"contact_valid", c.valid},
+          {"mu", mu},
+          {"min_normal_force_N", c.min_normal_force_N},
+          {"max_normal_force_N", c.max_normal_force_N},
+          {"max_friction_ratio", c.max_friction_ratio},
+          {"time_normal_violated_s", c.time_normal_violated_s},
+          {"time_friction_violated_s", c.time_friction_violated_s},
+          {"first_violation", violation_json(c.first_violation)},
+          {"steps_with_violation_count", c.steps_with_violation.size()},
+          {"steps_with_violation", c.steps_with_violation},
+          {"per_step", per_step}};
+}
+
+std::string walk_contact_verdict(const WalkResult& r, double mu) {
+  const WalkContact c = r.contact();
+  if (c.valid)
+    return fmt::format("valid in every step (min F_y = {:.1f} N, max F_y = {:.1f} N, max |F_x|/F_y = {:.3f} <= mu = {})",
+                       c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
+  const ContactViolation& v = c.first_violation;
+  const std::string first = v.which == "normal_force" ? fmt::format("F_y = {:.1f} N < 0", v.value)
+                                                      : fmt::format("|F_x|/F_y = {:.3f} > mu", v.value);
+  std::string spent;
+  if (c.time_normal_violated_s > 0.0) spent += fmt::format("; F_y < 0 for {:.3f} s", c.time_normal_violated_s);
+  if (c.time_friction_violated_s > 0.0) spent += fmt::format("; |F_x| > mu F_y for {:.3f} s", c.time_friction_violated_s);
+  return fmt::format("VIOLATED in {} of {} step(s), first at step {}, t = {:.4f} s (tau = {:.4f}): {}{}; min F_y = "
+                     "{:.1f} N, max F_y = {:.1f} N, max |F_x|/F_y = {:.3f} (mu = {})",
+                     c.steps_with_violation.size(), r.steps.size() + (r.unfinished ? 1 : 0), v.step, v.t_s, v.tau,
+                     first, spent, c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
 }
 
 nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResult& r) {
@@ -71,6 +132,8 @@ nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResul
                   {"max_momentum_error", max_mom},
                   {"min_impulse_y_Ns", r.steps.empty() ? 0.0 : min_fy},
                   {"max_impulse_ratio", max_ratio}};
+  j["contact"] = walk_contact_json(r, sc.walk.mu);
+  j["post_impact_blend_tau"] = sc.walk.post_impact_blend_tau;
   j["max_abs_y_late_rad"] = max_late;
   if (!r.steps.empty()) {
     const auto& l = r.steps.back();
@@ -81,6 +144,89 @@ nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResul
   }
   j["build"] = io::build_info();
   return j;
+}
+
+std::filesystem::path write_walk_contact_figure(const std::filesystem::path& dir, const WalkResult& before,
+                                                const WalkResult& after, const ContactFigureText& text, double mu) {
+  if (before.rows.empty() || after.rows.empty() || before.steps.size() < 2)
+    throw std::invalid_argument("contact figure: both runs must be recorded and walk at least 2 steps");
+  std::filesystem::create_directories(dir);
+  // The window: the touchdown starting the step with the lowest normal force of
+  // the first run (step >= 1), from 40 ms before it to 160 ms after, in both runs.
+  int k = 1;
+  for (const auto& s : before.steps)
+    if (s.index >= 1 && s.min_normal_force_N < before.steps[static_cast<std::size_t>(k)].min_normal_force_N) k = s.index;
+  auto window = [&](const WalkResult& r) {
+    const double t0 = static_cast<std::size_t>(k) < r.steps.size() ? r.steps[static_cast<std::size_t>(k)].t_start_s
+                                                                    : r.steps.back().t_start_s;
+    std::string d = "# t-t_touchdown(s) grf_x(N) grf_y(N) u1 u2 u3 u4 (N m)\n";
+    for (const WalkRow& w : r.rows)
+      if (w.t >= t0 - 0.04 && w.t <= t0 + 0.16)
+        d += fmt::format("{:.6f} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g} {:.6g}\n", w.t - t0, w.grf[0], w.grf[1], w.u[0],
+                         w.u[1], w.u[2], w.u[3]);
+    return d;
+  };
+  auto per_step = [](const WalkResult& r) {
+    std::string d = "# step min_Fy(N) max_Fy(N) max|Fx|/Fy\n";
+    for (const auto& s : r.steps)
+      d += fmt::format("{} {:.6g} {:.6g} {:.6g}\n", s.index, s.min_normal_force_N, s.max_normal_force_N,
+                       std::max(s.max_friction_ratio, 1e-3));
+    return d;
+  };
+  io::write_file_atomic(dir / "contact_before_window.dat", window(before));
+  io::write_file_atomic(dir / "contact_after_window.dat", window(after));
+  io::write_file_atomic(dir / "contact_before_steps.dat", per_step(before));
+  io::write_file_atomic(dir / "contact_after_steps.dat", per_step(after));
+  // Enhanced-text labels: an underscore would start a subscript.
+  auto esc = [](std::string v) {
+    std::string o;
+    for (char ch : v) o += ch == '_' ? std::string("\\_") : ch == '\'' ? std::string("''") : std::string(1, ch);
+    return o;
+  };
+  const std::string B = esc(text.before), A = esc(text.after);
+  std::string gp = fmt::format(
+      "set terminal pngcairo size 1500,1050 enhanced font 'Sans,12'\n"
+      "set output 'contact_before_after.png'\n"
+      "set multiplot layout 2,2 title '{}' font 'Sans,14'\n"
+      "set grid\nset key right center box opaque\n"
+      "set xlabel 'step'\nset ylabel 'min stance normal force F_y over the step (N)'\n"
+      "set title 'per step: minimum normal force (F_y < 0: the ground would have to pull)'\n"
+      "plot 0 w l lc rgb 'black' lw 1 dt 2 t 'F_y = 0', "
+      "'contact_before_steps.dat' u 1:2 w lp pt 7 ps 0.6 lw 2 lc rgb '#c03030' t '{}', "
+      "'contact_after_steps.dat' u 1:2 w lp pt 5 ps 0.6 lw 2 lc rgb '#2050a0' t '{}'\n"
+      "set logscale y\nset ylabel 'max |F_x| / F_y over the step'\n"
+      "set title 'per step: friction ratio (over samples with F_y > 0; slipping above {{/Symbol m}})'\n"
+      "plot {} w l lc rgb 'black' lw 1 dt 2 t '{{/Symbol m}} = {}', "
+      "'contact_before_steps.dat' u 1:4 w lp pt 7 ps 0.6 lw 2 lc rgb '#c03030' t '{}', "
+      "'contact_after_steps.dat' u 1:4 w lp pt 5 ps 0.6 lw 2 lc rgb '#2050a0' t '{}'\n"
+      "unset logscale y\nset key right top box opaque\nset offsets 0, 0, graph 0.45, 0\n"
+      "set xlabel 'time from touchdown {} (s)'\nset ylabel 'stance ground reaction (N)'\n"
+      "set title 'ground reaction around touchdown {} (worst step of the first run)'\n"
+      "plot 0 w l lc rgb 'black' lw 1 dt 2 notitle, "
+      "'contact_before_window.dat' u 1:3 w l lw 2 lc rgb '#c03030' t 'F_y, {}', "
+      "'contact_before_window.dat' u 1:2 w l lw 1 dt 3 lc rgb '#c03030' t 'F_x, {}', "
+      "'contact_after_window.dat' u 1:3 w l lw 2 lc rgb '#2050a0' t 'F_y, {}', "
+      "'contact_after_window.dat' u 1:2 w l lw 1 dt 3 lc rgb '#2050a0' t 'F_x, {}'\n"
+      "set ylabel 'joint torque (N m)'\n"
+      "set title 'joint torques around touchdown {}'\nset offsets 0, 0, graph 0.7, 0\n"
+      "plot NaN w l lw 1 dt 2 lc rgb 'black' t '{}: dashed', NaN w l lw 2.5 lc rgb 'black' t '{}: solid', "
+      "'contact_before_window.dat' u 1:4 w l lw 1 dt 2 lc rgb '#c03030' t 'u_1 stance knee', "
+      "'' u 1:5 w l lw 1 dt 2 lc rgb '#208020' t 'u_2 stance hip', "
+      "'' u 1:6 w l lw 1 dt 2 lc rgb '#8040a0' t 'u_3 swing hip', "
+      "'' u 1:7 w l lw 1 dt 2 lc rgb '#d08000' t 'u_4 swing knee', "
+      "'contact_after_window.dat' u 1:4 w l lw 2.5 lc rgb '#c03030' notitle, "
+      "'' u 1:5 w l lw 2.5 lc rgb '#208020' notitle, '' u 1:6 w l lw 2.5 lc rgb '#8040a0' notitle, "
+      "'' u 1:7 w l lw 2.5 lc rgb '#d08000' notitle\n"
+      "unset multiplot\nunset output\n",
+      esc(text.title), B, A, mu, mu, B, A, k, k, B, B, A, A, k, B, A);
+  io::write_file_atomic(dir / "contact_before_after.gp", gp);
+  if (!io::gnuplot_available())
+    throw std::runtime_error("gnuplot not found: install gnuplot-nox (scripts/install-deps.sh); the script is in " +
+                             (dir / "contact_before_after.gp").string());
+  const std::string cmd = fmt::format("cd '{}' && gnuplot contact_before_after.gp", dir.string());
+  if (std::system(cmd.c_str()) != 0)
+    throw std::runtime_error("gnuplot failed on " + (dir / "contact_before_after.gp").string());
+  return dir / "contact_before_after.png";
 }
 
 std::vector<std::filesystem::path> write_walk_results(const std::filesystem::path& dir, const WalkScenario& sc,

@@ -16,6 +16,7 @@
 // swing foot deep below ground before mid-step, a knee hyperextended), an
 // invalid impact (ground pulling, slipping, old stance foot not lifting), a
 // step that never ends, or a non-finite state. What was recorded is kept.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,38 @@ struct WalkOptions {
   bool stop_on_invalid_impact = true;
   bool record = true;
   int record_every = 1;
+  // Post-impact reference blend (PostImpactBlend below), over this much phase
+  // after each impact; 0 = off (the paper's approach: the controller sees the
+  // full output jump at once).
+  double post_impact_blend_tau = 0.0;
   std::vector<std::string> problems(const std::string& prefix = "") const;
+};
+
+// After an impact the output y = q_{1..4} - h_d(tau) jumps to y0 with rate dy0;
+// a high-gain law then demands a huge acceleration for a few ms and the stance
+// foot would be pulled off the ground. The blend starts the step's reference at
+// the post-impact state and returns it smoothly to the gait:
+//     h_d(tau) + c(tau),   s = (tau - tau0) / w,
+//     c = y0 H0(s) + w c1_0 H1(s) for s < 1, c = 0 for s >= 1,
+// with c1_0 = dy0 / tau_dot0 and the quintic Hermite basis
+//     H0 = 1 - 10 s^3 + 15 s^4 - 6 s^5,  H1 = s - 6 s^3 + 8 s^4 - 3 s^5
+// (H0(0) = 1, H1'(0) = 1; every other value, first and second derivative at
+// s = 0 and s = 1 is 0). So the blended output starts at y = 0, y_dot = 0, and
+// c is C2 everywhere (continuous torque when the blend ends). c is a function of
+// tau only, so the blended reference passes through OutputReference's
+// (h_d, dh_d/dtau, d2h_d/dtau2) exactly and the input-output linearisation
+// stays exact (test Walking.PostImpactBlendValuesAndDerivatives).
+struct PostImpactBlend {
+  double tau0 = 0.0, width = 0.0;  // width 0: inactive
+  Vec4 y0 = Vec4::Zero(), dy0_dtau = Vec4::Zero();
+  // From the reference evaluated at the post-impact state (r.hd, r.hd1, r.tau,
+  // r.dtau) and that state; inactive when width <= 0 or r.dtau <= 1e-6 (no phase rate).
+  static PostImpactBlend start(const OutputReference& r, const Vec5& q, const Vec5& dq, double width);
+  bool active(double tau) const { return width > 0.0 && tau < tau0 + width; }
+  // c, dc/dtau, d2c/dtau2 at tau (zero when inactive).
+  void at(double tau, Vec4& c, Vec4& c1, Vec4& c2) const;
+  // Adds the correction to a reference evaluated at its own tau.
+  void apply(OutputReference& r) const;
 };
 
 struct WalkSetup {
@@ -55,6 +87,16 @@ struct WalkSetup {
   ReferenceKind reference = ReferenceKind::Phase;
   const PhaseGait* phase = nullptr;   // for Phase
   const ClockGait* clock = nullptr;   // for Clock
+};
+
+// Where the pinned-stance-foot assumption first broke.
+struct ContactViolation {
+  int step = -1;       // -1: none
+  double t_s = 0.0;
+  double tau = 0.0;
+  double value = 0.0;  // F_y (N) for "normal_force", |F_x| / F_y for "friction_ratio"
+  std::string which;   // "normal_force" (F_y < 0) or "friction_ratio" (|F_x| > mu F_y)
+  bool any() const { return step >= 0; }
 };
 
 struct StepStats {
@@ -70,7 +112,13 @@ struct StepStats {
   double max_abs_y_late = 0.0;    // over tau > 0.25 (after the impact transient)
   double min_foot_before_mid_m = 0.0;  // lowest swing-foot height before mid-step
   bool scuffed = false;
-  double min_normal_force_N = 0.0, max_friction_ratio = 0.0;
+  // Stance contact over the step's samples (every accepted RK4 step and the
+  // touchdown instant, whatever record_every): the ground must push, F_y >= 0, and
+  // |F_x| <= mu F_y. max_friction_ratio is over samples with F_y > 0.
+  double min_normal_force_N = 0.0, max_normal_force_N = 0.0, max_friction_ratio = 0.0;
+  double time_normal_violated_s = 0.0, time_friction_violated_s = 0.0;  // samples x dt
+  bool contact_valid = true;
+  ContactViolation first_violation;  // first sample of the step outside the limits
   Vec5 q_plus = Vec5::Zero(), dq_plus = Vec5::Zero();  // after impact + relabel
   double x_stance_world_m = 0.0;
   double momentum_error = 0.0;  // |L+ - L-| about the impact point (should be ~1e-12)
@@ -90,17 +138,30 @@ struct WalkRow {
 enum class WalkStatus { Completed, Fell, InvalidImpact, Stalled, NonFinite };
 const char* to_string(WalkStatus s);
 
+// Contact verdict of a whole walk, from the per-step stats (the unfinished step included).
+struct WalkContact {
+  bool valid = true;
+  double min_normal_force_N = 0.0, max_normal_force_N = 0.0, max_friction_ratio = 0.0;
+  double time_normal_violated_s = 0.0, time_friction_violated_s = 0.0;
+  ContactViolation first_violation;
+  std::vector<int> steps_with_violation;
+};
+
 struct WalkResult {
   WalkStatus status = WalkStatus::Completed;
   std::string reason;
   double end_time_s = 0.0;
   std::vector<StepStats> steps;
+  // The step in progress when the run ended (no touchdown; index, t_start and the
+  // contact fields are set). Its samples count in contact().
+  std::optional<StepStats> unfinished;
   std::vector<WalkRow> rows;
   int scuff_count = 0;
   Vec5 q_final = Vec5::Zero(), dq_final = Vec5::Zero();
   bool ok() const { return status == WalkStatus::Completed; }
   double distance_m() const;
   double mean_speed_mps() const;  // distance / time of the completed steps
+  WalkContact contact() const;
 };
 
 // Starting state on the reference at its start (tau = 0 / t = 0), with the

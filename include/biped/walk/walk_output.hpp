@@ -13,7 +13,23 @@ namespace biped {
 
 std::string walk_rows_csv(const WalkResult& r);
 std::string walk_steps_csv(const WalkResult& r);
+// The stance-contact verdict: extremes, first violation {step, t_s, tau, which,
+// value}, the steps with a violation, and one entry per step.
+nlohmann::ordered_json walk_contact_json(const WalkResult& r, double mu);
+// One line for the terminal: "valid in every step (...)" or "VIOLATED in k of n step(s), first at ...".
+std::string walk_contact_verdict(const WalkResult& r, double mu);
 nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResult& r);
+// Before/after figure of the stance contact of two recorded walks of the same
+// scenario (e.g. the paper's approach and the post-impact blend): per-step min
+// F_y and max |F_x|/F_y over the whole walk, and F_x, F_y and u1..u4 around the
+// touchdown that starts the first run's worst step. Writes DIR/contact_*.dat,
+// DIR/contact_before_after.gp and runs gnuplot; returns the PNG. Throws
+// std::runtime_error when gnuplot is missing or fails (the script is kept).
+struct ContactFigureText {
+  std::string title, before, after;
+};
+std::filesystem::path write_walk_contact_figure(const std::filesystem::path& dir, const WalkResult& before,
+                                                const WalkResult& after, const ContactFigureText& text, double mu);
 std::vector<std::filesystem::path> write_walk_results(const std::filesystem::path& dir, const WalkScenario& sc,
                                                       const WalkResult& r);
 
