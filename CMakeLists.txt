@@ -11,6 +11,7 @@ endif()
 
 option(BIPED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BIPED_BUILD_BENCH "Build the Google Benchmark suite" OFF)
+option(BIPED_BUILD_TOOLS "Build tools/analysis (the RESULTS.md generator)" ON)
 option(BIPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -38,7 +39,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/biped)
-add_subdirectory(tools/analysis)
+if(BIPED_BUILD_TOOLS)
+  add_subdirectory(tools/analysis)
+endif()
 if(BIPED_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

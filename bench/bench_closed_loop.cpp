@@ -2,7 +2,11 @@
 // the time reported per RK4 step (items = steps), and the paper's experiment.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <string>
+
 #include "biped/sim/scenario.hpp"
+#include "biped/sim/stepper.hpp"
 
 namespace {
 
@@ -33,6 +37,32 @@ void BM_Simulate(benchmark::State& state) {
   state.SetLabel(ctrl->name() + std::string(opt.mode == SimMode::Continuous ? "/continuous" : "/sampled"));
 }
 BENCHMARK(BM_Simulate)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+// One closed-loop RK4 step as the target counts it (continuous: four
+// evaluations of the controller, the nominal model and the true plant; sampled:
+// one controller evaluation and one plant RK4 step), with the reference table
+// shared as run_scenario shares it and nothing recorded. Items = steps.
+void BM_ClosedLoopStep(benchmark::State& state) {
+  const Plant p;
+  const auto ctrl = p.sc.controllers[static_cast<std::size_t>(state.range(0))].build();
+  SimOptions opt = p.sc.sim;
+  opt.mode = state.range(1) == 0 ? SimMode::Continuous : SimMode::Sampled;
+  const auto steps = static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s));
+  const ReferenceTable table(p.gait, opt.dt_s, steps, opt.mode == SimMode::Continuous);
+  ClosedLoopStepper st({&p.nominal, &p.plant, &p.gait, ctrl.get(), {}, &table}, opt);
+  std::string why;
+  std::size_t done = 0;
+  for (auto _ : state) {
+    if (st.reset(p.x0, why) != RunStatus::Completed) state.SkipWithError(why.c_str());
+    for (std::size_t n = 0; n < st.total_steps(); ++n)
+      if (st.step(why) != RunStatus::Completed) state.SkipWithError(why.c_str());
+    done += st.total_steps();
+    benchmark::DoNotOptimize(st.q());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(done));
+  state.SetLabel(ctrl->name() + std::string(opt.mode == SimMode::Continuous ? "/continuous" : "/sampled"));
+}
+BENCHMARK(BM_ClosedLoopStep)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The paper's experiment as `biped reproduce` runs it: three controllers, 0.6 s each, metrics included.
 void BM_PaperExperiment(benchmark::State& state) {

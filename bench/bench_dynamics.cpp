@@ -20,6 +20,7 @@
 #include "biped/gait/clock_gait.hpp"
 #include "biped/model/model.hpp"
 #include "biped/model/relative.hpp"
+#include "biped/model/spd_solve.hpp"
 #include "biped/plant/true_plant.hpp"
 
 namespace {
@@ -116,6 +117,26 @@ void BM_to_relative_STHS(benchmark::State& state) {  // H_q = S^T H S, B_q, G_q
   }
 }
 BENCHMARK(BM_to_relative_STHS);
+
+// The 5x5 SPD solve of every forward-dynamics evaluation: Eigen's LLT against
+// the unrolled L D L^T of spd_solve.hpp, on the mass matrices of the state table.
+template <bool kEigen>
+void BM_MassMatrixSolve(benchmark::State& state) {
+  const States& s = states();
+  const Model& m = nominal();
+  std::array<Mat5, kStates> H;
+  for (std::size_t i = 0; i < kStates; ++i) H[i] = m.mass_matrix(s.theta[i]);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const std::size_t i = k++ & (kStates - 1);
+    Vec5 x;
+    if constexpr (kEigen) x = H[i].llt().solve(s.tau_theta[i]);
+    else x = solve_spd(H[i], s.tau_theta[i]);
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_MassMatrixSolve<true>)->Name("BM_MassMatrixSolve/eigen_llt");
+BENCHMARK(BM_MassMatrixSolve<false>)->Name("BM_MassMatrixSolve/ldlt_unrolled");
 
 void BM_Model_forward_dynamics(benchmark::State& state) {
   const States& s = states();

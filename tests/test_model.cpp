@@ -18,6 +18,7 @@
 #include <string>
 
 #include "biped/model/model.hpp"
+#include "biped/model/spd_solve.hpp"
 
 namespace biped {
 namespace {
@@ -83,6 +84,42 @@ TEST(Model, MassMatrixSymmetricPositiveDefinite) {
 }
 
 // Closed-form constants of MODEL.md §2, recomputed from the table.
+// The unrolled L D L^T solve used by every forward dynamics (spd_solve.hpp)
+// against Eigen's LLT, on mass matrices over the joint space and on random SPD
+// matrices with condition numbers up to ~1e8; non-SPD input gives NaN.
+TEST(Model, UnrolledSpdSolveMatchesEigenLlt) {
+  std::mt19937 rng(4242u);
+  double worst = 0.0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Mat5 H;
+    if (trial % 2 == 0) {
+      H = paper_model().mass_matrix(uniform_vec(rng, -kPi, kPi));
+    } else {
+      const Mat5 Q = Eigen::HouseholderQR<Mat5>(Mat5::Random()).householderQ();
+      Vec5 ev = uniform_vec(rng, -8.0, 0.0);
+      for (int i = 0; i < 5; ++i) ev[i] = std::pow(10.0, ev[i]);
+      H = Q * ev.asDiagonal() * Q.transpose();
+      H = 0.5 * (H + H.transpose()).eval();
+    }
+    const Vec5 b = uniform_vec(rng, -100.0, 100.0);
+    const Vec5 ref = H.llt().solve(b);
+    const Vec5 x = solve_spd(H, b);
+    // Backward-stable solves agree to ~cond(H) * eps relative.
+    const double cond = H.eigenvalues().real().maxCoeff() / H.eigenvalues().real().minCoeff();
+    const double err = (x - ref).norm() / ref.norm() / (cond * 1e-16);
+    worst = std::max(worst, err);
+    ASSERT_LT(err, 100.0) << "trial " << trial;
+    ASSERT_LT((H * x - b).norm(), 1e-9 * (H.norm() * x.norm() + b.norm())) << "trial " << trial;
+  }
+  report("max_error_over_cond_eps", worst);
+  Mat5 indefinite = Mat5::Identity();
+  indefinite(3, 3) = -1.0;
+  EXPECT_TRUE(solve_spd(indefinite, Vec5::Ones()).array().isNaN().all());
+  Mat5 with_nan = Mat5::Identity();
+  with_nan(2, 1) = with_nan(1, 2) = std::nan("");
+  EXPECT_TRUE(solve_spd(with_nan, Vec5::Ones()).array().isNaN().all());
+}
+
 TEST(Model, FirstMomentsAndDiagonalMatchSpec) {
   const Model& model = paper_model();
   const auto& L = model.params().link;

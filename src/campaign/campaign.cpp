@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <condition_variable>
 #include <cstdlib>
 #include <cmath>
 #include <fstream>
@@ -173,7 +174,7 @@ std::vector<std::string> value_paths(const Campaign& c) {
   return p;
 }
 
-SampleRow run_sample(const Campaign& c, std::uint64_t index) {
+SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache) {
   SampleRow row;
   row.index = index;
   row.controllers.resize(c.controllers.size());
@@ -189,7 +190,7 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index) {
   try {
     const Scenario sc = sample_scenario(c, index, &values);
     for (const auto& v : values) row.values.push_back(v.value);
-    ScenarioResult res = run_scenario(sc);
+    ScenarioResult res = run_scenario(sc, cache);
     for (std::size_t k = 0; k < row.controllers.size() && k < res.runs.size(); ++k) {
       const ControllerRun& run = res.runs[k];
       ControllerRow& cr = row.controllers[k];
@@ -238,19 +239,28 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   std::atomic<std::size_t> next{0}, done{0};
+  std::mutex m;  // with all_done: wakes the progress loop as soon as the last sample ends
+  std::condition_variable all_done;
   const unsigned nthreads =
       static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(std::max(1u, opt.threads), indices.size())));
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < nthreads; ++t)
     pool.emplace_back([&] {
+      ReferenceCache cache;
       for (std::size_t k; (k = next.fetch_add(1)) < indices.size();) {
-        out.rows[k] = run_sample(c, indices[k]);
-        done.fetch_add(1);
+        out.rows[k] = run_sample(c, indices[k], &cache);
+        if (done.fetch_add(1) + 1 == indices.size()) {
+          const std::lock_guard<std::mutex> lock(m);
+          all_done.notify_all();
+        }
       }
     });
-  while (done.load() < indices.size()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    if (opt.progress && done.load() < indices.size()) opt.progress(done.load(), indices.size(), elapsed());
+  {
+    std::unique_lock<std::mutex> lock(m);
+    while (done.load() < indices.size()) {
+      all_done.wait_for(lock, std::chrono::milliseconds(200));
+      if (opt.progress && done.load() < indices.size()) opt.progress(done.load(), indices.size(), elapsed());
+    }
   }
   for (auto& th : pool) th.join();
   out.wall_time_s = elapsed();

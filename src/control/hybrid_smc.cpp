@@ -59,44 +59,54 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
   const Vec5& dq = *ctx.dq;
   const GaitSample& r = *ctx.ref;
   const int eh = e_hat_offset();
-  Vec4 Ua;
-  double wnorm2 = 0.0;
-  double xin[WnnParams::kMaxInputs];
-  double gamma[WnnParams::kMaxNodes];
+  Vec4 e, de, s;
   for (int l = 0; l < 4; ++l) {
     const int j = l + 1;  // index into the 5-vectors (q0 is the ankle)
-    const double e = q[j] - r.q[j];
-    const double de = dq[j] - r.dq[j];
-    const double ie = x[l];
-    const double s = de + p_.lambda1[l] * e + p_.lambda2[l] * ie;
-    dx[l] = e;
-    double ups_hat = 0.0;
-    if (p_.observer) {
-      const WaveletNetwork& net = nets_[l];
-      const WnnSignals sig{e, de, q[j], dq[j], r.q[j], r.dq[j], r.ddq[j], r.phase, q[0], dq[0]};
-      net.inputs_from(sig, xin);
-      const double* w = x.data() + weights_offset(l);
-      ups_hat = net.evaluate(xin, w, gamma);
-      double* dw = dx.data() + weights_offset(l);
-      const double gain = std::abs(s) > p_.dead_zone[l] ? p_.lambda_c[l] * s : 0.0;
-      if (p_.sigma[l] > 0.0) {  // sigma-modification (option; off by default)
-        const double leak = p_.lambda_c[l] * p_.sigma[l];
-        for (int n = 0; n < nodes_; ++n) {
-          dw[n] = gain * gamma[n] - leak * w[n];
-          wnorm2 += w[n] * w[n];
-        }
-      } else {
-        for (int n = 0; n < nodes_; ++n) {
-          dw[n] = gain * gamma[n];
-          wnorm2 += w[n] * w[n];
-        }
-      }
+    e[l] = q[j] - r.q[j];
+    de[l] = dq[j] - r.dq[j];
+    s[l] = de[l] + p_.lambda1[l] * e[l] + p_.lambda2[l] * x[l];
+    dx[l] = e[l];
+  }
+  Vec4 ups_hat = Vec4::Zero();
+  double wnorm2 = 0.0;
+  if (p_.observer) {
+    // Node outputs of the four networks: all prefactors and exponents first,
+    // then every exponential in one vectorised pass.
+    double gamma[4 * WnnParams::kMaxNodes];
+    double ex[4 * WnnParams::kMaxNodes];
+    double xin[WnnParams::kMaxInputs];
+    for (int l = 0; l < 4; ++l) {
+      const int j = l + 1;
+      const WnnSignals sig{e[l], de[l], q[j], dq[j], r.q[j], r.dq[j], r.ddq[j], r.phase, q[0], dq[0]};
+      nets_[l].inputs_from(sig, xin);
+      nets_[l].node_factors(xin, gamma + l * nodes_, ex + l * nodes_);
     }
+    exp_in_place(ex, 4 * nodes_);
+    for (int l = 0; l < 4; ++l) {
+      const double* g = gamma + l * nodes_;
+      const double* xl = ex + l * nodes_;
+      const double* w = x.data() + weights_offset(l);
+      double* dw = dx.data() + weights_offset(l);
+      const double gain = std::abs(s[l]) > p_.dead_zone[l] ? p_.lambda_c[l] * s[l] : 0.0;
+      const double leak = p_.lambda_c[l] * p_.sigma[l];  // sigma-modification (option; 0 by default)
+      double y = 0.0;
+      for (int n = 0; n < nodes_; ++n) {
+        const double gn = g[n] * xl[n];
+        y += w[n] * gn;
+        dw[n] = leak > 0.0 ? gain * gn - leak * w[n] : gain * gn;
+        wnorm2 += w[n] * w[n];
+      }
+      ups_hat[l] = y;
+    }
+  }
+  Vec4 Ua;
+  for (int l = 0; l < 4; ++l) {
+    const int j = l + 1;
     const double e_hat = p_.compensator ? x[eh + l] : 0.0;
-    dx[eh + l] = p_.compensator ? p_.lambda_e[l] * std::abs(s) : 0.0;
-    Ua[l] = r.ddq[j] - p_.lambda1[l] * de - p_.lambda2[l] * e - ups_hat - (e_hat + p_.k[l]) * sat(s / p_.phi);
-    out.s[l] = s;
-    out.upsilon_hat[l] = ups_hat;
+    dx[eh + l] = p_.compensator ? p_.lambda_e[l] * std::abs(s[l]) : 0.0;
+    Ua[l] = r.ddq[j] - p_.lambda1[l] * de[l] - p_.lambda2[l] * e[l] - ups_hat[l] - (e_hat + p_.k[l]) * sat(s[l] / p_.phi);
+    out.s[l] = s[l];
+    out.upsilon_hat[l] = ups_hat[l];
     out.e_hat[l] = e_hat;
   }
   out.wnn_weight_norm = std::sqrt(wnorm2);

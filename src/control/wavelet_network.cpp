@@ -88,6 +88,16 @@ WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) : in_(p.inputs) {
       m_[static_cast<std::size_t>(j * inputs_ + g)] =
           nodes_ == 1 ? 0.5 * (p.centre_min + p.centre_max)
                       : p.centre_min + (p.centre_max - p.centre_min) * j / (nodes_ - 1);
+  // Input-major copies for node_factors, nodes padded to a multiple of 4
+  // (padding: centre 0, 1/d 0, never read back): blocks of 4 nodes in registers.
+  npad_ = (nodes_ + 3) / 4 * 4;
+  mt_.assign(static_cast<std::size_t>(inputs_ * npad_), 0.0);
+  inv_dt_.assign(mt_.size(), 0.0);
+  for (int j = 0; j < nodes_; ++j)
+    for (int q = 0; q < inputs_; ++q) {
+      mt_[static_cast<std::size_t>(q * npad_ + j)] = m_[static_cast<std::size_t>(j * inputs_ + q)];
+      inv_dt_[static_cast<std::size_t>(q * npad_ + j)] = inv_d_[static_cast<std::size_t>(j * inputs_ + q)];
+    }
 }
 
 void WaveletNetwork::inputs_from(const WnnSignals& sg, double* x) const {
@@ -109,22 +119,41 @@ void WaveletNetwork::inputs_from(const WnnSignals& sg, double* x) const {
   }
 }
 
-double WaveletNetwork::evaluate(const double* x, const double* w, double* gamma) const {
-  double y = 0.0;
-  const double* m = m_.data();
-  const double* id = inv_d_.data();
-  for (int j = 0; j < nodes_; ++j, m += inputs_, id += inputs_) {
-    double prod = 1.0, sq = 0.0;
-    for (int p = 0; p < inputs_; ++p) {
-      const double z = (x[p] - m[p]) * id[p];
-      prod *= -z;
-      sq += z * z;
+void WaveletNetwork::node_factors(const double* x, double* prefactor, double* exponent) const {
+  for (int jb = 0; jb < nodes_; jb += 4) {
+    double p[4] = {1.0, 1.0, 1.0, 1.0}, sq[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int q = 0; q < inputs_; ++q) {
+      const double xq = x[q];
+      const double* m = mt_.data() + q * npad_ + jb;
+      const double* id = inv_dt_.data() + q * npad_ + jb;
+      for (int k = 0; k < 4; ++k) {
+        const double z = (xq - m[k]) * id[k];
+        p[k] *= -z;
+        sq[k] += z * z;  // |z_j|^2, summed in input order
+      }
     }
-    const double g = prod * std::exp(-0.5 * sq);
-    gamma[j] = g;
-    y += w[j] * g;
+    const int len = nodes_ - jb < 4 ? nodes_ - jb : 4;
+    for (int k = 0; k < len; ++k) {
+      prefactor[jb + k] = p[k];
+      exponent[jb + k] = -0.5 * sq[k];
+    }
+  }
+}
+
+double WaveletNetwork::evaluate(const double* x, const double* w, double* gamma) const {
+  double ex[WnnParams::kMaxNodes];
+  node_factors(x, gamma, ex);
+  exp_in_place(ex, nodes_);
+  double y = 0.0;
+  for (int j = 0; j < nodes_; ++j) {
+    gamma[j] *= ex[j];
+    y += w[j] * gamma[j];
   }
   return y;
+}
+
+void exp_in_place(double* v, int n) {
+  for (int i = 0; i < n; ++i) v[i] = std::exp(v[i]);
 }
 
 }  // namespace biped

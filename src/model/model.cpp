@@ -1,4 +1,5 @@
 #include "biped/model/model.hpp"
+#include "biped/model/spd_solve.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -20,10 +21,7 @@ constexpr Pair kPairs[8] = {{0, 1, 1.0},  {0, 2, 1.0},  {0, 3, -1.0}, {0, 4, -1.
 
 Trig Trig::of(const Vec5& theta) {
   Trig t;
-  for (int i = 0; i < 5; ++i) {
-    t.s[i] = std::sin(theta[i]);
-    t.c[i] = std::cos(theta[i]);
-  }
+  for (int i = 0; i < 5; ++i) ::sincos(theta[i], &t.s[i], &t.c[i]);  // glibc: both for ~ the price of one
   return t;
 }
 
@@ -119,7 +117,7 @@ Vec5 Model::gravity(const Vec5& theta) const { return dynamics(theta, Vec5::Zero
 
 Vec5 Model::forward_dynamics(const Vec5& theta, const Vec5& dtheta, const Vec5& tau) const {
   const Dynamics d = dynamics(theta, dtheta);
-  return d.H.llt().solve(tau - d.B - d.G);
+  return solve_spd(d.H, tau - d.B - d.G);
 }
 
 double Model::kinetic_energy(const Vec5& theta, const Vec5& dtheta) const {

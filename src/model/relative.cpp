@@ -1,4 +1,5 @@
 #include "biped/model/relative.hpp"
+#include "biped/model/spd_solve.hpp"
 
 namespace biped {
 
@@ -81,7 +82,7 @@ RelativeDynamics relative_dynamics(const Model& model, const Vec5& q, const Vec5
 
 Vec5 relative_forward_dynamics(const Model& model, const Vec5& q, const Vec5& dq, const Vec5& tau_q) {
   const RelativeDynamics r = relative_dynamics(model, q, dq);
-  return r.H.llt().solve(tau_q - r.B - r.G);
+  return solve_spd(r.H, tau_q - r.B - r.G);
 }
 
 const Mat5& relabel_matrix_absolute() {

@@ -1,4 +1,5 @@
 #include "biped/plant/true_plant.hpp"
+#include "biped/model/spd_solve.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -67,13 +68,13 @@ void TruePlant::relative_dynamics(const Trig& trig, const Vec5& dq, double t, Re
 Vec5 TruePlant::acceleration(const Vec5& q, const Vec5& dq, const Vec5& tau_q, double t) const {
   RelativeDynamics r;
   relative_dynamics(Trig::of(to_absolute(q)), dq, t, r);
-  return r.H.llt().solve(tau_q - disturbance(t) - r.B - r.G);
+  return solve_spd(r.H, tau_q - disturbance(t) - r.B - r.G);
 }
 
 Vec5 TruePlant::uncertainty(const Model& nominal, const Vec5& q, const Vec5& dq, const Vec5& tau_q,
                             double t) const {
   const RelativeDynamics n = biped::relative_dynamics(nominal, q, dq);
-  const Vec5 nominal_acc = n.H.llt().solve(tau_q - n.B - n.G);
+  const Vec5 nominal_acc = solve_spd(n.H, tau_q - n.B - n.G);
   return acceleration(q, dq, tau_q, t) - nominal_acc;
 }
 

@@ -1,4 +1,5 @@
 #include "biped/sim/closed_loop.hpp"
+#include "biped/model/spd_solve.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -90,18 +91,15 @@ ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOpti
   k2_.assign(n, 0.0);
   k3_.assign(n, 0.0);
   k4_.assign(n, 0.0);
-  for (int k = 0; k < 3; ++k) ref_cache_.t[k] = plant_cache_.t[k] = std::numeric_limits<double>::quiet_NaN();
-  ev_.ref = &ref_;
-}
-
-const GaitSample& ClosedLoopStepper::ref_at(double t) {
-  for (int k = 0; k < 3; ++k)
-    if (ref_cache_.t[k] == t) return ref_cache_.v[k];
-  const int k = ref_cache_.next;
-  ref_cache_.next = (k + 1) % 3;
-  ref_cache_.t[k] = t;
-  ref_cache_.v[k] = s_.reference->at(t);
-  return ref_cache_.v[k];
+  for (int k = 0; k < 3; ++k) plant_cache_.t[k] = std::numeric_limits<double>::quiet_NaN();
+  const bool midpoints = opt_.mode == SimMode::Continuous;
+  if (s_.reference_table && s_.reference_table->serves(opt_.dt_s, n_steps_, midpoints)) {
+    table_ = s_.reference_table;
+  } else {
+    own_table_ = std::make_unique<ReferenceTable>(*s_.reference, opt_.dt_s, n_steps_, midpoints);
+    table_ = own_table_.get();
+  }
+  ev_.ref = &table_->start(0);
 }
 
 const ClosedLoopStepper::PlantTerms& ClosedLoopStepper::plant_at(double t) {
@@ -143,13 +141,13 @@ void ClosedLoopStepper::dynamics(double t, const Vec5& dq, StepEvaluation& ev, b
 
 Vec5 ClosedLoopStepper::true_acceleration(const RelativeDynamics& truth, const Vec5& disturbance,
                                           const Vec5& tau_q) const {
-  return truth.H.llt().solve(tau_q - disturbance - truth.B - truth.G);
+  return solve_spd(truth.H, tau_q - disturbance - truth.B - truth.G);
 }
 
-void ClosedLoopStepper::evaluate_at(double t, const Vec5& q, const Vec5& dq, std::span<const double> x,
-                                    StepEvaluation& ev, std::span<double> dx) {
+void ClosedLoopStepper::evaluate_at(double t, const GaitSample& ref, const Vec5& q, const Vec5& dq,
+                                    std::span<const double> x, StepEvaluation& ev, std::span<double> dx) {
   ev.t = t;
-  const GaitSample& ref = ref_at(t);
+  ev.ref = &ref;
   dynamics(t, dq, ev, true);
   const ControlContext ctx{t, &q, &dq, &ref, &ev.nominal};
   s_.controller->compute(ctx, x, ev.control, dx);
@@ -167,15 +165,14 @@ void ClosedLoopStepper::evaluate_at(double t, const Vec5& q, const Vec5& dq, std
 
 void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
-  const double t = time();
-  evaluate_at(t, q_, dq_, x_, ev_, k1_);
-  ref_ = ref_at(t);
-  ev_.ref = &ref_;
+  evaluate_at(time(), table_->start(n_), q_, dq_, x_, ev_, k1_);
 }
 
 RunStatus ClosedLoopStepper::advance(std::string& why) {
+  if (n_ >= table_->steps()) throw std::out_of_range("ClosedLoopStepper::advance: past the end of the run");
   const double h = opt_.dt_s;
   const double t = time();
+  const double t_next = static_cast<double>(n_ + 1) * h;  // = the next step's time()
   const int nx = nx_;
   auto axpy = [&](std::vector<double>& out, const std::vector<double>& k, double a) {
     for (int i = 0; i < nx; ++i) out[i] = x_[i] + a * k[i];
@@ -187,17 +184,17 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
     axpy(xt_, k1_, 0.5 * h);
     const Vec5 q2 = q_ + 0.5 * h * kq1, v2 = dq_ + 0.5 * h * kv1;
     ev2_.trig = Trig::of(absolute_of(q2));
-    evaluate_at(t + 0.5 * h, q2, v2, xt_, ev2_, k2_);
+    evaluate_at(t + 0.5 * h, table_->midpoint(n_), q2, v2, xt_, ev2_, k2_);
     const Vec5 kq2 = v2, kv2 = ev2_.ddq;
     axpy(xt_, k2_, 0.5 * h);
     const Vec5 q3 = q_ + 0.5 * h * kq2, v3 = dq_ + 0.5 * h * kv2;
     ev2_.trig = Trig::of(absolute_of(q3));
-    evaluate_at(t + 0.5 * h, q3, v3, xt_, ev2_, k3_);
+    evaluate_at(t + 0.5 * h, table_->midpoint(n_), q3, v3, xt_, ev2_, k3_);
     const Vec5 kq3 = v3, kv3 = ev2_.ddq;
     axpy(xt_, k3_, h);
     const Vec5 q4 = q_ + h * kq3, v4 = dq_ + h * kv3;
     ev2_.trig = Trig::of(absolute_of(q4));
-    evaluate_at(t + h, q4, v4, xt_, ev2_, k4_);
+    evaluate_at(t_next, table_->start(n_ + 1), q4, v4, xt_, ev2_, k4_);
     const Vec5 kq4 = v4, kv4 = ev2_.ddq;
     q_new = q_ + (h / 6.0) * (kq1 + 2.0 * kq2 + 2.0 * kq3 + kq4);
     dq_new = dq_ + (h / 6.0) * (kv1 + 2.0 * kv2 + 2.0 * kv3 + kv4);
@@ -228,7 +225,7 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
     for (int i = 0; i < nx; ++i) x_[i] += h * k1_[i];  // adaptation: forward Euler per sample
   }
   Trig trig_new;
-  const RunStatus st = check(t + h, q_new, dq_new, x_, trig_new, why);
+  const RunStatus st = check(t_next, q_new, dq_new, x_, trig_new, why);
   if (st != RunStatus::Completed) return st;
   q_ = q_new;
   dq_ = dq_new;

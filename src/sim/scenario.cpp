@@ -1,6 +1,7 @@
 #include "biped/sim/scenario.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 #include <set>
 #include <stdexcept>
@@ -101,7 +102,23 @@ bool ScenarioResult::all_completed() const {
   return true;
 }
 
-ScenarioResult run_scenario(const Scenario& sc) {
+const ReferenceTable& ReferenceCache::table_for(const Scenario& sc, const ClockGait& gait) {
+  const auto steps = static_cast<std::size_t>(std::llround(sc.sim.duration_s / sc.sim.dt_s));
+  const bool midpoints = sc.sim.mode == SimMode::Continuous;
+  if (!table_ || !(gait_ == sc.gait) || !(model_ == sc.model) || dt_s_ != sc.sim.dt_s || steps_ != steps ||
+      midpoints_ != midpoints) {
+    table_ = std::make_unique<ReferenceTable>(gait, sc.sim.dt_s, steps, midpoints);
+    gait_ = sc.gait;
+    model_ = sc.model;
+    dt_s_ = sc.sim.dt_s;
+    steps_ = steps;
+    midpoints_ = midpoints;
+    ++builds_;
+  }
+  return *table_;
+}
+
+ScenarioResult run_scenario(const Scenario& sc, ReferenceCache* cache) {
   const auto pr = sc.problems();
   if (!pr.empty()) {
     std::string msg = fmt::format("scenario '{}' is invalid ({} problem{}):", sc.name, pr.size(), pr.size() == 1 ? "" : "s");
@@ -115,6 +132,8 @@ ScenarioResult run_scenario(const Scenario& sc) {
   InitialState x0 = initial_state_on_reference(gait);
   x0.q += sc.initial_q_offset;
   x0.dq += sc.initial_dq_offset;
+  ReferenceCache local;
+  const ReferenceTable& table = (cache ? *cache : local).table_for(sc, gait);
   ScenarioResult out;
   out.scenario = sc.name;
   out.mode = sc.sim.mode;
@@ -123,7 +142,7 @@ ScenarioResult run_scenario(const Scenario& sc) {
     ControllerRun run{spec, {}, {}, {}};
     std::vector<double> warm;
     for (int k = 0; k < sc.trials; ++k) {
-      ClosedLoopSetup setup{&nominal, &plant, &gait, ctrl.get(), warm};
+      ClosedLoopSetup setup{&nominal, &plant, &gait, ctrl.get(), warm, &table};
       run.result = simulate(setup, x0, sc.sim);
       run.metrics = compute_metrics(run.result.trajectory, sc.sim.contact);
       run.trial_metrics.push_back(run.metrics);

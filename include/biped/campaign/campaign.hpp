@@ -57,7 +57,9 @@ struct SampleRow {
 };
 
 // Runs one sample: scenario, run_scenario, metrics; trajectories are dropped here.
-SampleRow run_sample(const Campaign& c, std::uint64_t index);
+// `cache` (one per thread) reuses the reference table between samples that do
+// not change the gait, the nominal model or the step; results do not depend on it.
+SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache = nullptr);
 
 struct Shard {
   std::uint64_t i = 0, n = 1;  // samples with index % n == i

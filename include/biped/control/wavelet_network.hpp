@@ -79,6 +79,11 @@ class WaveletNetwork {
   void inputs_from(const WnnSignals& sig, double* x) const;
   // Node outputs Gamma (size nodes()) at x; returns sum_j w_j Gamma_j.
   double evaluate(const double* x, const double* w, double* gamma) const;
+  // The two factors of each node output, Gamma_j = prefactor_j * exp(exponent_j)
+  // (prefactor = prod_p -z_jp, exponent = -|z_j|^2 / 2), so a caller holding
+  // several networks takes all their exponentials in one vectorised pass
+  // (exp_in_place) instead of one std::exp per node.
+  void node_factors(const double* x, double* prefactor, double* exponent) const;
 
  private:
   std::vector<WnnInput> in_;
@@ -86,7 +91,12 @@ class WaveletNetwork {
   int inputs_ = 0, nodes_ = 0;
   std::vector<double> m_;      // nodes x inputs, row-major
   std::vector<double> inv_d_;  // 1 / d, nodes x inputs
+  int npad_ = 0;                     // nodes rounded up to a multiple of 4
+  std::vector<double> mt_, inv_dt_;  // the same, inputs x npad_ (row-major), zero padding
 };
+
+// v[i] = exp(v[i]) for i < n (one place to vectorise the WNN's exponentials).
+void exp_in_place(double* v, int n);
 
 // Portable uniform draw in [0, 1) from a 64-bit generator (the standard
 // distributions differ between library implementations; this does not).

@@ -35,6 +35,7 @@ struct GaitParams {
   double pendulum_length_m = 0.655;  // sets w = sqrt(g / pendulum_length) of the hip profile
 
   std::vector<std::string> problems(const std::string& prefix = "") const;
+  bool operator==(const GaitParams&) const = default;
 };
 
 // q, dq, ddq in relative coordinates (q0..q4), with theta for convenience.

@@ -17,6 +17,7 @@ struct LinkParams {
   double inertia_kgm2 = 0.0;  // about the COM, perpendicular to the plane
   double length_m = 0.0;
   double com_m = 0.0;  // the paper's d_i
+  bool operator==(const LinkParams&) const = default;
 };
 
 struct ModelParams {
@@ -31,6 +32,7 @@ struct ModelParams {
   std::vector<std::string> problems(const std::string& prefix = "") const;
 
   double total_mass() const;
+  bool operator==(const ModelParams&) const = default;
 };
 
 // Human-readable link names, index 0..4.

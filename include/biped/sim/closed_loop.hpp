@@ -20,6 +20,7 @@
 #include "biped/gait/clock_gait.hpp"
 #include "biped/plant/true_plant.hpp"
 #include "biped/sim/metrics.hpp"
+#include "biped/sim/reference_table.hpp"
 #include "biped/sim/trajectory.hpp"
 
 namespace biped {
@@ -80,6 +81,10 @@ struct ClosedLoopSetup {
   // Optional warm start of the controller's adaptive state (size state_size());
   // empty: the controller's own initial_state().
   std::span<const double> controller_initial_state{};
+  // Optional reference sampled beforehand (ReferenceTable of `reference` at
+  // this run's step; shared by runs that differ only in controller or plant).
+  // Null, or a table that does not serve this run: the run samples its own.
+  const ReferenceTable* reference_table = nullptr;
 };
 
 // The initial state on the reference: q(0) = q_d(0), dq(0) = dq_d(0).

@@ -69,8 +69,28 @@ struct ScenarioResult {
   bool all_completed() const;
 };
 
+// The reference table of the last scenario run with it, reused by the next
+// run_scenario call whose gait, nominal model, step, duration and mode are the
+// same (Monte Carlo samples that randomise the true plant, the initial state or
+// the gains): one per thread, not shared between threads.
+class ReferenceCache {
+ public:
+  const ReferenceTable& table_for(const Scenario& sc, const ClockGait& gait);
+  int builds() const { return builds_; }  // tables built so far (for tests)
+
+ private:
+  GaitParams gait_{};
+  ModelParams model_{};
+  double dt_s_ = 0.0;
+  std::size_t steps_ = 0;
+  bool midpoints_ = false;
+  std::unique_ptr<ReferenceTable> table_;
+  int builds_ = 0;
+};
+
 // Builds the plant, reference and controllers and runs each controller on the
-// same plant. Throws std::invalid_argument listing every problem when invalid.
-ScenarioResult run_scenario(const Scenario& sc);
+// same plant (and the same reference table). Throws std::invalid_argument
+// listing every problem when invalid.
+ScenarioResult run_scenario(const Scenario& sc, ReferenceCache* cache = nullptr);
 
 }  // namespace biped

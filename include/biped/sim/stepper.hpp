@@ -6,11 +6,13 @@
 // and sample() never allocate (tests/test_no_alloc.cpp). Failure reasons are
 // formatted only when a run fails.
 //
-// Time-dependent terms that do not depend on the state (the clock reference,
-// the disturbance torque and the true torso mass) are evaluated once per
-// distinct time and reused by the RK4 stages that share it (stages 2 and 3 at
-// t + h/2, stage 4 at t + h and the next step's stage 1): a small cache keyed
-// by the exact time, so the results are those of evaluating them every time.
+// Time-dependent terms that do not depend on the state are evaluated once per
+// distinct time: the clock reference comes from a ReferenceTable (the setup's,
+// or one the stepper samples at construction), the disturbance torque and the
+// true torso mass from a small cache keyed by the exact time, reused by the
+// RK4 stages that share it (stages 2 and 3 at t + h/2, stage 4 at
+// t_{n+1} = (n + 1) h and the next step's stage 1).
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,7 +24,7 @@ namespace biped {
 // Everything evaluated at one (t, q, dq, x): the closed-loop right-hand side.
 struct StepEvaluation {
   double t = 0.0;
-  const GaitSample* ref = nullptr;  // the reference at t (owned by the stepper)
+  const GaitSample* ref = nullptr;  // the reference at t (in the stepper's table)
   Trig trig;
   RelativeDynamics nominal, truth;
   ControlOutput control;
@@ -46,6 +48,7 @@ class ClosedLoopStepper {
   // ground_reaction() and the next advance().
   void evaluate();
   // One step from the current state (evaluate() must have been called there).
+  // Throws std::out_of_range past total_steps() (the reference ends there).
   // On success the state moves to t + h. On failure the plant state and time
   // stay (as simulate() keeps the last valid state) and the controller state
   // has advanced, as simulate()'s final_controller_state reports it.
@@ -82,11 +85,10 @@ class ClosedLoopStepper {
     V v[3];
     int next = 0;
   };
-  const GaitSample& ref_at(double t);
   const PlantTerms& plant_at(double t);
   // Plant dynamics at (t, q, dq, trig): nominal (if wanted) and true relative dynamics.
   void dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal);
-  void evaluate_at(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, StepEvaluation& ev,
+  void evaluate_at(double t, const GaitSample& ref, const Vec5& q, const Vec5& dq, std::span<const double> x, StepEvaluation& ev,
                    std::span<double> dx);
   Vec5 true_acceleration(const RelativeDynamics& truth, const Vec5& disturbance, const Vec5& tau_q) const;
   RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
@@ -97,14 +99,14 @@ class ClosedLoopStepper {
   int nx_ = 0;
   std::size_t n_steps_ = 0;
   Vec5 hip_coef_, foot_coef_;  // true robot kinematics (lengths do not vary in time)
-  TimeCache<GaitSample> ref_cache_;
+  std::unique_ptr<ReferenceTable> own_table_;  // when the setup brings none that serves
+  const ReferenceTable* table_ = nullptr;
   TimeCache<PlantTerms> plant_cache_;
   std::size_t n_ = 0;
   Vec5 q_ = Vec5::Zero(), dq_ = Vec5::Zero();
   Trig trig_;  // of the current q
   std::vector<double> x_, xt_, k1_, k2_, k3_, k4_;
   StepEvaluation ev_, ev2_;
-  GaitSample ref_;  // ev_'s reference, kept while the cache moves on
 };
 
 }  // namespace biped
