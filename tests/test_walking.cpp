@@ -234,6 +234,7 @@ TEST(WalkScenario, ResolvedYamlRoundTrips) {
     sc.clock_gait.period_s = 0.55;
     sc.uncertainty.disturbance[3].phase_rad = 0.25;
     sc.walk.post_impact_blend_tau = 0.25;
+    sc.walk.stop_on_contact_violation = true;
     const WalkRun run = run_walk(sc);
     const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
                                       fmt::format("walk_roundtrip_{}", sc.name);
@@ -251,6 +252,7 @@ TEST(WalkScenario, ResolvedYamlRoundTrips) {
     EXPECT_EQ(back.phase_gait.hip_bob_m, sc.phase_gait.hip_bob_m);
     EXPECT_EQ(back.walk.event_tol_s, sc.walk.event_tol_s);
     EXPECT_EQ(back.walk.post_impact_blend_tau, 0.25);
+    EXPECT_TRUE(back.walk.stop_on_contact_violation);
     EXPECT_EQ(back.controller.smc.wnn.seed, sc.controller.smc.wnn.seed);
     EXPECT_EQ(back.clock_gait.period_s, sc.clock_gait.period_s);
     EXPECT_EQ(back.controller.law, sc.controller.law);
@@ -398,6 +400,89 @@ TEST(Walking, PostImpactBlendKeepsContactFor50StepsUnderPaperUncertainty) {
     EXPECT_TRUE(s.impact_valid) << s.impact_problem;
     EXPECT_TRUE(s.contact_valid) << "step " << s.index;
     EXPECT_NEAR(s.length_m, 0.33, 5e-3);
+  }
+}
+
+// walk.stop_on_contact_violation: the paper's approach ends in step 1 (right
+// after the first impact) with status contact_lost, the reason naming the step,
+// time and value, and everything up to there kept: sample for sample a prefix of
+// the same walk without the option.
+TEST(Walking, StopOnContactViolationEndsThePaperApproachAtStep1) {
+  for (const char* file : {"/scenarios/walk_uncertain.yaml", "/scenarios/walk.yaml"}) {
+    WalkScenario sc = shipped(file);
+    ASSERT_EQ(sc.walk.post_impact_blend_tau, 0.0);
+    ASSERT_FALSE(sc.walk.stop_on_contact_violation);  // default: report only
+    const bool nominal = std::string(file) == "/scenarios/walk.yaml";
+    if (nominal) sc.controller.law = TrackingLaw::Pd;  // the nominal CTC loses it by slipping
+    sc.walk.max_steps = 2;
+    const WalkRun ref = run_walk(sc);
+    ASSERT_EQ(ref.result.status, WalkStatus::Completed) << file;
+    sc.walk.max_steps = 50;
+    sc.walk.stop_on_contact_violation = true;
+    const WalkRun run = run_walk(sc);
+    const WalkResult& r = run.result;
+    ASSERT_EQ(r.status, WalkStatus::ContactLost) << file << ": " << r.reason;
+    EXPECT_STREQ(to_string(r.status), "contact_lost");
+    EXPECT_FALSE(r.ok());
+    ASSERT_EQ(r.steps.size(), 1u) << file;  // step 0 (starts on the reference) finished, valid
+    EXPECT_TRUE(r.steps[0].contact_valid);
+    ASSERT_TRUE(r.unfinished.has_value());
+    const ContactViolation& v = r.unfinished->first_violation;
+    EXPECT_EQ(v.step, 1);
+    EXPECT_EQ(v.t_s, ref.result.steps[1].first_violation.t_s);  // the first violation of the unstopped walk
+    EXPECT_EQ(r.end_time_s, v.t_s);
+    EXPECT_NE(r.reason.find(fmt::format("t = {:.6f} s", v.t_s)), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("step 1"), std::string::npos) << r.reason;
+    EXPECT_EQ(v.which, nominal ? "friction_ratio" : "normal_force") << file;
+    if (v.which == "normal_force") {
+      EXPECT_LT(v.value, 0.0);
+      EXPECT_NE(r.reason.find(fmt::format("F_y = {:.1f} N", v.value)), std::string::npos) << r.reason;
+    } else {
+      EXPECT_GT(v.value, sc.walk.mu);
+      EXPECT_NE(r.reason.find(fmt::format("|F_x|/F_y = {:.3f}", v.value)), std::string::npos) << r.reason;
+    }
+    // Everything recorded up to the violation is kept, sample for sample.
+    ASSERT_FALSE(r.rows.empty());
+    EXPECT_EQ(r.rows.back().t, v.t_s);
+    ASSERT_LT(r.rows.size(), ref.result.rows.size());
+    for (std::size_t i = 0; i < r.rows.size(); ++i) {
+      ASSERT_EQ(r.rows[i].t, ref.result.rows[i].t) << i;
+      ASSERT_EQ(r.rows[i].grf, ref.result.rows[i].grf) << i;
+    }
+    EXPECT_EQ(r.steps[0].dq_plus, ref.result.steps[0].dq_plus);
+    EXPECT_EQ(r.steps[0].min_normal_force_N, ref.result.steps[0].min_normal_force_N);
+    const auto j = walk_summary_json(sc, r);
+    EXPECT_EQ(j["status"].get<std::string>(), "contact_lost");
+    EXPECT_EQ(j["reason"].get<std::string>(), r.reason);
+    EXPECT_EQ(j["steps"].get<int>(), 1);
+    EXPECT_EQ(j["contact"]["first_violation"]["step"].get<int>(), 1);
+    EXPECT_FALSE(j["contact"]["contact_valid"].get<bool>());
+    EXPECT_EQ(j["contact"]["per_step"].size(), 2u);  // step 0 and the unfinished step 1
+  }
+}
+
+// With the post-impact blend the contact holds, so the option never fires: 50
+// steps under the paper's uncertainty complete.
+TEST(Walking, StopOnContactViolationLetsTheBlendedWalkComplete50Steps) {
+  WalkScenario sc = shipped("/scenarios/walk_uncertain_blend.yaml");
+  ASSERT_EQ(sc.walk.post_impact_blend_tau, 0.4);
+  sc.walk.stop_on_contact_violation = true;
+  sc.walk.record = false;
+  const WalkRun run = run_walk(sc);
+  ASSERT_EQ(run.result.status, WalkStatus::Completed) << run.result.reason;
+  EXPECT_EQ(run.result.steps.size(), 50u);
+  EXPECT_TRUE(run.result.contact().valid) << walk_contact_verdict(run.result, sc.walk.mu);
+}
+
+TEST(WalkScenario, StopOnContactViolationKeyIsChecked) {
+  EXPECT_FALSE(walk_scenario_from_yaml(YAML::Load("walk: {steps: 3}")).walk.stop_on_contact_violation);
+  EXPECT_TRUE(walk_scenario_from_yaml(YAML::Load("walk: {stop_on_contact_violation: true}")).walk.stop_on_contact_violation);
+  try {
+    (void)walk_scenario_from_yaml(YAML::Load("walk: {stop_on_contact_violation: maybe}"));
+    FAIL() << "should have thrown";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("walk.stop_on_contact_violation: must be true or false"), std::string::npos)
+        << e.what();
   }
 }
 

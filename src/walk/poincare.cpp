@@ -39,6 +39,7 @@ std::optional<Vec9> ReturnMap::operator()(const Vec9& z, StepStats* stats) const
   WalkOptions o = options;
   o.max_steps = 1;
   o.record = false;
+  o.stop_on_contact_violation = false;  // the map is of the pinned-foot model, contact or not
   const WalkResult r = simulate_walk(*setup, q, dq, o);
   if (r.steps.empty() || !r.steps.back().impact_valid) return std::nullopt;
   if (stats) *stats = r.steps.back();

@@ -16,6 +16,7 @@ const char* to_string(WalkStatus s) {
     case WalkStatus::InvalidImpact: return "invalid_impact";
     case WalkStatus::Stalled: return "stalled";
     case WalkStatus::NonFinite: return "non_finite";
+    case WalkStatus::ContactLost: return "contact_lost";
   }
   return "?";
 }
@@ -116,6 +117,13 @@ double WalkResult::mean_speed_mps() const {
 }
 
 namespace {
+
+// The reason of a ContactLost ending: step, time, phase and the offending value.
+std::string contact_lost_reason(const ContactViolation& v, double mu) {
+  const std::string what = v.which == "normal_force" ? fmt::format("F_y = {:.1f} N < 0 (the ground would pull)", v.value)
+                                                     : fmt::format("|F_x|/F_y = {:.3f} > mu = {} (slipping)", v.value, mu);
+  return fmt::format("stance contact lost at t = {:.6f} s (step {}, tau = {:.4f}): {}", v.t_s, v.step, v.tau, what);
+}
 
 struct Eval {
   OutputReference ref;
@@ -347,6 +355,9 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     if (ev.ref.tau > 0.25) cur.max_abs_y_late = std::max(cur.max_abs_y_late, ymax);
     if (opt.record && n % opt.record_every == 0) res.rows.push_back(loop.row(t, step, xs, s, ev));
     ++n;
+    // Before the other checks: with the option, a completed walk is one whose contact held throughout.
+    if (opt.stop_on_contact_violation && !cur.contact_valid)
+      return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, opt.mu)), res;
     if (hip[1] < opt.min_hip_height_m)
       return finish(WalkStatus::Fell, fmt::format("hip height {:.4f} m below {} m at t = {:.6f} s (step {})", hip[1],
                                                   opt.min_hip_height_m, t, step)),
@@ -441,6 +452,12 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     loop.evaluate(te, te - t_step, se.q, se.dq, se.x, eve, dxe);
     if (opt.record) res.rows.push_back(loop.row(te, step, xs, se, eve));
     contact_sample(loop.grf(te, se.dq, eve), te, eve.ref.tau, 0.0);
+    if (opt.stop_on_contact_violation && !cur.contact_valid) {
+      // Lost at the touchdown instant: the run ends there, before the impact (the step stays unfinished).
+      t = te;
+      s = se;
+      return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, opt.mu)), res;
+    }
     // --- impact on the TRUE robot ---
     const Model mt = setup.plant->law().time_varying() ? setup.plant->model_at(te) : loop.true0();
     const ImpactTransition tr = impact_and_relabel(mt, se.q, se.dq, opt.mu);

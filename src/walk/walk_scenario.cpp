@@ -240,7 +240,8 @@ WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& 
   if (const YAML::Node w = root["walk"]; r.is_map(w, "walk")) {
     r.keys(w, "walk", {"steps", "max_time_s", "dt_s", "mu", "min_hip_height_m", "knee_min_rad", "scuff_report_m",
                        "scuff_fall_m", "max_step_time_s", "event_tol_s", "reset_integral_at_impact",
-                       "stop_on_invalid_impact", "record_every", "post_impact_blend_tau"});
+                       "stop_on_invalid_impact", "stop_on_contact_violation", "record_every",
+                       "post_impact_blend_tau"});
     WalkOptions& o = sc.walk;
     r.integer(w, "steps", "walk", o.max_steps);
     r.num(w, "max_time_s", "walk", o.max_time_s);
@@ -254,6 +255,7 @@ WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& 
     r.num(w, "event_tol_s", "walk", o.event_tol_s);
     r.boolean(w, "reset_integral_at_impact", "walk", o.reset_integral_at_impact);
     r.boolean(w, "stop_on_invalid_impact", "walk", o.stop_on_invalid_impact);
+    r.boolean(w, "stop_on_contact_violation", "walk", o.stop_on_contact_violation);
     r.integer(w, "record_every", "walk", o.record_every);
     r.num(w, "post_impact_blend_tau", "walk", o.post_impact_blend_tau);
   }
@@ -364,7 +366,8 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc) {
     << o.scuff_fall_m << YAML::Key << "max_step_time_s" << YAML::Value << o.max_step_time_s << YAML::Key
     << "event_tol_s" << YAML::Value << o.event_tol_s << YAML::Key
     << "reset_integral_at_impact" << YAML::Value << o.reset_integral_at_impact << YAML::Key
-    << "stop_on_invalid_impact" << YAML::Value << o.stop_on_invalid_impact << YAML::Key << "record_every"
+    << "stop_on_invalid_impact" << YAML::Value << o.stop_on_invalid_impact << YAML::Key
+    << "stop_on_contact_violation" << YAML::Value << o.stop_on_contact_violation << YAML::Key << "record_every"
     << YAML::Value << o.record_every << YAML::Key << "post_impact_blend_tau" << YAML::Value
     << o.post_impact_blend_tau << YAML::EndMap;
   e << YAML::EndMap;

@@ -15,7 +15,8 @@
 // The run ends with a status and reason on a fall (hip below a threshold, the
 // swing foot deep below ground before mid-step, a knee hyperextended), an
 // invalid impact (ground pulling, slipping, old stance foot not lifting), a
-// step that never ends, or a non-finite state. What was recorded is kept.
+// step that never ends, a non-finite state, or (optionally) a stance-contact
+// violation. What was recorded is kept.
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct WalkOptions {
   double event_tol_s = 1e-12;
   bool reset_integral_at_impact = true;
   bool stop_on_invalid_impact = true;
+  // End the walk (status ContactLost) at the first stance-contact sample outside
+  // the limits (F_y < 0 or |F_x| > mu F_y); false: the violation is only reported.
+  bool stop_on_contact_violation = false;
   bool record = true;
   int record_every = 1;
   // Post-impact reference blend (PostImpactBlend below), over this much phase
@@ -135,7 +139,9 @@ struct WalkRow {
   Vec2 stance_foot, stance_knee, hip, torso_top, swing_knee, swing_foot;
 };
 
-enum class WalkStatus { Completed, Fell, InvalidImpact, Stalled, NonFinite };
+// ContactLost: with WalkOptions::stop_on_contact_violation, the stance foot's
+// ground reaction left the limits (the pinned-foot model no longer holds).
+enum class WalkStatus { Completed, Fell, InvalidImpact, Stalled, NonFinite, ContactLost };
 const char* to_string(WalkStatus s);
 
 // Contact verdict of a whole walk, from the per-step stats (the unfinished step included).
