@@ -14,6 +14,7 @@
 #include <string>
 
 #include "biped/gait/clock_gait.hpp"
+#include "biped/gait/leg_ik.hpp"
 #include "biped/model/model.hpp"
 #include "biped/model/relative.hpp"
 
@@ -227,6 +228,23 @@ TEST(Gait, UnreachableOrInvalidParametersThrow) {
   gp.hip_height_m = 0.7;
   EXPECT_THROW((void)ClockGait(gp, mp), std::invalid_argument);
   EXPECT_NO_THROW((void)ClockGait(GaitParams{}, mp));
+}
+
+// The shared two-link IK (clock and phase gaits): the legs it returns span the
+// foot-to-hip vector with the knee bent forward, and the double and Jet
+// instantiations give the same angles.
+TEST(Gait, TwoLinkIkSpansTheVectorInDoubleAndJet) {
+  const double shank = 0.4, thigh = 0.45;
+  for (const auto& [dx, dy] : {std::pair{0.1, 0.7}, std::pair{-0.15, 0.6}, std::pair{0.3, 0.5}}) {
+    const auto a = detail::two_link_ik(dx, dy, shank, thigh);
+    EXPECT_NEAR(shank * std::sin(a.shank) + thigh * std::sin(a.thigh), dx, 1e-14);
+    EXPECT_NEAR(shank * std::cos(a.shank) + thigh * std::cos(a.thigh), dy, 1e-14);
+    EXPECT_GT(a.shank, a.thigh);  // knee flexed forward
+    EXPECT_NEAR(std::cos(a.shank - a.thigh), detail::knee_cos(std::hypot(dx, dy), shank, thigh), 1e-14);
+    const auto j = detail::two_link_ik(Jet::variable(dx), Jet(dy), shank, thigh);
+    EXPECT_EQ(j.shank.v, a.shank);
+    EXPECT_EQ(j.thigh.v, a.thigh);
+  }
 }
 
 }  // namespace

@@ -4,29 +4,12 @@
 #include <numbers>
 #include <fmt/format.h>
 
+#include "biped/gait/leg_ik.hpp"
 #include "biped/model/relative.hpp"
 
 namespace biped {
-namespace {
-
-// Two-link IK, knee flexed forward (MODEL.md §5): for the vector (dx, dy) from
-// the foot to the hip, the angles of the shank and thigh from the upward vertical.
-struct LegAngles {
-  Jet shank, thigh;
-};
-LegAngles two_link_ik(Jet dx, Jet dy, double shank, double thigh) {
-  const Jet cosk = (dx * dx + dy * dy - shank * shank - thigh * thigh) / (2.0 * shank * thigh);
-  const Jet k = acos(cosk);
-  const Jet a_sh = atan2(dx, dy) + atan2(thigh * sin(k), shank + thigh * cos(k));
-  return {a_sh, a_sh - k};
-}
-
-// cos of the knee angle needed to span a distance r with the two links.
-double knee_cos(double r, double shank, double thigh) {
-  return (r * r - shank * shank - thigh * thigh) / (2.0 * shank * thigh);
-}
-
-}  // namespace
+using detail::knee_cos;
+using detail::two_link_ik;
 
 std::vector<std::string> GaitParams::problems(const std::string& prefix) const {
   std::vector<std::string> out;
@@ -110,8 +93,8 @@ GaitPoints ClockGait::points(double t) const {
 
 GaitSample ClockGait::at(double t) const {
   const JetPoints j = jet_points(t);
-  const LegAngles stance = two_link_ik(j.xh, j.yh, shank_stance_, thigh_stance_);
-  const LegAngles swing = two_link_ik(j.xh - j.xe, j.yh - j.ye, shank_swing_, thigh_swing_);
+  const auto stance = two_link_ik(j.xh, j.yh, shank_stance_, thigh_stance_);
+  const auto swing = two_link_ik(j.xh - j.xe, j.yh - j.ye, shank_swing_, thigh_swing_);
   const Jet th[5] = {stance.shank, stance.thigh, Jet(p_.torso_angle_rad), -swing.thigh, -swing.shank};
   GaitSample g;
   for (int i = 0; i < 5; ++i) {

@@ -5,21 +5,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "biped/gait/leg_ik.hpp"
 #include "biped/model/relative.hpp"
 
 namespace biped {
 namespace {
-
-struct Leg {
-  Jet shank, thigh;
-};
-// MODEL.md §5 two-link IK, knee flexed forward; (dx, dy) from foot to hip.
-Leg ik(Jet dx, Jet dy, double shank, double thigh) {
-  const Jet cosk = (dx * dx + dy * dy - shank * shank - thigh * thigh) / (2.0 * shank * thigh);
-  const Jet k = acos(cosk);
-  const Jet a_sh = atan2(dx, dy) + atan2(thigh * sin(k), shank + thigh * cos(k));
-  return {a_sh, a_sh - k};
-}
 
 struct Pts {
   Jet xh, yh, xe, ye;
@@ -65,7 +55,7 @@ PhaseGait::PhaseGait(const PhaseGaitParams& p, const ModelParams& model) : p_(p)
     const double sh[2] = {l_[0], l_[4]}, th[2] = {l_[1], l_[3]};
     for (int g = 0; g < 2; ++g) {
       const double r = legs[g].norm();
-      const double c = (r * r - sh[g] * sh[g] - th[g] * th[g]) / (2.0 * sh[g] * th[g]);
+      const double c = detail::knee_cos(r, sh[g], th[g]);
       if (!(c < 1.0 - 1e-6) || !(c > -1.0 + 1e-6))
         throw std::invalid_argument(fmt::format(
             "invalid phase gait: the {} leg cannot span {:.4f} m at tau = {:.3f} (legs {} + {} m); change "
@@ -86,8 +76,8 @@ Vec2 PhaseGait::swing_foot(double tau) const {
 
 PhaseSample PhaseGait::at(double tau) const {
   const Pts j = points(p_, tau);
-  const Leg st = ik(j.xh, j.yh, l_[0], l_[1]);
-  const Leg sw = ik(j.xh - j.xe, j.yh - j.ye, l_[4], l_[3]);
+  const auto st = detail::two_link_ik(j.xh, j.yh, l_[0], l_[1]);
+  const auto sw = detail::two_link_ik(j.xh - j.xe, j.yh - j.ye, l_[4], l_[3]);
   const Jet th[5] = {st.shank, st.thigh, Jet(p_.torso_angle_rad), -sw.thigh, -sw.shank};
   Vec5 v, d, dd;
   for (int i = 0; i < 5; ++i) {
