@@ -12,6 +12,7 @@ endif()
 option(BIPED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BIPED_BUILD_BENCH "Build the Google Benchmark suite" OFF)
 option(BIPED_BUILD_TOOLS "Build tools/analysis (the RESULTS.md generator)" ON)
+option(BIPED_PCH "Precompile the heavy third-party headers (faster clean builds)" ON)
 option(BIPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -6,5 +6,9 @@ target_compile_definitions(biped_tests PRIVATE
   BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BIPED_CLI="$<TARGET_FILE:biped>")
 add_dependencies(biped_tests biped)
+if(BIPED_PCH)
+  target_precompile_headers(biped_tests PRIVATE <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>
+                            <yaml-cpp/yaml.h> <string> <vector>)
+endif()
 include(GoogleTest)
 gtest_discover_tests(biped_tests DISCOVERY_TIMEOUT 60)

@@ -3,9 +3,14 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
+#include <iostream>
+#include <vector>
+#include <random>
 
 #include "biped/control/ctc.hpp"
 #include "biped/control/hybrid_smc.hpp"
+#include "biped/control/wavelet_network.hpp"
 #include "biped/sim/scenario.hpp"
 
 using namespace biped;
@@ -210,6 +215,48 @@ TEST(HybridSmc, LearnsARepresentableUncertaintyAndLyapunovNeverIncreases) {
             << worst_increase << "\n";
   EXPECT_LT(w_err, 0.05 * w_err0);
   EXPECT_LT(worst_increase, 1e-6);  // RK4 rounding only
+}
+
+// The WNN's vectorised exp (src/control/fast_exp.cpp) against std::exp: the
+// whole double range, the WNN's own range (exponents in [-60, 0]), array
+// lengths that exercise the vector tails, and the special values.
+TEST(Wnn, VectorisedExpMatchesStdExp) {
+  std::mt19937_64 g(7u);
+  std::uniform_real_distribution<double> wide(-745.0, 710.0), wnn(-60.0, 0.0);
+  double worst = 0.0;
+  for (int len : {1, 2, 3, 5, 7, 16, 33, 1000}) {
+    for (int rep = 0; rep < 50; ++rep) {
+      std::vector<double> x(static_cast<std::size_t>(len)), y;
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = (i + rep) % 2 ? wide(g) : wnn(g);
+      y = x;
+      exp_in_place(y.data(), len);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double ref = std::exp(x[i]);
+        if (std::isinf(ref)) {
+          EXPECT_TRUE(std::isinf(y[i])) << "x = " << x[i];  // overflow above 709.78
+        } else if (ref < 3.4e-308) {
+          EXPECT_LE(y[i], 4e-308) << "x = " << x[i];  // 0 below -708, the value just above
+        } else {
+          const double rel = std::abs(y[i] - ref) / ref;
+          worst = std::max(worst, rel);
+          ASSERT_LE(rel, 4.0 * 2.22e-16) << "x = " << x[i];
+        }
+      }
+    }
+  }
+  std::cout << "[ residual ] vectorised exp: max relative error " << worst << "\n";
+  double special[] = {0.0, -0.0, 1.0, -1000.0, 1000.0, -INFINITY, INFINITY, NAN, 709.7, -708.0};
+  exp_in_place(special, 10);
+  EXPECT_EQ(special[0], 1.0);
+  EXPECT_EQ(special[1], 1.0);
+  EXPECT_NEAR(special[2], std::exp(1.0), 4e-16 * std::exp(1.0));
+  EXPECT_EQ(special[3], 0.0);
+  EXPECT_TRUE(std::isinf(special[4]));
+  EXPECT_EQ(special[5], 0.0);
+  EXPECT_TRUE(std::isinf(special[6]));
+  EXPECT_TRUE(std::isnan(special[7]));
+  EXPECT_NEAR(special[8], std::exp(709.7), 1e-15 * std::exp(709.7));
+  EXPECT_NEAR(special[9], std::exp(-708.0), 1e-15 * std::exp(-708.0));
 }
 
 TEST(Determinism, SameSeedBitIdenticalDifferentSeedDifferentCentres) {

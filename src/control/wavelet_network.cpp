@@ -152,8 +152,4 @@ double WaveletNetwork::evaluate(const double* x, const double* w, double* gamma)
   return y;
 }
 
-void exp_in_place(double* v, int n) {
-  for (int i = 0; i < n; ++i) v[i] = std::exp(v[i]);
-}
-
 }  // namespace biped
