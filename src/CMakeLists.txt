@@ -9,11 +9,11 @@ target_compile_definitions(biped_lib PUBLIC BIPED_BUILD_TYPE="${CMAKE_BUILD_TYPE
 # commit recompiles one file, not the whole project.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/io/results.cpp PROPERTIES COMPILE_DEFINITIONS
   "BIPED_VERSION=\"${PROJECT_VERSION}\";BIPED_GIT_REVISION=\"${BIPED_GIT_REVISION}\"")
-# The vectorised exp needs its selects to be blends, not branches.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control/fast_exp.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# The vectorised exp and sin/cos need its selects to be blends, not branches.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/fast_math.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 if(BIPED_PCH)
   # Eigen, fmt, nlohmann-json and yaml-cpp are parsed once per target instead of once per file.
   target_precompile_headers(biped_lib PRIVATE <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp> <yaml-cpp/yaml.h>
                             <string> <vector>)
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/control/fast_exp.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/fast_math.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()

@@ -16,8 +16,10 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "biped/model/model.hpp"
+#include "biped/model/fast_math.hpp"
 #include "biped/model/spd_solve.hpp"
 
 namespace biped {
@@ -118,6 +120,45 @@ TEST(Model, UnrolledSpdSolveMatchesEigenLlt) {
   Mat5 with_nan = Mat5::Identity();
   with_nan(2, 1) = with_nan(1, 2) = std::nan("");
   EXPECT_TRUE(solve_spd(with_nan, Vec5::Ones()).array().isNaN().all());
+}
+
+// The vectorised sin/cos behind Trig::of (src/model/fast_math.cpp) against
+// libm: link-angle range, a wide range, lengths that exercise the vector
+// tails, quadrant boundaries, and the libm fallback for huge / non-finite input.
+TEST(Model, VectorisedSinCosMatchesLibm) {
+  std::mt19937_64 g(99u);
+  std::uniform_real_distribution<double> links(-7.0, 7.0), wide(-1e5, 1e5);
+  double worst_ulp = 0.0;
+  for (int len : {1, 3, 4, 5, 9, 64}) {
+    for (int rep = 0; rep < 200; ++rep) {
+      std::vector<double> x(static_cast<std::size_t>(len)), sn(x.size()), cs(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = (i + rep) % 3 ? links(g) : wide(g);
+      if (rep == 0) x[0] = kPi / 2 * static_cast<double>(len % 5) - 1e-13;  // at a quadrant edge
+      sincos_in_place(x.data(), sn.data(), cs.data(), len);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double rs = std::sin(x[i]), rc = std::cos(x[i]);
+        // ulp of the larger of |sin|, |cos| (=> absolute accuracy near the zeros).
+        const double ulp = std::ldexp(1.0, std::ilogb(std::max(std::abs(rs), std::abs(rc))) - 52);
+        const double e = std::max(std::abs(sn[i] - rs), std::abs(cs[i] - rc)) / ulp;
+        worst_ulp = std::max(worst_ulp, e);
+        ASSERT_LE(e, 2.0) << "x = " << x[i];
+      }
+    }
+  }
+  report("max_error_ulp", worst_ulp);
+  double x[5] = {0.0, -0.0, 1e6, std::nan(""), INFINITY}, sn[5], cs[5];
+  sincos_in_place(x, sn, cs, 5);  // one huge value: the whole array through libm
+  EXPECT_EQ(sn[0], 0.0);
+  EXPECT_EQ(cs[0], 1.0);
+  EXPECT_EQ(sn[2], std::sin(1e6));
+  EXPECT_TRUE(std::isnan(sn[3]) && std::isnan(cs[3]));
+  EXPECT_TRUE(std::isnan(sn[4]) && std::isnan(cs[4]));
+  const Vec5 th = (Vec5() << 0.1, -0.2, 0.3, 2.0, -3.0).finished();
+  const Trig t = Trig::of(th);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(t.s[i], std::sin(th[i]), 2.3e-16);
+    EXPECT_NEAR(t.c[i], std::cos(th[i]), 2.3e-16);
+  }
 }
 
 TEST(Model, FirstMomentsAndDiagonalMatchSpec) {

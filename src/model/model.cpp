@@ -1,4 +1,5 @@
 #include "biped/model/model.hpp"
+#include "biped/model/fast_math.hpp"
 #include "biped/model/spd_solve.hpp"
 
 #include <cmath>
@@ -21,7 +22,7 @@ constexpr Pair kPairs[8] = {{0, 1, 1.0},  {0, 2, 1.0},  {0, 3, -1.0}, {0, 4, -1.
 
 Trig Trig::of(const Vec5& theta) {
   Trig t;
-  for (int i = 0; i < 5; ++i) ::sincos(theta[i], &t.s[i], &t.c[i]);  // glibc: both for ~ the price of one
+  sincos_in_place(theta.data(), t.s.data(), t.c.data(), 5);
   return t;
 }
 

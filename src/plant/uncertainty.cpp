@@ -1,4 +1,5 @@
 #include "biped/plant/uncertainty.hpp"
+#include "biped/model/fast_math.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -55,8 +56,11 @@ ModelParams UncertaintyLaw::true_params(const ModelParams& nominal, double t) co
 }
 
 Vec5 UncertaintyLaw::disturbance_torque(double t) const {
+  double arg[5], sn[5], cs[5];
+  for (int i = 0; i < 5; ++i) arg[i] = disturbance[i].omega_radps * t + disturbance[i].phase_rad;
+  sincos_in_place(arg, sn, cs, 5);  // the five sines in one vectorised pass
   Vec5 d;
-  for (int i = 0; i < 5; ++i) d[i] = disturbance[i](t);
+  for (int i = 0; i < 5; ++i) d[i] = disturbance[i].amplitude * sn[i];
   return d;
 }
 

@@ -139,16 +139,13 @@ void ClosedLoopStepper::dynamics(double t, const Vec5& dq, StepEvaluation& ev, b
   to_relative(d, ev.truth);
 }
 
-Vec5 ClosedLoopStepper::true_acceleration(const RelativeDynamics& truth, const Vec5& disturbance,
-                                          const Vec5& tau_q) const {
-  return solve_spd(truth.H, tau_q - disturbance - truth.B - truth.G);
-}
 
 void ClosedLoopStepper::evaluate_at(double t, const GaitSample& ref, const Vec5& q, const Vec5& dq,
                                     std::span<const double> x, StepEvaluation& ev, std::span<double> dx) {
   ev.t = t;
   ev.ref = &ref;
   dynamics(t, dq, ev, true);
+  const SpdFactor true_mass(ev.truth.H);  // independent of the controller: overlaps its compute
   const ControlContext ctx{t, &q, &dq, &ref, &ev.nominal};
   s_.controller->compute(ctx, x, ev.control, dx);
   ev.saturated = 0;
@@ -160,12 +157,14 @@ void ClosedLoopStepper::evaluate_at(double t, const GaitSample& ref, const Vec5&
       ev.saturated |= 1u << l;
     }
   }
-  ev.ddq = true_acceleration(ev.truth, plant_at(t).disturbance, ev.control.tau_q);
+  ev.ddq = true_mass.solve(ev.control.tau_q - plant_at(t).disturbance - ev.truth.B - ev.truth.G);
 }
 
 void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
-  evaluate_at(time(), table_->start(n_), q_, dq_, x_, ev_, k1_);
+  const double t = time();
+  evaluate_at(t, table_->start(n_), q_, dq_, x_, ev_, k1_);
+  ev_.inertial = plant_at(t).inertial;  // for ground_reaction()
 }
 
 RunStatus ClosedLoopStepper::advance(std::string& why) {
@@ -210,7 +209,7 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
       auto acc = [&](double tt, const Vec5& qq, const Vec5& vv) {
         ev2_.trig = Trig::of(absolute_of(qq));
         dynamics(tt, vv, ev2_, false);  // the held torque needs no nominal model
-        return true_acceleration(ev2_.truth, plant_at(tt).disturbance, tau);
+        return solve_spd(ev2_.truth.H, tau - plant_at(tt).disturbance - ev2_.truth.B - ev2_.truth.G);
       };
       const Vec5 a1 = acc(ts, q_new, dq_new);
       const Vec5 qa = q_new + 0.5 * hs * dq_new, va = dq_new + 0.5 * hs * a1;
@@ -236,7 +235,7 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
 
 Vec2 ClosedLoopStepper::ground_reaction() const {
   // F = M (a_com + g) of the true robot at the evaluation's time.
-  const Model::Inertial k = s_.plant->inertial_at(ev_.t);
+  const Model::Inertial& k = ev_.inertial;
   Vec5 com;
   for (int i = 0; i < 5; ++i) com[i] = k.mu[i] / k.total_mass;
   const Vec5 dth = absolute_of(dq_), ddth = absolute_of(ev_.ddq);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/model/fast_math.hpp"
 #include "biped/model/types.hpp"
 
 namespace biped {
@@ -95,8 +96,6 @@ class WaveletNetwork {
   std::vector<double> mt_, inv_dt_;  // the same, inputs x npad_ (row-major), zero padding
 };
 
-// v[i] = exp(v[i]) for i < n, vectorised (src/control/fast_exp.cpp: within 3 ulp of std::exp).
-void exp_in_place(double* v, int n);
 
 // Portable uniform draw in [0, 1) from a 64-bit generator (the standard
 // distributions differ between library implementations; this does not).

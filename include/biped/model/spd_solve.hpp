@@ -15,41 +15,54 @@
 
 namespace biped {
 
-inline Vec5 solve_spd(const Mat5& H, const Vec5& b) {
-  constexpr int n = 5;
-  double L[n][n] = {};
-  double d[n], inv_d[n];
-  bool ok = true;
-  for (int j = 0; j < n; ++j) {
-    double v[n];  // L_jk d_k
-    double dj = H(j, j);
-    for (int k = 0; k < j; ++k) {
-      v[k] = L[j][k] * d[k];
-      dj -= L[j][k] * v[k];
+// The factorisation alone, so a caller can start it before independent work
+// (the closed loop factors the true H before the controller runs).
+class SpdFactor {
+ public:
+  explicit SpdFactor(const Mat5& H) {
+    ok_ = true;
+    for (int j = 0; j < n; ++j) {
+      double v[n];  // L_jk d_k
+      double dj = H(j, j);
+      for (int k = 0; k < j; ++k) {
+        v[k] = L_[j][k] * d_[k];
+        dj -= L_[j][k] * v[k];
+      }
+      ok_ = ok_ && dj > 0.0 && dj < std::numeric_limits<double>::infinity();
+      d_[j] = dj;
+      inv_d_[j] = 1.0 / dj;
+      for (int i = j + 1; i < n; ++i) {
+        double lij = H(i, j);
+        for (int k = 0; k < j; ++k) lij -= L_[i][k] * v[k];
+        L_[i][j] = lij * inv_d_[j];
+      }
     }
-    ok = ok && dj > 0.0 && dj < std::numeric_limits<double>::infinity();
-    d[j] = dj;
-    inv_d[j] = 1.0 / dj;
-    for (int i = j + 1; i < n; ++i) {
-      double lij = H(i, j);
-      for (int k = 0; k < j; ++k) lij -= L[i][k] * v[k];
-      L[i][j] = lij * inv_d[j];
+  }
+  bool ok() const { return ok_; }
+  Vec5 solve(const Vec5& b) const {
+    if (!ok_) return Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
+    double y[n];
+    for (int i = 0; i < n; ++i) {  // L y = b
+      double t = b[i];
+      for (int k = 0; k < i; ++k) t -= L_[i][k] * y[k];
+      y[i] = t;
     }
+    Vec5 x;
+    for (int i = n - 1; i >= 0; --i) {  // D L^T x = y
+      double t = y[i] * inv_d_[i];
+      for (int k = i + 1; k < n; ++k) t -= L_[k][i] * x[k];
+      x[i] = t;
+    }
+    return x;
   }
-  if (!ok) return Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
-  double y[n];
-  for (int i = 0; i < n; ++i) {  // L y = b
-    double t = b[i];
-    for (int k = 0; k < i; ++k) t -= L[i][k] * y[k];
-    y[i] = t;
-  }
-  Vec5 x;
-  for (int i = n - 1; i >= 0; --i) {  // D L^T x = y
-    double t = y[i] * inv_d[i];
-    for (int k = i + 1; k < n; ++k) t -= L[k][i] * x[k];
-    x[i] = t;
-  }
-  return x;
-}
+
+ private:
+  static constexpr int n = 5;
+  double L_[n][n] = {};
+  double d_[n] = {}, inv_d_[n] = {};
+  bool ok_ = false;
+};
+
+inline Vec5 solve_spd(const Mat5& H, const Vec5& b) { return SpdFactor(H).solve(b); }
 
 }  // namespace biped

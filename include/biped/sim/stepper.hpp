@@ -30,6 +30,7 @@ struct StepEvaluation {
   ControlOutput control;
   Vec5 ddq = Vec5::Zero();  // true acceleration
   unsigned saturated = 0;   // bit l: u_{l+1} was clipped
+  Model::Inertial inertial{};  // the true robot's constants at t (set by evaluate(), not by the RK4 stages)
 };
 
 class ClosedLoopStepper {
@@ -90,7 +91,6 @@ class ClosedLoopStepper {
   void dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal);
   void evaluate_at(double t, const GaitSample& ref, const Vec5& q, const Vec5& dq, std::span<const double> x, StepEvaluation& ev,
                    std::span<double> dx);
-  Vec5 true_acceleration(const RelativeDynamics& truth, const Vec5& disturbance, const Vec5& tau_q) const;
   RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
                   std::string& why) const;
 
