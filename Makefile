@@ -34,6 +34,7 @@ clean:
 
 # Scenario-loader fuzzers (clang + libFuzzer, ASan + UBSan) in build/fuzz,
 # each run for FUZZ_TIME seconds; a crash fails the target (fuzz/run.sh).
+# The asan preset builds them too (build/asan/fuzz): FUZZ_BIN_DIR=build/asan/fuzz fuzz/run.sh.
 FUZZ_TIME ?= 60
 fuzz:
 	@bash fuzz/run.sh $(FUZZ_TIME)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "biped/control/wavelet_network.hpp"
+#include "biped/campaign/campaign.hpp"
 #include "biped/sim/scenario.hpp"
 
 namespace {
@@ -54,5 +55,25 @@ void BM_MonteCarlo(benchmark::State& state) {
   state.SetItemsProcessed(runs);
 }
 BENCHMARK(BM_MonteCarlo)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The real campaign path, as `biped mc scenarios/paper_mc.yaml` runs it: the
+// shipped campaign (every uncertainty factor randomised), per-thread reference
+// cache, samples.csv rows, the allocator setting of `biped mc`. 60 samples per
+// iteration; items = controller runs (3 per sample). arg0 = threads.
+void BM_Campaign(benchmark::State& state) {
+  campaign::keep_buffers_in_heap();
+  const campaign::Campaign c = campaign::load_campaign_file(BIPED_SOURCE_DIR "/scenarios/paper_mc.yaml");
+  campaign::RunOptions opt;
+  opt.runs = 60;
+  opt.threads = static_cast<unsigned>(state.range(0));
+  std::int64_t runs = 0;
+  for (auto _ : state) {
+    const campaign::CampaignRun r = campaign::run_campaign(c, opt);
+    benchmark::DoNotOptimize(r.rows.data());
+    runs += static_cast<std::int64_t>(r.rows.size() * c.controllers.size());
+  }
+  state.SetItemsProcessed(runs);
+}
+BENCHMARK(BM_Campaign)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -2,7 +2,9 @@
 // the time reported per RK4 step (items = steps), and the paper's experiment.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <string>
 
 #include "biped/sim/scenario.hpp"
@@ -11,6 +13,10 @@
 namespace {
 
 using namespace biped;
+
+// On a shared machine the fastest repetition is the best estimate of the cost
+// itself (interference only adds time): report it beside mean/median.
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 struct Plant {
   Scenario sc = Scenario::paper();
@@ -62,7 +68,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(done));
   state.SetLabel(ctrl->name() + std::string(opt.mode == SimMode::Continuous ? "/continuous" : "/sampled"));
 }
-BENCHMARK(BM_ClosedLoopStep)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ClosedLoopStep)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", fastest);
 
 // The paper's experiment as `biped reproduce` runs it: three controllers, 0.6 s each, metrics included.
 void BM_PaperExperiment(benchmark::State& state) {
@@ -72,6 +78,6 @@ void BM_PaperExperiment(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
 }
-BENCHMARK(BM_PaperExperiment)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperExperiment)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", fastest);
 
 }  // namespace

@@ -8,10 +8,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-60}"
-CXX_FUZZ="${CXX_FUZZ:-$(command -v clang++-14 || command -v clang++)}"
 BUILD=build/fuzz
-cmake -S fuzz -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$BUILD" -j "$(nproc)"
+if [ -n "${FUZZ_BIN_DIR:-}" ]; then
+  # Targets already built (the asan preset builds them: build/asan/fuzz).
+  BIN="$FUZZ_BIN_DIR"
+else
+  CXX_FUZZ="${CXX_FUZZ:-$(command -v clang++-14 || command -v clang++)}"
+  cmake -S fuzz -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build "$BUILD" -j "$(nproc)"
+  BIN="$BUILD"
+fi
 
 bash fuzz/make_corpus.sh "$BUILD/corpus"
 mkdir -p "$BUILD/crashes"
@@ -21,7 +27,7 @@ status=0
 for t in fuzz_scenario_yaml fuzz_apply_override; do
   echo "== $t: ${SECONDS_PER_TARGET}s"
   mkdir -p "$BUILD/work/$t"
-  if ! "$BUILD/$t" "$BUILD/work/$t" "$BUILD/corpus/$t" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 \
+  if ! "$BIN/$t" "$BUILD/work/$t" "$BUILD/corpus/$t" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 \
       -rss_limit_mb=2048 -max_len=4096 -dict=fuzz/scenario.dict -print_final_stats=1 \
       -artifact_prefix="$BUILD/crashes/$t-" 2>"$BUILD/$t.log"; then
     status=1

@@ -5,7 +5,6 @@
 // reruns exactly sample K as a normal run (CSVs + summary.json, as `biped run`).
 // Exit 1 when some run did not complete.
 #include <fmt/format.h>
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -108,13 +107,7 @@ int run_mc(const McOpts& o) {
   std::cerr << fmt::format("biped mc: {} samples x {} controllers of {} (seed {}, shard {}, {} threads, {} distributions)\n",
                            (runs + ro.shard.n - 1 - ro.shard.i) / ro.shard.n, c.controllers.size(), o.file, c.seed,
                            o.shard, ro.threads, c.dists.size());
-  // Each sample allocates and frees the same large buffers (recorded
-  // trajectories, reference and controller state). glibc would hand them back
-  // to the kernel after every sample (munmap / madvise trimming) and fault the
-  // pages in again for the next: ~15% of a campaign's time was page faults.
-  // Keeping them in the heap makes the memory flat at its per-thread peak.
-  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  campaign::keep_buffers_in_heap();  // no per-sample page faults (campaign.hpp)
   const campaign::CampaignRun run = campaign::run_campaign(c, ro);
 
   campaign::CampaignMeta meta;

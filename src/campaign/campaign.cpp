@@ -11,6 +11,9 @@
 #include <cstdlib>
 #include <cmath>
 #include <fstream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -228,6 +231,13 @@ bool parse_shard(const std::string& text, Shard& out) {
   if (n == 0 || i >= n) return false;
   out = {i, n};
   return true;
+}
+
+void keep_buffers_in_heap() {
+#if defined(__GLIBC__)
+  ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
 }
 
 CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {

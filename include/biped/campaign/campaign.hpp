@@ -75,6 +75,14 @@ struct RunOptions {
   std::function<void(std::uint64_t done, std::uint64_t total, double elapsed_s)> progress;
 };
 
+// Process-wide allocator setting for campaigns (glibc): every sample allocates
+// and frees the same large buffers (recorded trajectories, reference, adaptive
+// state); by default glibc hands them back to the kernel after each sample
+// (munmap / madvise trimming) and faults the pages in again for the next,
+// which was ~15% of a campaign's time. This keeps them in the heap (memory
+// stays flat at the per-thread peak). Called by `biped mc`; a no-op elsewhere.
+void keep_buffers_in_heap();
+
 struct CampaignRun {
   std::vector<SampleRow> rows;  // this shard's samples, in index order
   double wall_time_s = 0.0;
