@@ -61,7 +61,6 @@ BENCHMARK(BM_MonteCarlo)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseReal
 // cache, samples.csv rows, the allocator setting of `biped mc`. 60 samples per
 // iteration; items = controller runs (3 per sample). arg0 = threads.
 void BM_Campaign(benchmark::State& state) {
-  campaign::keep_buffers_in_heap();
   const campaign::Campaign c = campaign::load_campaign_file(BIPED_SOURCE_DIR "/scenarios/paper_mc.yaml");
   campaign::RunOptions opt;
   opt.runs = 60;

@@ -17,6 +17,7 @@
 #include <random>
 #include <string>
 
+#include "biped/campaign/campaign.hpp"
 #include "biped/gait/clock_gait.hpp"
 #include "biped/model/model.hpp"
 #include "biped/model/relative.hpp"
@@ -29,6 +30,7 @@ using namespace biped;
 
 // --- build type in the context, warning if not Release ---------------------
 const bool kContextRegistered = [] {
+  campaign::keep_buffers_in_heap();  // as the biped CLI does at startup (campaign.hpp)
   const std::string build_type = BIPED_BUILD_TYPE;
   benchmark::AddCustomContext("biped_build_type", build_type);
   if (build_type != "Release") {

@@ -463,6 +463,23 @@ TEST(Walking, StopOnContactViolationEndsThePaperApproachAtStep1) {
 
 // With the post-impact blend the contact holds, so the option never fires: 50
 // steps under the paper's uncertainty complete.
+// A walk that ends on an invalid impact (friction too low for the impulse):
+// the step that ended in it is in `steps`, nothing is left in progress, and the
+// contact verdict counts that step once.
+TEST(Walking, InvalidImpactEndsTheWalkWithoutAnUnfinishedStep) {
+  WalkScenario sc = nominal(TrackingLaw::Pd, 5);
+  sc.walk.mu = 0.01;  // the impulse's |F_x| / F_y is ~0.1: every impact slips
+  const WalkRun run = run_walk(sc);
+  const WalkResult& r = run.result;
+  ASSERT_EQ(r.status, WalkStatus::InvalidImpact) << r.reason;
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_FALSE(r.steps[0].impact_valid);
+  EXPECT_FALSE(r.unfinished.has_value());
+  const WalkContact c = r.contact();
+  for (std::size_t k = 1; k < c.steps_with_violation.size(); ++k)
+    EXPECT_NE(c.steps_with_violation[k], c.steps_with_violation[k - 1]) << "a step counted twice";
+}
+
 TEST(Walking, StopOnContactViolationLetsTheBlendedWalkComplete50Steps) {
   WalkScenario sc = shipped("/scenarios/walk_uncertain_blend.yaml");
   ASSERT_EQ(sc.walk.post_impact_blend_tau, 0.4);

@@ -107,7 +107,6 @@ int run_mc(const McOpts& o) {
   std::cerr << fmt::format("biped mc: {} samples x {} controllers of {} (seed {}, shard {}, {} threads, {} distributions)\n",
                            (runs + ro.shard.n - 1 - ro.shard.i) / ro.shard.n, c.controllers.size(), o.file, c.seed,
                            o.shard, ro.threads, c.dists.size());
-  campaign::keep_buffers_in_heap();  // no per-sample page faults (campaign.hpp)
   const campaign::CampaignRun run = campaign::run_campaign(c, ro);
 
   campaign::CampaignMeta meta;

@@ -2,10 +2,15 @@
 #include <exception>
 #include <iostream>
 
+#include "biped/campaign/campaign.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace biped::cli;
+  // Every run allocates and frees its recorded trajectory and reference table
+  // (~0.3 MB each): keep them in the heap instead of mmap/munmap per run
+  // (otherwise page faults cost ~2 ms of the paper experiment's ~5 ms).
+  biped::campaign::keep_buffers_in_heap();
   CLI::App app{"biped: planar 5-link biped simulation and robust control (hybrid WNN sliding mode vs CTC)"};
   app.require_subcommand(0, 1);
   std::vector<Command> commands;

@@ -484,10 +484,12 @@ WalkResult simulate_walk(const WalkSetup& setup, const Vec5& q0, const Vec5& dq0
     s.q = tr.q_plus;
     s.dq = tr.dq_plus;
     s.x = se.x;
-    if (!tr.impact.valid() && opt.stop_on_invalid_impact)
+    if (!tr.impact.valid() && opt.stop_on_invalid_impact) {
+      new_step(cur);  // the step is complete (in res.steps): nothing is in progress
       return finish(WalkStatus::InvalidImpact,
                     fmt::format("impact at t = {:.6f} s (step {}): {}", te, step, tr.impact.problem())),
              res;
+    }
     if (opt.reset_integral_at_impact) setup.controller->reset_integral(s.x);
     xs += pfoot[0];
     ++step;

@@ -80,7 +80,8 @@ struct RunOptions {
 // state); by default glibc hands them back to the kernel after each sample
 // (munmap / madvise trimming) and faults the pages in again for the next,
 // which was ~15% of a campaign's time. This keeps them in the heap (memory
-// stays flat at the per-thread peak). Called by `biped mc`; a no-op elsewhere.
+// stays flat at the per-thread peak). The `biped` CLI calls it at startup (the
+// single runs gain from it too); the benchmarks do the same. No-op without glibc.
 void keep_buffers_in_heap();
 
 struct CampaignRun {
