@@ -19,18 +19,14 @@
 #include "biped/model/relative.hpp"
 #include "biped/plant/true_plant.hpp"
 
+#include "support.hpp"
+
 namespace biped {
 namespace {
 
-using nlohmann::json;
+using namespace test_support;
 
-void report(const std::string& key, double value) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << value;
-  ::testing::Test::RecordProperty(key, os.str());
-  std::cout << "[ residual ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": " << key
-            << " = " << os.str() << "\n";
-}
+using nlohmann::json;
 
 struct RunResult {
   int exit_code = -1;

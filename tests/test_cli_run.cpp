@@ -12,8 +12,11 @@
 
 #include "biped/io/scenario_yaml.hpp"
 
+#include "support.hpp"
+
 namespace fs = std::filesystem;
 using namespace biped;
+using namespace biped::test_support;
 
 namespace {
 
@@ -66,30 +69,12 @@ class CliRun : public ::testing::Test {
   fs::path tmp_;
 };
 
-// scenarios/ also holds walking scenarios (`walk:`) and Monte Carlo campaigns (`campaign:`),
-// read by their own loaders: skip those.
-bool is_walk_file(const fs::path& p) {
-  try {
-    const YAML::Node n = YAML::LoadFile(p.string());
-    return n.IsMap() && (n["walk"] || n["campaign"]);
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-}
-
-std::vector<fs::path> yaml_files(const fs::path& dir) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".yaml" && !is_walk_file(e.path())) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 }  // namespace
 
 TEST_F(CliRun, ValidateAcceptsEveryShippedScenario) {
   std::string args = "validate";
-  const auto files = yaml_files(kSource / "scenarios");
+  const auto files = scenario_files(kSource / "scenarios");
   for (const auto& f : files) args += " " + q(f);
   const Result r = cli(args);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
@@ -97,7 +82,7 @@ TEST_F(CliRun, ValidateAcceptsEveryShippedScenario) {
 }
 
 TEST_F(CliRun, EveryShippedScenarioRuns) {
-  for (const auto& f : yaml_files(kSource / "scenarios")) {
+  for (const auto& f : scenario_files(kSource / "scenarios")) {
     SCOPED_TRACE(f.string());
     const fs::path out = tmp_ / f.stem();
     const Result r = cli("run " + q(f) + " --no-plots --out " + q(out));
@@ -114,7 +99,7 @@ TEST_F(CliRun, EveryShippedScenarioRuns) {
 }
 
 TEST_F(CliRun, MalformedFilesExit2AndSimulateNothing) {
-  const auto files = yaml_files(kSource / "tests/malformed");
+  const auto files = scenario_files(kSource / "tests/malformed");
   ASSERT_GE(files.size(), 15u);
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());

@@ -18,31 +18,12 @@
 #include "biped/model/model.hpp"
 #include "biped/model/relative.hpp"
 
+#include "support.hpp"
+
 namespace biped {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-void report(const std::string& key, double value) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << value;
-  ::testing::Test::RecordProperty(key, os.str());
-  std::cout << "[ residual ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": " << key
-            << " = " << os.str() << "\n";
-}
-
-template <typename E>
-void expect_throw_with(const std::function<void()>& f, std::initializer_list<std::string> needles) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an exception";
-  } catch (const E& e) {
-    const std::string msg = e.what();
-    for (const auto& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-}
+using namespace test_support;
 
 struct Fixture {
   GaitParams gp{};

@@ -22,32 +22,12 @@
 #include "biped/model/fast_math.hpp"
 #include "biped/model/spd_solve.hpp"
 
+#include "support.hpp"
+
 namespace biped {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-void report(const std::string& key, double value) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << value;
-  ::testing::Test::RecordProperty(key, os.str());
-  std::cout << "[ residual ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": " << key
-            << " = " << os.str() << "\n";
-}
-
-Vec5 uniform_vec(std::mt19937& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  Vec5 v;
-  for (int i = 0; i < 5; ++i) v[i] = u(rng);
-  return v;
-}
-
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
-
-const Model& paper_model() {
-  static const Model m(ModelParams::paper());
-  return m;
-}
+using namespace test_support;
 
 // dH/dtheta_k by central differences.
 Mat5 dH_dtheta(const Model& model, const Vec5& theta, int k, double eps) {

@@ -20,45 +20,18 @@
 #include "biped/plant/true_plant.hpp"
 #include "biped/plant/uncertainty.hpp"
 
+#include "support.hpp"
+
 namespace biped {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-void report(const std::string& key, double value) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << value;
-  ::testing::Test::RecordProperty(key, os.str());
-  std::cout << "[ residual ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": " << key
-            << " = " << os.str() << "\n";
-}
-
-Vec5 uniform_vec(std::mt19937& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  Vec5 v;
-  for (int i = 0; i < 5; ++i) v[i] = u(rng);
-  return v;
-}
+using namespace test_support;
 
 // A physical torque: [0, u].
 Vec5 joint_torque(std::mt19937& rng) {
   Vec5 tau = uniform_vec(rng, -100.0, 100.0);
   tau[0] = 0.0;
   return tau;
-}
-
-// Expect `f` to throw E with every string of `needles` in its message.
-template <typename E>
-void expect_throw_with(const std::function<void()>& f, std::initializer_list<std::string> needles) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an exception";
-  } catch (const E& e) {
-    const std::string msg = e.what();
-    for (const auto& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
 }
 
 // ---------------------------------------------------------------------------

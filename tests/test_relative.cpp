@@ -18,33 +18,12 @@
 #include "biped/model/model.hpp"
 #include "biped/model/relative.hpp"
 
+#include "support.hpp"
+
 namespace biped {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-void report(const std::string& key, double value) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << value;
-  ::testing::Test::RecordProperty(key, os.str());
-  std::cout << "[ residual ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": " << key
-            << " = " << os.str() << "\n";
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> uniform_vec(std::mt19937& rng, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v[i] = u(rng);
-  return v;
-}
-
-double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
-
-const Model& paper_model() {
-  static const Model m(ModelParams::paper());
-  return m;
-}
+using namespace test_support;
 
 // ---------------------------------------------------------------------------
 TEST(Relative, TransformMatricesAreConsistent) {

@@ -8,8 +8,11 @@
 
 #include "biped/io/scenario_yaml.hpp"
 
+#include "support.hpp"
+
 namespace fs = std::filesystem;
 using namespace biped;
+using namespace biped::test_support;
 using biped::io::ScenarioError;
 
 namespace {
@@ -108,24 +111,6 @@ void expect_same(const Scenario& a, const Scenario& b) {
 
 Scenario round_trip(const Scenario& sc) { return from_text(io::scenario_to_yaml_text(sc)); }
 
-// scenarios/ also holds walking scenarios (`walk:`) and Monte Carlo campaigns (`campaign:`),
-// read by their own loaders: skip those.
-bool is_walk_file(const fs::path& p) {
-  try {
-    const YAML::Node n = YAML::LoadFile(p.string());
-    return n.IsMap() && (n["walk"] || n["campaign"]);
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-}
-
-std::vector<fs::path> files_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".yaml" && !is_walk_file(e.path())) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 }  // namespace
 
@@ -234,7 +219,7 @@ TEST(ScenarioYaml, ErrorWhatListsEveryProblemOneLineEach) {
 // Every file in tests/malformed/ is rejected, and each "# expect: TEXT" line of
 // the file appears in one of the problems (the field path and the value).
 TEST(ScenarioYaml, MalformedFilesAreRejectedWithPathAndValue) {
-  const auto files = files_in(kSource / "tests/malformed");
+  const auto files = scenario_files(kSource / "tests/malformed");
   ASSERT_GE(files.size(), 15u);
   for (const auto& f : files) {
     std::ifstream in(f);
@@ -269,7 +254,7 @@ TEST(ScenarioYaml, MissingFileIsAScenarioError) {
 }
 
 TEST(ScenarioYaml, ShippedScenariosValidateAndRoundTrip) {
-  const auto files = files_in(kSource / "scenarios");
+  const auto files = scenario_files(kSource / "scenarios");
   ASSERT_GE(files.size(), 5u);
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
