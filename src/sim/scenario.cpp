@@ -105,14 +105,11 @@ bool ScenarioResult::all_completed() const {
 const ReferenceTable& ReferenceCache::table_for(const Scenario& sc, const ClockGait& gait) {
   const auto steps = static_cast<std::size_t>(std::llround(sc.sim.duration_s / sc.sim.dt_s));
   const bool midpoints = sc.sim.mode == SimMode::Continuous;
-  if (!table_ || !(gait_ == sc.gait) || !(model_ == sc.model) || dt_s_ != sc.sim.dt_s || steps_ != steps ||
-      midpoints_ != midpoints) {
+  if (!table_ || !(gait_ == sc.gait) || !(model_ == sc.model) || table_->dt_s() != sc.sim.dt_s ||
+      table_->steps() != steps || table_->has_midpoints() != midpoints) {
     table_ = std::make_unique<ReferenceTable>(gait, sc.sim.dt_s, steps, midpoints);
     gait_ = sc.gait;
     model_ = sc.model;
-    dt_s_ = sc.sim.dt_s;
-    steps_ = steps;
-    midpoints_ = midpoints;
     ++builds_;
   }
   return *table_;

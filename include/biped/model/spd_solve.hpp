@@ -21,15 +21,16 @@ class SpdFactor {
  public:
   explicit SpdFactor(const Mat5& H) {
     ok_ = true;
+    double d[n];
     for (int j = 0; j < n; ++j) {
       double v[n];  // L_jk d_k
       double dj = H(j, j);
       for (int k = 0; k < j; ++k) {
-        v[k] = L_[j][k] * d_[k];
+        v[k] = L_[j][k] * d[k];
         dj -= L_[j][k] * v[k];
       }
       ok_ = ok_ && dj > 0.0 && dj < std::numeric_limits<double>::infinity();
-      d_[j] = dj;
+      d[j] = dj;
       inv_d_[j] = 1.0 / dj;
       for (int i = j + 1; i < n; ++i) {
         double lij = H(i, j);
@@ -59,7 +60,7 @@ class SpdFactor {
  private:
   static constexpr int n = 5;
   double L_[n][n] = {};
-  double d_[n] = {}, inv_d_[n] = {};
+  double inv_d_[n] = {};
   bool ok_ = false;
 };
 

@@ -79,11 +79,8 @@ class ReferenceCache {
   int builds() const { return builds_; }  // tables built so far (for tests)
 
  private:
-  GaitParams gait_{};
-  ModelParams model_{};
-  double dt_s_ = 0.0;
-  std::size_t steps_ = 0;
-  bool midpoints_ = false;
+  GaitParams gait_{};    // what table_ was sampled from (its step, length and
+  ModelParams model_{};  // midpoints are the table's own)
   std::unique_ptr<ReferenceTable> table_;
   int builds_ = 0;
 };
