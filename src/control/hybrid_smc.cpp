@@ -44,7 +44,7 @@ SlidingModeController::SlidingModeController(const SmcParams& p, std::string nam
   }
   if (p_.observer) {
     nodes_ = p_.wnn.nodes;
-    for (int l = 0; l < 4; ++l) nets_.emplace_back(p_.wnn, l);
+    bank_ = WaveletBank(p_.wnn, 4);
   }
   state_size_ = 4 + 4 * nodes_ + 4;
 }
@@ -70,28 +70,24 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
   Vec4 ups_hat = Vec4::Zero();
   double wnorm2 = 0.0;
   if (p_.observer) {
-    // Node outputs of the four networks: all prefactors and exponents first,
-    // then every exponential in one vectorised pass.
+    // Node outputs of the four networks in one pass (WaveletBank).
+    double xin[4 * WnnParams::kMaxInputs];
     double gamma[4 * WnnParams::kMaxNodes];
-    double ex[4 * WnnParams::kMaxNodes];
-    double xin[WnnParams::kMaxInputs];
     for (int l = 0; l < 4; ++l) {
       const int j = l + 1;
       const WnnSignals sig{e[l], de[l], q[j], dq[j], r.q[j], r.dq[j], r.ddq[j], r.phase, q[0], dq[0]};
-      nets_[l].inputs_from(sig, xin);
-      nets_[l].node_factors(xin, gamma + l * nodes_, ex + l * nodes_);
+      bank_.inputs_from(l, sig, xin + l * WnnParams::kMaxInputs);
     }
-    exp_in_place(ex, 4 * nodes_);
+    bank_.outputs(xin, gamma);
     for (int l = 0; l < 4; ++l) {
       const double* g = gamma + l * nodes_;
-      const double* xl = ex + l * nodes_;
       const double* w = x.data() + weights_offset(l);
       double* dw = dx.data() + weights_offset(l);
       const double gain = std::abs(s[l]) > p_.dead_zone[l] ? p_.lambda_c[l] * s[l] : 0.0;
       const double leak = p_.lambda_c[l] * p_.sigma[l];  // sigma-modification (option; 0 by default)
       double y = 0.0;
       for (int n = 0; n < nodes_; ++n) {
-        const double gn = g[n] * xl[n];
+        const double gn = g[n];
         y += w[n] * gn;
         dw[n] = leak > 0.0 ? gain * gn - leak * w[n] : gain * gn;
         wnorm2 += w[n] * w[n];

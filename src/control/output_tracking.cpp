@@ -40,7 +40,7 @@ OutputTrackingController::OutputTrackingController(const OutputTrackingParams& p
   p_.smc.observer = p_.smc.compensator = hybrid;
   if (hybrid) {
     nodes_ = p_.smc.wnn.nodes;
-    for (int l = 0; l < 4; ++l) nets_.emplace_back(p_.smc.wnn, l);
+    bank_ = WaveletBank(p_.smc.wnn, 4);
   }
   state_size_ = 4 + 4 * nodes_ + 4;
 }
@@ -69,26 +69,38 @@ void OutputTrackingController::compute(const RelativeDynamics& n, const Vec5& q,
   } else {
     const SmcParams& sp = p_.smc;
     const int eh = 4 + 4 * nodes_;
-    double xin[WnnParams::kMaxInputs];
-    double gamma[WnnParams::kMaxNodes];
+    const bool hybrid = p_.law == TrackingLaw::HybridSmc;
+    Vec4 s;
     for (int l = 0; l < 4; ++l) {
-      const int j = l + 1;
-      const double s = dy[l] + sp.lambda1[l] * y[l] + sp.lambda2[l] * x[l];
+      s[l] = dy[l] + sp.lambda1[l] * y[l] + sp.lambda2[l] * x[l];
       dx[l] = y[l];
-      double ups = 0.0, ehat = 0.0;
-      if (p_.law == TrackingLaw::HybridSmc) {
+    }
+    double gamma[4 * WnnParams::kMaxNodes];
+    if (hybrid) {  // the four networks' node outputs in one pass
+      double xin[4 * WnnParams::kMaxInputs];
+      for (int l = 0; l < 4; ++l) {
+        const int j = l + 1;
         const WnnSignals sig{y[l],   dy[l],          q[j],  dq[j], r.hd[l], r.hd1[l] * r.dtau,
                              r.hd2[l] * r.dtau * r.dtau, r.tau, q[0],  dq[0]};
-        nets_[l].inputs_from(sig, xin);
-        const double* w = x.data() + 4 + l * nodes_;
-        ups = nets_[l].evaluate(xin, w, gamma);
-        double* dw = dx.data() + 4 + l * nodes_;
-        for (int k = 0; k < nodes_; ++k) dw[k] = sp.lambda_c[l] * s * gamma[k];
-        ehat = x[eh + l];
-        dx[eh + l] = sp.lambda_e[l] * std::abs(s);
+        bank_.inputs_from(l, sig, xin + l * WnnParams::kMaxInputs);
       }
-      v[l] = -sp.lambda1[l] * dy[l] - sp.lambda2[l] * y[l] - ups - (ehat + sp.k[l]) * sat(s / sp.phi);
-      out.s[l] = s;
+      bank_.outputs(xin, gamma);
+    }
+    for (int l = 0; l < 4; ++l) {
+      double ups = 0.0, ehat = 0.0;
+      if (hybrid) {
+        const double* g = gamma + l * nodes_;
+        const double* w = x.data() + 4 + l * nodes_;
+        double* dw = dx.data() + 4 + l * nodes_;
+        for (int k = 0; k < nodes_; ++k) {
+          ups += w[k] * g[k];
+          dw[k] = sp.lambda_c[l] * s[l] * g[k];
+        }
+        ehat = x[eh + l];
+        dx[eh + l] = sp.lambda_e[l] * std::abs(s[l]);
+      }
+      v[l] = -sp.lambda1[l] * dy[l] - sp.lambda2[l] * y[l] - ups - (ehat + sp.k[l]) * sat(s[l] / sp.phi);
+      out.s[l] = s[l];
       out.upsilon_hat[l] = ups;
       out.e_hat[l] = ehat;
     }

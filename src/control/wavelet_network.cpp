@@ -66,11 +66,12 @@ std::vector<std::string> WnnParams::problems(const std::string& prefix) const {
   return out;
 }
 
-WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) : in_(p.inputs) {
+WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) {
   const auto pr = p.problems("wnn.");
   if (!pr.empty()) throw std::invalid_argument("invalid WNN parameters: " + pr.front());
   inputs_ = static_cast<int>(p.inputs.size());
   nodes_ = p.nodes;
+  for (WnnInput in : p.inputs) signal_.push_back(static_cast<int>(in));
   for (double s : p.input_scale) inv_scale_.push_back(1.0 / s);
   // One generator per joint, seeded from (seed, joint) so networks differ.
   std::seed_seq seq{static_cast<std::uint32_t>(p.seed), static_cast<std::uint32_t>(p.seed >> 32),
@@ -88,61 +89,35 @@ WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) : in_(p.inputs) {
       m_[static_cast<std::size_t>(j * inputs_ + g)] =
           nodes_ == 1 ? 0.5 * (p.centre_min + p.centre_max)
                       : p.centre_min + (p.centre_max - p.centre_min) * j / (nodes_ - 1);
-  // Input-major copies for node_factors, nodes padded to a multiple of 4
-  // (padding: centre 0, 1/d 0, never read back): blocks of 4 nodes in registers.
-  npad_ = (nodes_ + 3) / 4 * 4;
-  mt_.assign(static_cast<std::size_t>(inputs_ * npad_), 0.0);
-  inv_dt_.assign(mt_.size(), 0.0);
-  for (int j = 0; j < nodes_; ++j)
-    for (int q = 0; q < inputs_; ++q) {
-      mt_[static_cast<std::size_t>(q * npad_ + j)] = m_[static_cast<std::size_t>(j * inputs_ + q)];
-      inv_dt_[static_cast<std::size_t>(q * npad_ + j)] = inv_d_[static_cast<std::size_t>(j * inputs_ + q)];
-    }
 }
 
 void WaveletNetwork::inputs_from(const WnnSignals& sg, double* x) const {
+  // Indexed by WnnInput (a table of members, not a switch: no branch per input).
+  static constexpr double WnnSignals::*kField[] = {&WnnSignals::e,     &WnnSignals::de,   &WnnSignals::q,
+                                                   &WnnSignals::dq,    &WnnSignals::qd,   &WnnSignals::dqd,
+                                                   &WnnSignals::ddqd,  &WnnSignals::phase, &WnnSignals::q0,
+                                                   &WnnSignals::dq0};
+  constexpr int kPhase = static_cast<int>(WnnInput::Phase);
   for (int p = 0; p < inputs_; ++p) {
-    double v = 0.0;
-    switch (in_[p]) {
-      case WnnInput::Error: v = sg.e; break;
-      case WnnInput::ErrorRate: v = sg.de; break;
-      case WnnInput::Position: v = sg.q; break;
-      case WnnInput::Velocity: v = sg.dq; break;
-      case WnnInput::RefPosition: v = sg.qd; break;
-      case WnnInput::RefVelocity: v = sg.dqd; break;
-      case WnnInput::RefAcceleration: v = sg.ddqd; break;
-      case WnnInput::Phase: v = 2.0 * sg.phase - 1.0; break;
-      case WnnInput::AnklePosition: v = sg.q0; break;
-      case WnnInput::AnkleVelocity: v = sg.dq0; break;
-    }
-    x[p] = v * inv_scale_[p];
-  }
-}
-
-void WaveletNetwork::node_factors(const double* x, double* prefactor, double* exponent) const {
-  for (int jb = 0; jb < nodes_; jb += 4) {
-    double p[4] = {1.0, 1.0, 1.0, 1.0}, sq[4] = {0.0, 0.0, 0.0, 0.0};
-    for (int q = 0; q < inputs_; ++q) {
-      const double xq = x[q];
-      const double* m = mt_.data() + q * npad_ + jb;
-      const double* id = inv_dt_.data() + q * npad_ + jb;
-      for (int k = 0; k < 4; ++k) {
-        const double z = (xq - m[k]) * id[k];
-        p[k] *= -z;
-        sq[k] += z * z;  // |z_j|^2, summed in input order
-      }
-    }
-    const int len = nodes_ - jb < 4 ? nodes_ - jb : 4;
-    for (int k = 0; k < len; ++k) {
-      prefactor[jb + k] = p[k];
-      exponent[jb + k] = -0.5 * sq[k];
-    }
+    const int f = signal_[static_cast<std::size_t>(p)];
+    const double v = sg.*kField[f];
+    x[p] = (f == kPhase ? 2.0 * v - 1.0 : v) * inv_scale_[static_cast<std::size_t>(p)];  // phase: [0, 1] -> [-1, 1]
   }
 }
 
 double WaveletNetwork::evaluate(const double* x, const double* w, double* gamma) const {
   double ex[WnnParams::kMaxNodes];
-  node_factors(x, gamma, ex);
+  for (int j = 0; j < nodes_; ++j) {
+    double prod = 1.0, sq = 0.0;
+    for (int q = 0; q < inputs_; ++q) {
+      const std::size_t k = static_cast<std::size_t>(j * inputs_ + q);
+      const double z = (x[q] - m_[k]) * inv_d_[k];
+      prod *= -z;
+      sq += z * z;
+    }
+    gamma[j] = prod;
+    ex[j] = -0.5 * sq;
+  }
   exp_in_place(ex, nodes_);
   double y = 0.0;
   for (int j = 0; j < nodes_; ++j) {

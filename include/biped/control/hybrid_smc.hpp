@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "biped/control/controller.hpp"
-#include "biped/control/wavelet_network.hpp"
+#include "biped/control/wavelet_bank.hpp"
 
 namespace biped {
 
@@ -72,7 +72,7 @@ class SlidingModeController final : public Controller {
   std::unique_ptr<Controller> clone() const override { return std::make_unique<SlidingModeController>(*this); }
 
   const SmcParams& params() const { return p_; }
-  const WaveletNetwork& network(int joint) const { return nets_[joint]; }
+  const WaveletNetwork& network(int joint) const { return bank_.network(joint); }
   // Offsets into x.
   int weights_offset(int joint) const { return 4 + joint * nodes_; }
   int e_hat_offset() const { return 4 + 4 * nodes_; }
@@ -81,7 +81,7 @@ class SlidingModeController final : public Controller {
  private:
   SmcParams p_;
   std::string name_;
-  std::vector<WaveletNetwork> nets_;
+  WaveletBank bank_;  // the four joints' networks (none without the observer)
   int nodes_ = 0;
   int state_size_ = 0;
 };

@@ -76,7 +76,7 @@ class OutputTrackingController {
 
  private:
   OutputTrackingParams p_;
-  std::vector<WaveletNetwork> nets_;
+  WaveletBank bank_;  // the four joints' networks (hybrid law only)
   int nodes_ = 0, state_size_ = 0;
 };
 

@@ -61,7 +61,7 @@ struct WnnParams {
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 
-// The signals a network may read, for one joint.
+// The signals a network may read, for one joint, in WnnInput's order.
 struct WnnSignals {
   double e, de, q, dq, qd, dqd, ddqd, phase, q0, dq0;
 };
@@ -75,25 +75,21 @@ class WaveletNetwork {
   int inputs() const { return inputs_; }
   double centre(int node, int input) const { return m_[node * inputs_ + input]; }
   double dilation(int node, int input) const { return 1.0 / inv_d_[node * inputs_ + input]; }
+  double inverse_dilation(int node, int input) const { return inv_d_[node * inputs_ + input]; }
 
   // Normalised input vector x (size inputs()) from the joint's signals.
   void inputs_from(const WnnSignals& sig, double* x) const;
-  // Node outputs Gamma (size nodes()) at x; returns sum_j w_j Gamma_j.
+  // Node outputs Gamma (size nodes()) at x; returns sum_j w_j Gamma_j. The
+  // controllers evaluate their four networks together (WaveletBank); this is
+  // the one-network form, node by node.
   double evaluate(const double* x, const double* w, double* gamma) const;
-  // The two factors of each node output, Gamma_j = prefactor_j * exp(exponent_j)
-  // (prefactor = prod_p -z_jp, exponent = -|z_j|^2 / 2), so a caller holding
-  // several networks takes all their exponentials in one vectorised pass
-  // (exp_in_place) instead of one std::exp per node.
-  void node_factors(const double* x, double* prefactor, double* exponent) const;
 
  private:
-  std::vector<WnnInput> in_;
+  std::vector<int> signal_;  // input p reads WnnSignals field signal_[p] (the enum's order)
   std::vector<double> inv_scale_;
   int inputs_ = 0, nodes_ = 0;
   std::vector<double> m_;      // nodes x inputs, row-major
   std::vector<double> inv_d_;  // 1 / d, nodes x inputs
-  int npad_ = 0;                     // nodes rounded up to a multiple of 4
-  std::vector<double> mt_, inv_dt_;  // the same, inputs x npad_ (row-major), zero padding
 };
 
 

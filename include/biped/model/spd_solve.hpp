@@ -20,37 +20,49 @@ namespace biped {
 class SpdFactor {
  public:
   explicit SpdFactor(const Mat5& H) {
-    ok_ = true;
+    // `#pragma GCC unroll`: without it GCC keeps the j loop and its
+    // data-dependent inner trip counts (measured: ~2x slower).
     double d[n];
+    bool ok = true;
+#pragma GCC unroll 5
     for (int j = 0; j < n; ++j) {
       double v[n];  // L_jk d_k
       double dj = H(j, j);
+#pragma GCC unroll 5
       for (int k = 0; k < j; ++k) {
         v[k] = L_[j][k] * d[k];
         dj -= L_[j][k] * v[k];
       }
-      ok_ = ok_ && dj > 0.0 && dj < std::numeric_limits<double>::infinity();
+      ok = ok && dj > 0.0 && dj < std::numeric_limits<double>::infinity();
       d[j] = dj;
-      inv_d_[j] = 1.0 / dj;
+      const double inv = 1.0 / dj;
+      inv_d_[j] = inv;
+#pragma GCC unroll 5
       for (int i = j + 1; i < n; ++i) {
         double lij = H(i, j);
+#pragma GCC unroll 5
         for (int k = 0; k < j; ++k) lij -= L_[i][k] * v[k];
-        L_[i][j] = lij * inv_d_[j];
+        L_[i][j] = lij * inv;
       }
     }
+    ok_ = ok;
   }
   bool ok() const { return ok_; }
   Vec5 solve(const Vec5& b) const {
     if (!ok_) return Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
     double y[n];
+#pragma GCC unroll 5
     for (int i = 0; i < n; ++i) {  // L y = b
       double t = b[i];
+#pragma GCC unroll 5
       for (int k = 0; k < i; ++k) t -= L_[i][k] * y[k];
       y[i] = t;
     }
     Vec5 x;
+#pragma GCC unroll 5
     for (int i = n - 1; i >= 0; --i) {  // D L^T x = y
       double t = y[i] * inv_d_[i];
+#pragma GCC unroll 5
       for (int k = i + 1; k < n; ++k) t -= L_[k][i] * x[k];
       x[i] = t;
     }
@@ -59,8 +71,10 @@ class SpdFactor {
 
  private:
   static constexpr int n = 5;
-  double L_[n][n] = {};
-  double inv_d_[n] = {};
+  // Only the strict lower triangle of L_ is written and read; left
+  // uninitialised on purpose (zeroing it was a `rep stos` on the hot path).
+  double L_[n][n];
+  double inv_d_[n];
   bool ok_ = false;
 };
 

@@ -1,0 +1,52 @@
+#pragma once
+// The four per-joint wavelet networks of a controller, evaluated together.
+//
+// A controller needs all four networks' node outputs Gamma at every
+// evaluation (16 nodes x 5 inputs at the paper's size). Evaluated one network
+// at a time, that was ~40 % of a hybrid closed-loop step: four calls, four
+// short loops, four small exp passes. The bank keeps every network's
+// translations and inverse dilations in one input-major table, nodes padded
+// to blocks of 4, and computes each block's product of -z factors, |z|^2 and
+// exponential in registers, two blocks at a time (the exponential's latency
+// chains interleave), in one pass over all networks
+// (src/control/wavelet_bank.cpp).
+//
+// The draws are those of WaveletNetwork(p, l) for l = 0..networks-1, so a bank
+// and separately built networks give the same Gamma (to the last bits of the
+// exponential; tests/test_wavelet_bank.cpp).
+#include <vector>
+
+#include "biped/control/wavelet_network.hpp"
+
+namespace biped {
+
+class WaveletBank {
+ public:
+  static constexpr int kMaxNetworks = 4;  // one per actuated joint
+
+  WaveletBank() = default;  // no networks
+  // Throws std::invalid_argument for invalid parameters (as WaveletNetwork)
+  // or networks outside 0..kMaxNetworks.
+  WaveletBank(const WnnParams& p, int networks);
+
+  int networks() const { return static_cast<int>(nets_.size()); }
+  int nodes() const { return nodes_; }
+  int inputs() const { return inputs_; }
+  const WaveletNetwork& network(int l) const { return nets_[static_cast<std::size_t>(l)]; }
+
+  // Normalised inputs of network l (row l of the bank's input block, see outputs).
+  void inputs_from(int l, const WnnSignals& sig, double* x) const { nets_[static_cast<std::size_t>(l)].inputs_from(sig, x); }
+  // Node outputs of every network: gamma[l * nodes() + j] = Gamma_j of network
+  // l at its inputs x[l * WnnParams::kMaxInputs ...]. Never allocates.
+  void outputs(const double* x, double* gamma) const;
+
+ private:
+  std::vector<WaveletNetwork> nets_;
+  int nodes_ = 0, inputs_ = 0, npad_ = 0, stride_ = 0;
+  // inputs x stride_ (networks * npad_ rounded up to a multiple of 8),
+  // row-major: entry (p, l * npad_ + j) is node j of network l; padding nodes
+  // have centre 0 and 1/d 0 (never stored).
+  std::vector<double> centre_, inv_dilation_;
+};
+
+}  // namespace biped

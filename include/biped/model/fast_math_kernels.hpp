@@ -1,0 +1,87 @@
+#pragma once
+// The scalar kernels behind model/fast_math.hpp, inline so that a loop over
+// arrays in any translation unit can be vectorised by the compiler (no libm
+// call, no branches: every select becomes a blend). How they work and how
+// accurate they are: src/model/fast_math.cpp.
+//
+// A file with such a loop must be compiled with -fno-trapping-math (see
+// src/CMakeLists.txt), or GCC keeps the selects as branches and does not
+// vectorise. An AVX2 clone may contract a*b+c into FMA (GCC's default for
+// C++), so its last bits can differ from the SSE2 clone's, as they differ
+// from libm's; each stays within the tested ulp bounds, and one machine always
+// picks the same clone (results are reproducible there, bit for bit).
+#include <bit>
+#include <cstdint>
+#include <limits>
+
+namespace biped::fast_math {
+
+constexpr double kShift = 0x1.8p52;  // x + shift - shift rounds to an integer
+
+// exp for one double (D = double, U = std::uint64_t) or for a GCC/Clang
+// vector of them (D = double __attribute__((vector_size(N))), U the matching
+// unsigned vector): the same operations lane by lane, so both round alike.
+template <typename D = double, typename U = std::uint64_t>
+inline D exp_kernel(D x) {
+  constexpr double kLog2e = 1.4426950408889634;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 significant bits: k ln2_hi exact
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  const D lo = D{} + -708.0, hi = D{} + 710.0;  // D{} + v: v in every lane
+  const D xc = x < -708.0 ? lo : (x > 710.0 ? hi : x);
+  const D kd = (xc * kLog2e + kShift) - kShift;
+  const D r = (xc - kd * kLn2Hi) - kd * kLn2Lo;
+  // exp(r) = 1 + (r + r^2 P(r)), P(r) = sum_{k=0..10} r^k / (k + 2)!, P by
+  // Estrin's scheme: depth 4 instead of Horner's 11 dependent steps (the
+  // exponential's latency bounds the WNN). P's rounding is scaled by
+  // r^2 <= 0.12 before it meets the leading terms, so the result keeps about
+  // one rounding of 1 + t (tests: within 3 ulp of std::exp).
+  const D r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const D p01 = r * (1.0 / 6.0) + 0.5;
+  const D p23 = r * (1.0 / 120.0) + 1.0 / 24.0;
+  const D p45 = r * (1.0 / 5040.0) + 1.0 / 720.0;
+  const D p67 = r * (1.0 / 362880.0) + 1.0 / 40320.0;
+  const D p89 = r * (1.0 / 39916800.0) + 1.0 / 3628800.0;
+  const D e0 = p23 * r2 + p01, e1 = p67 * r2 + p45, e2 = r2 * (1.0 / 479001600.0) + p89;
+  const D poly = (e1 * r4 + e0) + e2 * r8;
+  const D p = (r2 * poly + r) + 1.0;
+  // 2^k = 2^k1 2^(k - k1), k1 = round(k / 2); each factor from its exponent
+  // bits: the low 11 bits of (k1 + shift) are k1 + 2^51's tail, + 1023 the bias.
+  const D k1 = (kd * 0.5 + kShift) - kShift, k2 = kd - k1;
+  const D s1 = std::bit_cast<D>((std::bit_cast<U>(k1 + kShift) + 1023u) << 52);
+  const D s2 = std::bit_cast<D>((std::bit_cast<U>(k2 + kShift) + 1023u) << 52);
+  const D y = (p * s1) * s2;
+  const D zero = D{}, inf = D{} + std::numeric_limits<double>::infinity();
+  return x < -708.0 ? zero : (x > 709.782712893384 ? inf : y);
+}
+
+// sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos, y = 0).
+inline void sincos_kernel(double x, double& s_out, double& c_out) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
+  constexpr double kPio2_3 = 2.02226624871116645580e-21;   // the rest
+  const double kd = (x * kTwoOverPi + kShift) - kShift;
+  const double r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
+  const double z = r * r;
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  const double sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const double hz = 0.5 * z;
+  const double w = 1.0 - hz;
+  const double cos_r = w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
+  // Quadrant q = k - 4 round(k / 4) in {-2, -1, 0, 1, 2} (q = -1 is 3 mod 4, -2 is 2).
+  const double q = kd - 4.0 * ((kd * 0.25 + kShift) - kShift);
+  const bool odd = q == 1.0 || q == -1.0;
+  const bool sin_negative = q == 2.0 || q == -2.0 || q == -1.0;
+  const bool cos_negative = q == 1.0 || q == 2.0 || q == -2.0;
+  const double s = odd ? cos_r : sin_r;
+  const double c = odd ? sin_r : cos_r;
+  s_out = sin_negative ? -s : s;
+  c_out = cos_negative ? -c : c;
+}
+
+}  // namespace biped::fast_math
