@@ -72,6 +72,34 @@ inline Vec5 absolute_of(const Vec5& q) {
   return th;
 }
 
+// q = T theta (relative.hpp): q0 = th0, q1 = th0 - th1, q2 = th1 - th2, q3 = th2 + th3, q4 = th3 - th4.
+inline Vec5 relative_of(const Vec5& th) {
+  Vec5 q;
+  q[0] = th[0];
+  q[1] = th[0] - th[1];
+  q[2] = th[1] - th[2];
+  q[3] = th[2] + th[3];
+  q[4] = th[3] - th[4];
+  return q;
+}
+
+// tau_theta = T^T tau_q (tau_q = S^T tau_theta and S = T^-1).
+inline Vec5 absolute_torque_of(const Vec5& tq) {
+  Vec5 tt;
+  tt[0] = tq[0] + tq[1];
+  tt[1] = tq[2] - tq[1];
+  tt[2] = tq[3] - tq[2];
+  tt[3] = tq[3] + tq[4];
+  tt[4] = -tq[4];
+  return tt;
+}
+
+// The true acceleration in q from H theta_dd + B + G = T^T (tau_q - d), q_dd = T theta_dd:
+// the same solution as H_q q_dd + B_q + G_q = tau_q - d (H_q = S^T H S), without forming H_q.
+inline Vec5 true_acceleration(const SpdFactor& H, const Dynamics& d, const Vec5& tau_q, const Vec5& disturbance) {
+  return relative_of(H.solve(absolute_torque_of(tau_q - disturbance) - d.B - d.G));
+}
+
 }  // namespace
 
 ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOptions& opt) : s_(setup), opt_(opt) {
@@ -135,8 +163,7 @@ void ClosedLoopStepper::dynamics(double t, const Vec5& dq, StepEvaluation& ev, b
     s_.nominal->dynamics(ev.trig, dth, d);
     to_relative(d, ev.nominal);
   }
-  Model::dynamics_with(plant_at(t).inertial, s_.plant->gravity(), ev.trig, dth, d);
-  to_relative(d, ev.truth);
+  Model::dynamics_with(plant_at(t).inertial, s_.plant->gravity(), ev.trig, dth, ev.truth);
 }
 
 
@@ -157,7 +184,7 @@ void ClosedLoopStepper::evaluate_at(double t, const GaitSample& ref, const Vec5&
       ev.saturated |= 1u << l;
     }
   }
-  ev.ddq = true_mass.solve(ev.control.tau_q - plant_at(t).disturbance - ev.truth.B - ev.truth.G);
+  ev.ddq = true_acceleration(true_mass, ev.truth, ev.control.tau_q, plant_at(t).disturbance);
 }
 
 void ClosedLoopStepper::evaluate() {
@@ -209,7 +236,7 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
       auto acc = [&](double tt, const Vec5& qq, const Vec5& vv) {
         ev2_.trig = Trig::of(absolute_of(qq));
         dynamics(tt, vv, ev2_, false);  // the held torque needs no nominal model
-        return solve_spd(ev2_.truth.H, tau - plant_at(tt).disturbance - ev2_.truth.B - ev2_.truth.G);
+        return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, tau, plant_at(tt).disturbance);
       };
       const Vec5 a1 = acc(ts, q_new, dq_new);
       const Vec5 qa = q_new + 0.5 * hs * dq_new, va = dq_new + 0.5 * hs * a1;

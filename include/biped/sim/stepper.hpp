@@ -26,7 +26,8 @@ struct StepEvaluation {
   double t = 0.0;
   const GaitSample* ref = nullptr;  // the reference at t (in the stepper's table)
   Trig trig;
-  RelativeDynamics nominal, truth;
+  RelativeDynamics nominal;  // the controller's model, in q (what ControlContext carries)
+  Dynamics truth;            // the true robot, in absolute angles (solved there: no S^T H S)
   ControlOutput control;
   Vec5 ddq = Vec5::Zero();  // true acceleration
   unsigned saturated = 0;   // bit l: u_{l+1} was clipped
