@@ -54,17 +54,20 @@ TEST(WaveletBank, MatchesThePaperFormulaAndEachNetworkForEverySize) {
         for (int rep = 0; rep < 20; ++rep) {
           double x[WaveletBank::kMaxNetworks * WnnParams::kMaxInputs];
           for (double& v : x) v = u(rng);
-          std::vector<double> gamma(static_cast<std::size_t>(networks * nodes) + 8, 12345.0);
+          const int stride = bank.node_stride();
+          ASSERT_GE(stride, nodes);
+          ASSERT_EQ(stride % 4, 0);
+          std::vector<double> gamma(static_cast<std::size_t>(networks * stride) + 8, 12345.0);
           bank.outputs(x, gamma.data());
-          for (std::size_t k = static_cast<std::size_t>(networks * nodes); k < gamma.size(); ++k)
-            ASSERT_EQ(gamma[k], 12345.0) << "wrote past the last node";  // nothing past the end
+          for (std::size_t k = static_cast<std::size_t>(networks * stride); k < gamma.size(); ++k)
+            ASSERT_EQ(gamma[k], 12345.0) << "wrote past the last network";  // nothing past the end
           for (int l = 0; l < networks; ++l) {
             const WaveletNetwork& net = bank.network(l);
             const double* xl = x + l * WnnParams::kMaxInputs;
             std::vector<double> own(static_cast<std::size_t>(nodes)), w(static_cast<std::size_t>(nodes), 0.0);
             net.evaluate(xl, w.data(), own.data());
             for (int j = 0; j < nodes; ++j) {
-              const double g = gamma[static_cast<std::size_t>(l * nodes + j)];
+              const double g = gamma[static_cast<std::size_t>(l * stride + j)];
               const double ref = paper_gamma(net, xl, j);
               // Gamma is O(1) at most (|phi| <= e^-1/2): absolute error, scaled by the factors' size.
               const double scale = std::max(std::abs(ref), 1e-300);
@@ -81,6 +84,25 @@ TEST(WaveletBank, MatchesThePaperFormulaAndEachNetworkForEverySize) {
       }
   report("max error vs paper formula (relative, floor 1e-3)", worst_formula);
   report("max difference vs one network at a time", worst_network);
+}
+
+TEST(WaveletBank, InputsOfAllNetworksMatchEachNetworksOwn) {
+  std::mt19937 rng(9u);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const WnnParams p = params_with(8, 4);  // every kind of input up to the phase
+  const WaveletBank bank(p, 4);
+  for (int rep = 0; rep < 50; ++rep) {
+    WnnSignals sig[4];
+    for (auto& sg : sig) sg = {u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
+    double x[4 * WnnParams::kMaxInputs], own[WnnParams::kMaxInputs];
+    bank.inputs_from(sig, x);
+    for (int l = 0; l < 4; ++l) {
+      bank.network(l).inputs_from(sig[l], own);
+      for (std::size_t i = 0; i < p.inputs.size(); ++i) EXPECT_EQ(x[l * WnnParams::kMaxInputs + i], own[i]);
+      EXPECT_DOUBLE_EQ(own[7], (2.0 * sig[l].phase - 1.0) / p.input_scale[7]);  // the phase in [-1, 1], then scaled
+      EXPECT_DOUBLE_EQ(own[0], sig[l].e / p.input_scale[0]);
+    }
+  }
 }
 
 TEST(WaveletBank, ControllerUsesTheSameDrawsAsSeparateNetworks) {

@@ -73,14 +73,15 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
     // Node outputs of the four networks in one pass (WaveletBank).
     double xin[4 * WnnParams::kMaxInputs];
     double gamma[4 * WnnParams::kMaxNodes];
+    WnnSignals sig[4];
     for (int l = 0; l < 4; ++l) {
       const int j = l + 1;
-      const WnnSignals sig{e[l], de[l], q[j], dq[j], r.q[j], r.dq[j], r.ddq[j], r.phase, q[0], dq[0]};
-      bank_.inputs_from(l, sig, xin + l * WnnParams::kMaxInputs);
+      sig[l] = {e[l], de[l], q[j], dq[j], r.q[j], r.dq[j], r.ddq[j], r.phase, q[0], dq[0]};
     }
+    bank_.inputs_from(sig, xin);
     bank_.outputs(xin, gamma);
     for (int l = 0; l < 4; ++l) {
-      const double* g = gamma + l * nodes_;
+      const double* g = gamma + l * bank_.node_stride();
       const double* w = x.data() + weights_offset(l);
       double* dw = dx.data() + weights_offset(l);
       const double gain = std::abs(s[l]) > p_.dead_zone[l] ? p_.lambda_c[l] * s[l] : 0.0;

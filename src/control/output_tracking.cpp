@@ -78,18 +78,19 @@ void OutputTrackingController::compute(const RelativeDynamics& n, const Vec5& q,
     double gamma[4 * WnnParams::kMaxNodes];
     if (hybrid) {  // the four networks' node outputs in one pass
       double xin[4 * WnnParams::kMaxInputs];
+      WnnSignals sig[4];
       for (int l = 0; l < 4; ++l) {
         const int j = l + 1;
-        const WnnSignals sig{y[l],   dy[l],          q[j],  dq[j], r.hd[l], r.hd1[l] * r.dtau,
-                             r.hd2[l] * r.dtau * r.dtau, r.tau, q[0],  dq[0]};
-        bank_.inputs_from(l, sig, xin + l * WnnParams::kMaxInputs);
+        sig[l] = {y[l],   dy[l],          q[j],  dq[j], r.hd[l], r.hd1[l] * r.dtau,
+                  r.hd2[l] * r.dtau * r.dtau, r.tau, q[0],  dq[0]};
       }
+      bank_.inputs_from(sig, xin);
       bank_.outputs(xin, gamma);
     }
     for (int l = 0; l < 4; ++l) {
       double ups = 0.0, ehat = 0.0;
       if (hybrid) {
-        const double* g = gamma + l * nodes_;
+        const double* g = gamma + l * bank_.node_stride();
         const double* w = x.data() + 4 + l * nodes_;
         double* dw = dx.data() + 4 + l * nodes_;
         for (int k = 0; k < nodes_; ++k) {

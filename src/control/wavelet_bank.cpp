@@ -23,7 +23,7 @@ namespace {
 typedef double Block __attribute__((vector_size(32)));
 typedef std::uint64_t BlockBits __attribute__((vector_size(32)));
 
-inline Block load_block(const double* p) {
+BIPED_KERNEL Block load_block(const double* p) {
   Block b;
   std::memcpy(&b, p, sizeof b);
   return b;
@@ -32,7 +32,7 @@ inline Block load_block(const double* p) {
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-void bank_outputs(const double* x, int inputs, int nets, int nodes, int npad, int stride, const double* centre,
+void bank_outputs(const double* x, int inputs, int nets, int npad, int stride, const double* centre,
                   const double* inv_d, double* gamma) {
   // Blocks of 4 padded nodes run over all networks (block b is network
   // b / per_net's); the table holds an even number of blocks (stride is a
@@ -55,13 +55,10 @@ void bank_outputs(const double* x, int inputs, int nets, int nodes, int npad, in
       sq0 += z0 * z0;  // |z|^2, summed in input order
       sq1 += z1 * z1;
     }
-    const Block g[2] = {prod0 * fast_math::exp_kernel<Block, BlockBits>(-0.5 * sq0),
-                        prod1 * fast_math::exp_kernel<Block, BlockBits>(-0.5 * sq1)};
-    for (int h = 0; h < 2 && b + h < real; ++h) {
-      const int l = (b + h) / per_net, jb = ((b + h) % per_net) * 4;
-      const int len = nodes - jb < 4 ? nodes - jb : 4;
-      for (int k = 0; k < len; ++k) gamma[l * nodes + jb + k] = g[h][k];
-    }
+    const Block g0 = prod0 * fast_math::exp_kernel<Block, BlockBits>(-0.5 * sq0);
+    const Block g1 = prod1 * fast_math::exp_kernel<Block, BlockBits>(-0.5 * sq1);
+    std::memcpy(gamma + 4 * b, &g0, sizeof g0);  // gamma has the table's padded layout
+    if (b + 1 < real) std::memcpy(gamma + 4 * b + 4, &g1, sizeof g1);
   }
 }
 
@@ -73,6 +70,8 @@ WaveletBank::WaveletBank(const WnnParams& p, int networks) {
   for (int l = 0; l < networks; ++l) nets_.emplace_back(p, l);  // validates p
   nodes_ = p.nodes;
   inputs_ = static_cast<int>(p.inputs.size());
+  in_ = p.inputs;
+  for (double sc : p.input_scale) inv_scale_.push_back(1.0 / sc);
   npad_ = (nodes_ + 3) / 4 * 4;
   stride_ = (networks * npad_ + 7) / 8 * 8;  // an even number of blocks (bank_outputs takes pairs)
   const auto stride = static_cast<std::size_t>(stride_);
@@ -89,7 +88,14 @@ WaveletBank::WaveletBank(const WnnParams& p, int networks) {
 
 void WaveletBank::outputs(const double* x, double* gamma) const {
   if (nets_.empty()) return;
-  bank_outputs(x, inputs_, networks(), nodes_, npad_, stride_, centre_.data(), inv_dilation_.data(), gamma);
+  bank_outputs(x, inputs_, networks(), npad_, stride_, centre_.data(), inv_dilation_.data(), gamma);
+}
+
+void WaveletBank::inputs_from(const WnnSignals* sig, double* x) const {
+  for (int l = 0; l < networks(); ++l)
+    for (int p = 0; p < inputs_; ++p)
+      x[l * WnnParams::kMaxInputs + p] =
+          wnn_input_value(sig[l], in_[static_cast<std::size_t>(p)]) * inv_scale_[static_cast<std::size_t>(p)];
 }
 
 }  // namespace biped

@@ -71,7 +71,7 @@ WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) {
   if (!pr.empty()) throw std::invalid_argument("invalid WNN parameters: " + pr.front());
   inputs_ = static_cast<int>(p.inputs.size());
   nodes_ = p.nodes;
-  for (WnnInput in : p.inputs) signal_.push_back(static_cast<int>(in));
+  in_ = p.inputs;
   for (double s : p.input_scale) inv_scale_.push_back(1.0 / s);
   // One generator per joint, seeded from (seed, joint) so networks differ.
   std::seed_seq seq{static_cast<std::uint32_t>(p.seed), static_cast<std::uint32_t>(p.seed >> 32),
@@ -92,17 +92,8 @@ WaveletNetwork::WaveletNetwork(const WnnParams& p, int joint) {
 }
 
 void WaveletNetwork::inputs_from(const WnnSignals& sg, double* x) const {
-  // Indexed by WnnInput (a table of members, not a switch: no branch per input).
-  static constexpr double WnnSignals::*kField[] = {&WnnSignals::e,     &WnnSignals::de,   &WnnSignals::q,
-                                                   &WnnSignals::dq,    &WnnSignals::qd,   &WnnSignals::dqd,
-                                                   &WnnSignals::ddqd,  &WnnSignals::phase, &WnnSignals::q0,
-                                                   &WnnSignals::dq0};
-  constexpr int kPhase = static_cast<int>(WnnInput::Phase);
-  for (int p = 0; p < inputs_; ++p) {
-    const int f = signal_[static_cast<std::size_t>(p)];
-    const double v = sg.*kField[f];
-    x[p] = (f == kPhase ? 2.0 * v - 1.0 : v) * inv_scale_[static_cast<std::size_t>(p)];  // phase: [0, 1] -> [-1, 1]
-  }
+  for (int p = 0; p < inputs_; ++p)
+    x[p] = wnn_input_value(sg, in_[static_cast<std::size_t>(p)]) * inv_scale_[static_cast<std::size_t>(p)];
 }
 
 double WaveletNetwork::evaluate(const double* x, const double* w, double* gamma) const {

@@ -32,17 +32,25 @@ class WaveletBank {
   int networks() const { return static_cast<int>(nets_.size()); }
   int nodes() const { return nodes_; }
   int inputs() const { return inputs_; }
+  // Distance between two networks' first nodes in `outputs`' gamma: nodes()
+  // rounded up to a multiple of 4.
+  int node_stride() const { return npad_; }
   const WaveletNetwork& network(int l) const { return nets_[static_cast<std::size_t>(l)]; }
 
-  // Normalised inputs of network l (row l of the bank's input block, see outputs).
-  void inputs_from(int l, const WnnSignals& sig, double* x) const { nets_[static_cast<std::size_t>(l)].inputs_from(sig, x); }
-  // Node outputs of every network: gamma[l * nodes() + j] = Gamma_j of network
-  // l at its inputs x[l * WnnParams::kMaxInputs ...]. Never allocates.
+  // Normalised inputs of every network, x[l * WnnParams::kMaxInputs + p] from
+  // sig[l] (as WaveletNetwork::inputs_from, for all networks in one call).
+  void inputs_from(const WnnSignals* sig, double* x) const;
+  // Node outputs of every network: gamma[l * node_stride() + j] = Gamma_j of
+  // network l at its inputs x[l * WnnParams::kMaxInputs ...], j < nodes();
+  // the padding entries up to node_stride() are written and meaningless.
+  // gamma must hold networks() * node_stride() values. Never allocates.
   void outputs(const double* x, double* gamma) const;
 
  private:
   std::vector<WaveletNetwork> nets_;
   int nodes_ = 0, inputs_ = 0, npad_ = 0, stride_ = 0;
+  std::vector<WnnInput> in_;      // the networks' inputs (the same for all)
+  std::vector<double> inv_scale_;  // 1 / input_scale
   // inputs x stride_ (networks * npad_ rounded up to a multiple of 8),
   // row-major: entry (p, l * npad_ + j) is node j of network l; padding nodes
   // have centre 0 and 1/d 0 (never stored).

@@ -66,6 +66,18 @@ struct WnnSignals {
   double e, de, q, dq, qd, dqd, ddqd, phase, q0, dq0;
 };
 
+// The value input `in` takes from the signals before scaling (the phase as
+// 2 * phase - 1, in [-1, 1] over the step). A table of members, not a switch:
+// no branch per input.
+inline double wnn_input_value(const WnnSignals& sg, WnnInput in) {
+  static constexpr double WnnSignals::*kField[] = {&WnnSignals::e,    &WnnSignals::de,    &WnnSignals::q,
+                                                   &WnnSignals::dq,   &WnnSignals::qd,    &WnnSignals::dqd,
+                                                   &WnnSignals::ddqd, &WnnSignals::phase, &WnnSignals::q0,
+                                                   &WnnSignals::dq0};
+  const double v = sg.*kField[static_cast<int>(in)];
+  return in == WnnInput::Phase ? 2.0 * v - 1.0 : v;
+}
+
 class WaveletNetwork {
  public:
   // `joint` (0..3) decorrelates the draws of the four per-joint networks.
@@ -85,7 +97,7 @@ class WaveletNetwork {
   double evaluate(const double* x, const double* w, double* gamma) const;
 
  private:
-  std::vector<int> signal_;  // input p reads WnnSignals field signal_[p] (the enum's order)
+  std::vector<WnnInput> in_;
   std::vector<double> inv_scale_;
   int inputs_ = 0, nodes_ = 0;
   std::vector<double> m_;      // nodes x inputs, row-major

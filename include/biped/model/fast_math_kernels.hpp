@@ -14,6 +14,15 @@
 #include <cstdint>
 #include <limits>
 
+// Always inlined: a vector-typed kernel called out of line from an AVX2 clone
+// would meet a copy compiled for another target, with another calling
+// convention for 32-byte vectors (GCC's -Wpsabi note; it crashed).
+#if defined(__GNUC__)
+#define BIPED_KERNEL inline __attribute__((always_inline))
+#else
+#define BIPED_KERNEL inline
+#endif
+
 namespace biped::fast_math {
 
 constexpr double kShift = 0x1.8p52;  // x + shift - shift rounds to an integer
@@ -22,7 +31,7 @@ constexpr double kShift = 0x1.8p52;  // x + shift - shift rounds to an integer
 // vector of them (D = double __attribute__((vector_size(N))), U the matching
 // unsigned vector): the same operations lane by lane, so both round alike.
 template <typename D = double, typename U = std::uint64_t>
-inline D exp_kernel(D x) {
+BIPED_KERNEL D exp_kernel(D x) {
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 significant bits: k ln2_hi exact
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
@@ -55,7 +64,7 @@ inline D exp_kernel(D x) {
 }
 
 // sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos, y = 0).
-inline void sincos_kernel(double x, double& s_out, double& c_out) {
+BIPED_KERNEL void sincos_kernel(double x, double& s_out, double& c_out) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
