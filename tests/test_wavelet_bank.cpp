@@ -63,7 +63,8 @@ TEST(WaveletBank, MatchesThePaperFormulaAndEachNetworkForEverySize) {
             ASSERT_EQ(gamma[k], 12345.0) << "wrote past the last network";  // nothing past the end
           for (int l = 0; l < networks; ++l) {
             const WaveletNetwork& net = bank.network(l);
-            const double* xl = x + l * WnnParams::kMaxInputs;
+            double xl[WnnParams::kMaxInputs];  // network l's inputs, gathered from the input-major x
+            for (int i = 0; i < inputs; ++i) xl[i] = x[i * WaveletBank::kMaxNetworks + l];
             std::vector<double> own(static_cast<std::size_t>(nodes)), w(static_cast<std::size_t>(nodes), 0.0);
             net.evaluate(xl, w.data(), own.data());
             for (int j = 0; j < nodes; ++j) {
@@ -93,12 +94,16 @@ TEST(WaveletBank, InputsOfAllNetworksMatchEachNetworksOwn) {
   const WaveletBank bank(p, 4);
   for (int rep = 0; rep < 50; ++rep) {
     WnnSignals sig[4];
-    for (auto& sg : sig) sg = {u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
-    double x[4 * WnnParams::kMaxInputs], own[WnnParams::kMaxInputs];
-    bank.inputs_from(sig, x);
+    WaveletBank::Signals table;
+    for (int l = 0; l < 4; ++l) {
+      sig[l] = {u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
+      table.set(l, sig[l]);
+    }
+    double x[WaveletBank::kMaxNetworks * WnnParams::kMaxInputs], own[WnnParams::kMaxInputs];
+    bank.inputs_from(table, x);
     for (int l = 0; l < 4; ++l) {
       bank.network(l).inputs_from(sig[l], own);
-      for (std::size_t i = 0; i < p.inputs.size(); ++i) EXPECT_EQ(x[l * WnnParams::kMaxInputs + i], own[i]);
+      for (std::size_t i = 0; i < p.inputs.size(); ++i) EXPECT_EQ(x[i * WaveletBank::kMaxNetworks + l], own[i]);
       EXPECT_DOUBLE_EQ(own[7], (2.0 * sig[l].phase - 1.0) / p.input_scale[7]);  // the phase in [-1, 1], then scaled
       EXPECT_DOUBLE_EQ(own[0], sig[l].e / p.input_scale[0]);
     }

@@ -77,12 +77,12 @@ void OutputTrackingController::compute(const RelativeDynamics& n, const Vec5& q,
     }
     double gamma[4 * WnnParams::kMaxNodes];
     if (hybrid) {  // the four networks' node outputs in one pass
-      double xin[4 * WnnParams::kMaxInputs];
-      WnnSignals sig[4];
+      double xin[WaveletBank::kMaxNetworks * WnnParams::kMaxInputs];
+      WaveletBank::Signals sig;
       for (int l = 0; l < 4; ++l) {
         const int j = l + 1;
-        sig[l] = {y[l],   dy[l],          q[j],  dq[j], r.hd[l], r.hd1[l] * r.dtau,
-                  r.hd2[l] * r.dtau * r.dtau, r.tau, q[0],  dq[0]};
+        sig.set(l, {y[l], dy[l], q[j], dq[j], r.hd[l], r.hd1[l] * r.dtau, r.hd2[l] * r.dtau * r.dtau, r.tau, q[0],
+                    dq[0]});
       }
       bank_.inputs_from(sig, xin);
       bank_.outputs(xin, gamma);

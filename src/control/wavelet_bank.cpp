@@ -14,20 +14,13 @@
 namespace biped {
 namespace {
 
-// Four doubles: one block of nodes (GCC/Clang vector extensions; one AVX2
-// register in the x86-64-v3 clone, two SSE2 registers otherwise). The
-// exponential is a chain of 13 dependent multiply-adds, so its latency, not
-// the arithmetic, sets the cost: the loop takes two blocks at a time, written
-// out, so their chains interleave (measured: a generic 8-wide vector instead
-// made GCC 12 spill every operation and was 1.5x slower).
-typedef double Block __attribute__((vector_size(32)));
-typedef std::uint64_t BlockBits __attribute__((vector_size(32)));
-
-BIPED_KERNEL Block load_block(const double* p) {
-  Block b;
-  std::memcpy(&b, p, sizeof b);
-  return b;
-}
+// A block of 4 nodes is one Block4 (fast_math_kernels.hpp). The exponential
+// is a chain of dependent multiply-adds, so its latency, not the arithmetic,
+// sets the cost: the loop takes two blocks at a time, written out, so their
+// chains interleave (measured: a generic 8-wide vector instead made GCC 12
+// spill every operation and was 1.5x slower).
+using fast_math::Block4;
+using fast_math::load4;
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -42,23 +35,22 @@ void bank_outputs(const double* x, int inputs, int nets, int npad, int stride, c
   const int real = nets * per_net;
   for (int b = 0; b < real; b += 2) {
     const int l0 = b / per_net, l1 = b + 1 < real ? (b + 1) / per_net : l0;
-    const double* x0 = x + l0 * WnnParams::kMaxInputs;
-    const double* x1 = x + l1 * WnnParams::kMaxInputs;
-    Block prod0 = Block{} + 1.0, prod1 = prod0, sq0 = Block{}, sq1 = Block{};
+    Block4 prod0 = Block4{} + 1.0, prod1 = prod0, sq0 = Block4{}, sq1 = Block4{};
     for (int q = 0; q < inputs; ++q) {
       const double* m = centre + q * stride + 4 * b;
       const double* id = inv_d + q * stride + 4 * b;
-      const Block z0 = (x0[q] - load_block(m)) * load_block(id);
-      const Block z1 = (x1[q] - load_block(m + 4)) * load_block(id + 4);
+      const double* xq = x + q * WaveletBank::kMaxNetworks;
+      const Block4 z0 = (xq[l0] - load4(m)) * load4(id);
+      const Block4 z1 = (xq[l1] - load4(m + 4)) * load4(id + 4);
       prod0 *= -z0;  // prod_p -z_p
       prod1 *= -z1;
       sq0 += z0 * z0;  // |z|^2, summed in input order
       sq1 += z1 * z1;
     }
-    const Block g0 = prod0 * fast_math::exp_kernel<Block, BlockBits>(-0.5 * sq0);
-    const Block g1 = prod1 * fast_math::exp_kernel<Block, BlockBits>(-0.5 * sq1);
-    std::memcpy(gamma + 4 * b, &g0, sizeof g0);  // gamma has the table's padded layout
-    if (b + 1 < real) std::memcpy(gamma + 4 * b + 4, &g1, sizeof g1);
+    const Block4 g0 = prod0 * fast_math::exp_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq0);
+    const Block4 g1 = prod1 * fast_math::exp_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq1);
+    fast_math::store4(gamma + 4 * b, g0);  // gamma has the table's padded layout
+    if (b + 1 < real) fast_math::store4(gamma + 4 * b + 4, g1);
   }
 }
 
@@ -91,11 +83,14 @@ void WaveletBank::outputs(const double* x, double* gamma) const {
   bank_outputs(x, inputs_, networks(), npad_, stride_, centre_.data(), inv_dilation_.data(), gamma);
 }
 
-void WaveletBank::inputs_from(const WnnSignals* sig, double* x) const {
-  for (int l = 0; l < networks(); ++l)
-    for (int p = 0; p < inputs_; ++p)
-      x[l * WnnParams::kMaxInputs + p] =
-          wnn_input_value(sig[l], in_[static_cast<std::size_t>(p)]) * inv_scale_[static_cast<std::size_t>(p)];
+void WaveletBank::inputs_from(const Signals& sig, double* x) const {
+  static_assert(kMaxNetworks == 4, "one Block4 per input");
+  for (int p = 0; p < inputs_; ++p) {
+    const WnnInput in = in_[static_cast<std::size_t>(p)];
+    Block4 v = load4(sig.v[static_cast<int>(in)]);
+    if (in == WnnInput::Phase) v = 2.0 * v - 1.0;  // [0, 1] -> [-1, 1], as wnn_input_value
+    fast_math::store4(x + p * kMaxNetworks, v * inv_scale_[static_cast<std::size_t>(p)]);
+  }
 }
 
 }  // namespace biped

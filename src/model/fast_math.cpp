@@ -33,6 +33,7 @@ namespace {
 
 using fast_math::exp_kernel;
 using fast_math::sincos_kernel;
+using fast_math::Block4;
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))

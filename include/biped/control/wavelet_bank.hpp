@@ -20,9 +20,23 @@
 
 namespace biped {
 
+inline constexpr int kWnnSignalKinds = 10;  // the WnnInput enumerators
+
 class WaveletBank {
  public:
   static constexpr int kMaxNetworks = 4;  // one per actuated joint
+
+  // The signals of every network, by kind: v[static_cast<int>(WnnInput::X)][l]
+  // is signal X of network l (the phase as in WnnSignals, in [0, 1]). Kind-major,
+  // so scaling one input for all networks is one 4-wide operation.
+  struct Signals {
+    double v[kWnnSignalKinds][kMaxNetworks];
+    // Network l's column from one joint's signals (inline: the member table
+    // folds away and this is ten stores).
+    void set(int l, const WnnSignals& sg) {
+      for (int k = 0; k < kWnnSignalKinds; ++k) v[k][l] = wnn_signal(sg, static_cast<WnnInput>(k));
+    }
+  };
 
   WaveletBank() = default;  // no networks
   // Throws std::invalid_argument for invalid parameters (as WaveletNetwork)
@@ -37,19 +51,20 @@ class WaveletBank {
   int node_stride() const { return npad_; }
   const WaveletNetwork& network(int l) const { return nets_[static_cast<std::size_t>(l)]; }
 
-  // Normalised inputs of every network, x[l * WnnParams::kMaxInputs + p] from
-  // sig[l] (as WaveletNetwork::inputs_from, for all networks in one call).
-  void inputs_from(const WnnSignals* sig, double* x) const;
+  // Normalised inputs of every network, input-major: x[p * kMaxNetworks + l]
+  // is input p of network l, as WaveletNetwork::inputs_from gives it. x holds
+  // inputs() * kMaxNetworks values.
+  void inputs_from(const Signals& sig, double* x) const;
   // Node outputs of every network: gamma[l * node_stride() + j] = Gamma_j of
-  // network l at its inputs x[l * WnnParams::kMaxInputs ...], j < nodes();
-  // the padding entries up to node_stride() are written and meaningless.
+  // network l at the inputs x (the layout of inputs_from), j < nodes(); the
+  // padding entries up to node_stride() are written and meaningless.
   // gamma must hold networks() * node_stride() values. Never allocates.
   void outputs(const double* x, double* gamma) const;
 
  private:
   std::vector<WaveletNetwork> nets_;
   int nodes_ = 0, inputs_ = 0, npad_ = 0, stride_ = 0;
-  std::vector<WnnInput> in_;      // the networks' inputs (the same for all)
+  std::vector<WnnInput> in_;       // the networks' inputs (the same for all)
   std::vector<double> inv_scale_;  // 1 / input_scale
   // inputs x stride_ (networks * npad_ rounded up to a multiple of 8),
   // row-major: entry (p, l * npad_ + j) is node j of network l; padding nodes

@@ -66,15 +66,18 @@ struct WnnSignals {
   double e, de, q, dq, qd, dqd, ddqd, phase, q0, dq0;
 };
 
-// The value input `in` takes from the signals before scaling (the phase as
-// 2 * phase - 1, in [-1, 1] over the step). A table of members, not a switch:
-// no branch per input.
-inline double wnn_input_value(const WnnSignals& sg, WnnInput in) {
+// The signal of kind `in` (a table of members, not a switch: no branch).
+inline double wnn_signal(const WnnSignals& sg, WnnInput in) {
   static constexpr double WnnSignals::*kField[] = {&WnnSignals::e,    &WnnSignals::de,    &WnnSignals::q,
                                                    &WnnSignals::dq,   &WnnSignals::qd,    &WnnSignals::dqd,
                                                    &WnnSignals::ddqd, &WnnSignals::phase, &WnnSignals::q0,
                                                    &WnnSignals::dq0};
-  const double v = sg.*kField[static_cast<int>(in)];
+  return sg.*kField[static_cast<int>(in)];
+}
+// The value input `in` takes before scaling: the signal, the phase as
+// 2 * phase - 1 (in [-1, 1] over the step).
+inline double wnn_input_value(const WnnSignals& sg, WnnInput in) {
+  const double v = wnn_signal(sg, in);
   return in == WnnInput::Phase ? 2.0 * v - 1.0 : v;
 }
 

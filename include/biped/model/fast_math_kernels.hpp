@@ -12,6 +12,7 @@
 // picks the same clone (results are reproducible there, bit for bit).
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 // Always inlined: a vector-typed kernel called out of line from an AVX2 clone
@@ -63,34 +64,50 @@ BIPED_KERNEL D exp_kernel(D x) {
   return x < -708.0 ? zero : (x > 709.782712893384 ? inf : y);
 }
 
-// sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos, y = 0).
-BIPED_KERNEL void sincos_kernel(double x, double& s_out, double& c_out) {
+// sin(x), cos(x): reduction to |r| <= pi/4, then the fdlibm __kernel_sin /
+// __kernel_cos polynomials (y = 0) and the quadrant. D = double, or a vector
+// of doubles (Block4), lane by lane.
+template <typename D = double>
+BIPED_KERNEL void sincos_kernel(D x, D& s_out, D& c_out) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
   constexpr double kPio2_3 = 2.02226624871116645580e-21;   // the rest
-  const double kd = (x * kTwoOverPi + kShift) - kShift;
-  const double r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
-  const double z = r * r;
+  const D kd = (x * kTwoOverPi + kShift) - kShift;
+  const D r = ((x - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
+  const D z = r * r;
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  const double sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+  const D sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const double hz = 0.5 * z;
-  const double w = 1.0 - hz;
-  const double cos_r = w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
+  const D hz = 0.5 * z;
+  const D w = 1.0 - hz;
+  const D cos_r = w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
   // Quadrant q = k - 4 round(k / 4) in {-2, -1, 0, 1, 2} (q = -1 is 3 mod 4, -2 is 2).
-  const double q = kd - 4.0 * ((kd * 0.25 + kShift) - kShift);
-  const bool odd = q == 1.0 || q == -1.0;
-  const bool sin_negative = q == 2.0 || q == -2.0 || q == -1.0;
-  const bool cos_negative = q == 1.0 || q == 2.0 || q == -2.0;
-  const double s = odd ? cos_r : sin_r;
-  const double c = odd ? sin_r : cos_r;
+  // `|` of the comparisons (not `||`) so the same code serves vector masks.
+  const D q = kd - 4.0 * ((kd * 0.25 + kShift) - kShift);
+  const auto odd = (q == 1.0) | (q == -1.0);
+  const auto sin_negative = (q == 2.0) | (q == -2.0) | (q == -1.0);
+  const auto cos_negative = (q == 1.0) | (q == 2.0) | (q == -2.0);
+  const D s = odd ? cos_r : sin_r;
+  const D c = odd ? sin_r : cos_r;
   s_out = sin_negative ? -s : s;
   c_out = cos_negative ? -c : c;
 }
+
+// Four doubles in one vector (GCC/Clang vector extensions): one AVX2
+// register in an x86-64-v3 clone, two SSE2 registers otherwise.
+typedef double Block4 __attribute__((vector_size(32)));
+typedef std::uint64_t Block4Bits __attribute__((vector_size(32)));
+
+BIPED_KERNEL Block4 load4(const double* p) {
+  Block4 b;
+  std::memcpy(&b, p, sizeof b);
+  return b;
+}
+BIPED_KERNEL void store4(double* p, const Block4& b) { std::memcpy(p, &b, sizeof b); }
 
 }  // namespace biped::fast_math
