@@ -102,6 +102,35 @@ TEST(Model, UnrolledSpdSolveMatchesEigenLlt) {
   EXPECT_TRUE(solve_spd(with_nan, Vec5::Ones()).array().isNaN().all());
 }
 
+// The closed loop evaluates the nominal model and the true plant in one call
+// that shares the state's trigonometric products: it must give exactly what
+// two separate evaluations give.
+TEST(Model, TwoModelsAtOneStateEqualTwoEvaluations) {
+  std::mt19937 rng(3u);
+  const Model a(ModelParams::paper());
+  ModelParams pb = ModelParams::paper();
+  for (auto& l : pb.link) {
+    l.mass_kg *= 1.7;
+    l.length_m *= 0.9;
+  }
+  pb.gravity_mps2 = 9.7;
+  const Model b(pb);
+  for (int k = 0; k < 100; ++k) {
+    const Trig t = Trig::of(uniform_vec(rng, -kPi, kPi));
+    const Vec5 dth = uniform_vec(rng, -5.0, 5.0);
+    Dynamics da, db, sa, sb;
+    Model::dynamics_with(a.inertial(), 9.81, da, b.inertial(), 9.7, db, t, dth);
+    Model::dynamics_with(a.inertial(), 9.81, t, dth, sa);
+    b.dynamics(t, dth, sb);
+    EXPECT_EQ(da.H, sa.H);
+    EXPECT_EQ(da.B, sa.B);
+    EXPECT_EQ(da.G, sa.G);
+    EXPECT_EQ(db.H, sb.H);
+    EXPECT_EQ(db.B, sb.B);
+    EXPECT_EQ(db.G, sb.G);
+  }
+}
+
 // The vectorised sin/cos behind Trig::of (src/model/fast_math.cpp) against
 // libm: link-angle range, a wide range, lengths that exercise the vector
 // tails, quadrant boundaries, and the libm fallback for huge / non-finite input.

@@ -81,36 +81,68 @@ void Model::dynamics(const Trig& t, const Vec5& dth, Dynamics& out) const {
   dynamics_with(k_, p_.gravity_mps2, t, dth, out);
 }
 
-void Model::dynamics_with(const Inertial& k, double g, const Trig& t, const Vec5& dth, Dynamics& out) {
-  // Both loops unrolled (`#pragma GCC unroll`) so the pair indices are
-  // constants and B accumulates in registers: GCC otherwise keeps the table
-  // loop, ~3x the instructions (callgrind: 386 -> 1xx per call).
-  double w2[5], b[5];
+namespace {
+
+// What H, B, G take from the state alone: cos / sin of (theta_i - sigma theta_j)
+// for the coupled pairs, sin theta_i for G, dtheta_i^2 for B. Shared by every
+// model evaluated at the same state (the nominal and the true robot).
+struct StateProducts {
+  double cij[8], sij[8], w2[5], s[5];
+  StateProducts(const Trig& t, const Vec5& dth) {
+#pragma GCC unroll 8
+    for (int c = 0; c < 8; ++c) {
+      const int i = kPairs[c].i, j = kPairs[c].j;
+      const double sg = kPairs[c].sigma;
+      cij[c] = t.c[i] * t.c[j] + sg * t.s[i] * t.s[j];
+      sij[c] = t.s[i] * t.c[j] - sg * t.c[i] * t.s[j];
+    }
+#pragma GCC unroll 5
+    for (int i = 0; i < 5; ++i) {
+      w2[i] = dth[i] * dth[i];
+      s[i] = t.s[i];
+    }
+  }
+};
+
+// H, B, G of one set of inertial constants from the shared products. Loops
+// unrolled (`#pragma GCC unroll`) so the pair indices are constants and B
+// accumulates in registers: GCC otherwise keeps the table loop (callgrind:
+// 386 -> ~240 instructions per evaluation).
+inline void fill_dynamics(const Model::Inertial& k, double g, const StateProducts& sp, Dynamics& out) {
+  double b[5];
 #pragma GCC unroll 5
   for (int i = 0; i < 5; ++i) {
-    w2[i] = dth[i] * dth[i];
     b[i] = 0.0;
     out.H(i, i) = k.h_diag[i];
-    out.G[i] = -g * k.mu[i] * kLinkUp[i] * t.s[i];
+    out.G[i] = -g * k.mu[i] * kLinkUp[i] * sp.s[i];
   }
   out.H(2, 3) = out.H(3, 2) = 0.0;
   out.H(2, 4) = out.H(4, 2) = 0.0;
 #pragma GCC unroll 8
   for (int c = 0; c < 8; ++c) {
     const int i = kPairs[c].i, j = kPairs[c].j;
-    const double sg = kPairs[c].sigma;
-    // cos / sin of (theta_i - sigma theta_j)
-    const double cij = t.c[i] * t.c[j] + sg * t.s[i] * t.s[j];
-    const double sij = t.s[i] * t.c[j] - sg * t.c[i] * t.s[j];
-    const double hij = k.coupling[c] * cij;
+    const double hij = k.coupling[c] * sp.cij[c];
     out.H(i, j) = hij;
     out.H(j, i) = hij;
     // B_i = sum_j dH_ij/dtheta_j * dtheta_j^2 (MODEL.md §2)
-    b[i] += k.coupling[c] * sg * sij * w2[j];
-    b[j] -= k.coupling[c] * sij * w2[i];
+    b[i] += k.coupling[c] * kPairs[c].sigma * sp.sij[c] * sp.w2[j];
+    b[j] -= k.coupling[c] * sp.sij[c] * sp.w2[i];
   }
 #pragma GCC unroll 5
   for (int i = 0; i < 5; ++i) out.B[i] = b[i];
+}
+
+}  // namespace
+
+void Model::dynamics_with(const Inertial& k, double g, const Trig& t, const Vec5& dth, Dynamics& out) {
+  fill_dynamics(k, g, StateProducts(t, dth), out);
+}
+
+void Model::dynamics_with(const Inertial& ka, double ga, Dynamics& a, const Inertial& kb, double gb, Dynamics& b,
+                          const Trig& t, const Vec5& dth) {
+  const StateProducts sp(t, dth);
+  fill_dynamics(ka, ga, sp, a);
+  fill_dynamics(kb, gb, sp, b);
 }
 
 Dynamics Model::dynamics(const Vec5& theta, const Vec5& dtheta) const {

@@ -158,12 +158,14 @@ RunStatus ClosedLoopStepper::reset(const InitialState& x0, std::string& why) {
 
 void ClosedLoopStepper::dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal) {
   const Vec5 dth = absolute_of(dq);
-  Dynamics d;
   if (with_nominal) {
-    s_.nominal->dynamics(ev.trig, dth, d);
+    Dynamics d;
+    Model::dynamics_with(s_.nominal->inertial(), s_.nominal->params().gravity_mps2, d, plant_at(t).inertial,
+                         s_.plant->gravity(), ev.truth, ev.trig, dth);
     to_relative(d, ev.nominal);
+  } else {
+    Model::dynamics_with(plant_at(t).inertial, s_.plant->gravity(), ev.trig, dth, ev.truth);
   }
-  Model::dynamics_with(plant_at(t).inertial, s_.plant->gravity(), ev.trig, dth, ev.truth);
 }
 
 

@@ -67,6 +67,10 @@ class Model {
   // dynamics with other inertial constants (same kinematics and gravity).
   static void dynamics_with(const Inertial& k, double gravity, const Trig& trig, const Vec5& dtheta,
                             Dynamics& out);
+  // Two robots at the same state (the nominal model and the true plant), the
+  // state's trigonometric products computed once.
+  static void dynamics_with(const Inertial& ka, double gravity_a, Dynamics& a, const Inertial& kb,
+                            double gravity_b, Dynamics& b, const Trig& trig, const Vec5& dtheta);
 
   const ModelParams& params() const { return p_; }
   double total_mass() const { return k_.total_mass; }
