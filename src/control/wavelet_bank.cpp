@@ -54,6 +54,21 @@ void bank_outputs(const double* x, int inputs, int nets, int npad, int stride, c
   }
 }
 
+// x[p * 4 + l] = input p of network l: one 4-wide operation per input (in
+// the AVX2 clone one register; GCC's SSE2 lowering of the 32-byte vector goes
+// through the stack, ~3x the instructions).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void scale_inputs(const double* signals, const WnnInput* in, const double* inv_scale, int inputs, double* x) {
+  static_assert(WaveletBank::kMaxNetworks == 4, "one Block4 per input");
+  for (int p = 0; p < inputs; ++p) {
+    Block4 v = load4(signals + static_cast<int>(in[p]) * WaveletBank::kMaxNetworks);
+    if (in[p] == WnnInput::Phase) v = 2.0 * v - 1.0;  // [0, 1] -> [-1, 1], as wnn_input_value
+    fast_math::store4(x + p * WaveletBank::kMaxNetworks, v * inv_scale[p]);
+  }
+}
+
 }  // namespace
 
 WaveletBank::WaveletBank(const WnnParams& p, int networks) {
@@ -84,13 +99,7 @@ void WaveletBank::outputs(const double* x, double* gamma) const {
 }
 
 void WaveletBank::inputs_from(const Signals& sig, double* x) const {
-  static_assert(kMaxNetworks == 4, "one Block4 per input");
-  for (int p = 0; p < inputs_; ++p) {
-    const WnnInput in = in_[static_cast<std::size_t>(p)];
-    Block4 v = load4(sig.v[static_cast<int>(in)]);
-    if (in == WnnInput::Phase) v = 2.0 * v - 1.0;  // [0, 1] -> [-1, 1], as wnn_input_value
-    fast_math::store4(x + p * kMaxNetworks, v * inv_scale_[static_cast<std::size_t>(p)]);
-  }
+  scale_inputs(sig.v[0], in_.data(), inv_scale_.data(), inputs_, x);
 }
 
 }  // namespace biped
