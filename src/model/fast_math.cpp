@@ -39,6 +39,14 @@ using fast_math::Block4;
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 void sincos_vector(const double* x, double* s, double* c, int n) {
+  if (n == 5) {  // the five link angles (Trig::of): one 4-wide block and one scalar, no loop
+    Block4 sb, cb;
+    sincos_kernel(fast_math::load4(x), sb, cb);
+    fast_math::store4(s, sb);
+    fast_math::store4(c, cb);
+    sincos_kernel(x[4], s[4], c[4]);
+    return;
+  }
   for (int i = 0; i < n; ++i) sincos_kernel(x[i], s[i], c[i]);
 }
 
