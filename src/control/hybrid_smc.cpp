@@ -76,14 +76,21 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
   double ups_hat[4] = {0.0, 0.0, 0.0, 0.0};
   double wnorm2 = 0.0;
   if (p_.observer) {
-    // Node outputs of the four networks in one pass (WaveletBank).
+    // Node outputs of the four networks in one pass (WaveletBank); the
+    // signals go in by kind, four joints at a time.
+    WaveletBank::Signals sig;
+    sig.set(WnnInput::Error, e);
+    sig.set(WnnInput::ErrorRate, de);
+    sig.set(WnnInput::Position, q.data() + 1);
+    sig.set(WnnInput::Velocity, dq.data() + 1);
+    sig.set(WnnInput::RefPosition, r.q.data() + 1);
+    sig.set(WnnInput::RefVelocity, r.dq.data() + 1);
+    sig.set(WnnInput::RefAcceleration, ddqd);
+    sig.set_all(WnnInput::Phase, r.phase);
+    sig.set_all(WnnInput::AnklePosition, q[0]);
+    sig.set_all(WnnInput::AnkleVelocity, dq[0]);
     double xin[WaveletBank::kMaxNetworks * WnnParams::kMaxInputs];
     double gamma[WaveletBank::kMaxNetworks * WnnParams::kMaxNodes];
-    WaveletBank::Signals sig;
-    for (int l = 0; l < 4; ++l) {
-      const int j = l + 1;
-      sig.set(l, {e[l], de[l], q[j], dq[j], r.q[j], r.dq[j], ddqd[l], r.phase, q[0], dq[0]});
-    }
     bank_.inputs_from(sig, xin);
     bank_.outputs(xin, gamma);
     const int n_nodes = nodes_;
@@ -98,28 +105,33 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
         for (int n = 0; n < n_nodes; ++n) {
           y += w[n] * g[n];
           dw[n] = gain * g[n] - leak * w[n];
+          wnorm2 += w[n] * w[n];
         }
       } else {
         for (int n = 0; n < n_nodes; ++n) {
           y += w[n] * g[n];
           dw[n] = gain * g[n];
+          wnorm2 += w[n] * w[n];
         }
       }
       ups_hat[l] = y;
     }
-    const double* w = xs + weights_offset(0);
-    for (int i = 0; i < 4 * n_nodes; ++i) wnorm2 += w[i] * w[i];
   }
+  double e_hat[4] = {0.0, 0.0, 0.0, 0.0}, de_hat[4] = {0.0, 0.0, 0.0, 0.0};
+  if (p_.compensator)
+    for (int l = 0; l < 4; ++l) {
+      e_hat[l] = xs[eh + l];
+      de_hat[l] = p_.lambda_e[l] * std::abs(s[l]);
+    }
   Vec4 Ua;
   for (int l = 0; l < 4; ++l) {
-    const double e_hat = p_.compensator ? xs[eh + l] : 0.0;
-    Ua[l] = ddqd[l] - p_.lambda1[l] * de[l] - p_.lambda2[l] * e[l] - ups_hat[l] - (e_hat + p_.k[l]) * sat(s[l] / p_.phi);
+    Ua[l] = ddqd[l] - p_.lambda1[l] * de[l] - p_.lambda2[l] * e[l] - ups_hat[l] - (e_hat[l] + p_.k[l]) * sat(s[l] / p_.phi);
     dxs[l] = e[l];
-    dxs[eh + l] = p_.compensator ? p_.lambda_e[l] * std::abs(s[l]) : 0.0;
-    out.s[l] = s[l];
-    out.upsilon_hat[l] = ups_hat[l];
-    out.e_hat[l] = e_hat;
+    dxs[eh + l] = de_hat[l];
   }
+  out.s = Eigen::Map<const Vec4>(s);
+  out.upsilon_hat = Eigen::Map<const Vec4>(ups_hat);
+  out.e_hat = Eigen::Map<const Vec4>(e_hat);
   out.wnn_weight_norm = std::sqrt(wnorm2);
   close_unactuated_row(*ctx.nominal, Ua, out.U, out.tau_q);
 }

@@ -36,6 +36,13 @@ class WaveletBank {
     void set(int l, const WnnSignals& sg) {
       for (int k = 0; k < kWnnSignalKinds; ++k) v[k][l] = wnn_signal(sg, static_cast<WnnInput>(k));
     }
+    // Signal `kind` of every network at once: four values, or one for all.
+    void set(WnnInput kind, const double* four) {
+      for (int l = 0; l < kMaxNetworks; ++l) v[static_cast<int>(kind)][l] = four[l];
+    }
+    void set_all(WnnInput kind, double value) {
+      for (int l = 0; l < kMaxNetworks; ++l) v[static_cast<int>(kind)][l] = value;
+    }
   };
 
   WaveletBank() = default;  // no networks
