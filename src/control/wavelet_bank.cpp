@@ -40,12 +40,13 @@ void bank_outputs(const double* x, int inputs, int nets, int npad, int stride, c
       const double* m = centre + q * stride + 4 * b;
       const double* id = inv_d + q * stride + 4 * b;
       const double* xq = x + q * WaveletBank::kMaxNetworks;
-      const Block4 z0 = (xq[l0] - load4(m)) * load4(id);
-      const Block4 z1 = (xq[l1] - load4(m + 4)) * load4(id + 4);
-      prod0 *= -z0;  // prod_p -z_p
-      prod1 *= -z1;
-      sq0 += z0 * z0;  // |z|^2, summed in input order
-      sq1 += z1 * z1;
+      // -z = (m - x) / d, exactly the negated (x - m) / d: the factor -z directly.
+      const Block4 nz0 = (load4(m) - xq[l0]) * load4(id);
+      const Block4 nz1 = (load4(m + 4) - xq[l1]) * load4(id + 4);
+      prod0 *= nz0;  // prod_p -z_p
+      prod1 *= nz1;
+      sq0 += nz0 * nz0;  // |z|^2, summed in input order
+      sq1 += nz1 * nz1;
     }
     const Block4 g0 = prod0 * fast_math::exp_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq0);
     const Block4 g1 = prod1 * fast_math::exp_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq1);

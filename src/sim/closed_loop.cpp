@@ -207,21 +207,28 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
   };
   Vec5 q_new, dq_new;
   if (opt_.mode == SimMode::Continuous) {
+    // Stage k + 1's position is q + c v_k, known before stage k runs, so its
+    // sines and cosines are taken one stage early: their latency then overlaps
+    // stage k instead of delaying stage k + 1's dynamics (same values).
     const Vec5& kq1 = dq_;
     const Vec5 kv1 = ev_.ddq;
     axpy(xt_, k1_, 0.5 * h);
     const Vec5 q2 = q_ + 0.5 * h * kq1, v2 = dq_ + 0.5 * h * kv1;
+    const Vec5 q3 = q_ + 0.5 * h * v2;
     ev2_.trig = Trig::of(absolute_of(q2));
+    const Trig trig3 = Trig::of(absolute_of(q3));
     evaluate_at(t + 0.5 * h, table_->midpoint(n_), q2, v2, xt_, ev2_, k2_);
     const Vec5 kq2 = v2, kv2 = ev2_.ddq;
     axpy(xt_, k2_, 0.5 * h);
-    const Vec5 q3 = q_ + 0.5 * h * kq2, v3 = dq_ + 0.5 * h * kv2;
-    ev2_.trig = Trig::of(absolute_of(q3));
+    const Vec5 v3 = dq_ + 0.5 * h * kv2;
+    const Vec5 q4 = q_ + h * v3;
+    const Trig trig4 = Trig::of(absolute_of(q4));
+    ev2_.trig = trig3;
     evaluate_at(t + 0.5 * h, table_->midpoint(n_), q3, v3, xt_, ev2_, k3_);
     const Vec5 kq3 = v3, kv3 = ev2_.ddq;
     axpy(xt_, k3_, h);
-    const Vec5 q4 = q_ + h * kq3, v4 = dq_ + h * kv3;
-    ev2_.trig = Trig::of(absolute_of(q4));
+    const Vec5 v4 = dq_ + h * kv3;
+    ev2_.trig = trig4;
     evaluate_at(t_next, table_->start(n_ + 1), q4, v4, xt_, ev2_, k4_);
     const Vec5 kq4 = v4, kv4 = ev2_.ddq;
     q_new = q_ + (h / 6.0) * (kq1 + 2.0 * kq2 + 2.0 * kq3 + kq4);
