@@ -10,6 +10,7 @@
 
 #include "biped/control/hybrid_smc.hpp"
 #include "biped/control/wavelet_bank.hpp"
+#include "biped/model/fast_math_kernels.hpp"
 #include "support.hpp"
 
 namespace biped {
@@ -121,6 +122,24 @@ TEST(WaveletBank, ControllerUsesTheSameDrawsAsSeparateNetworks) {
         EXPECT_EQ(ctrl.network(l).inverse_dilation(j, p), alone.inverse_dilation(j, p));
       }
   }
+}
+
+// The bank's exponential for x <= 0 (no overflow path, one scale factor)
+// against the general kernel, which tests/test_controllers.cpp checks
+// against std::exp: equal bit for bit wherever both apply.
+TEST(WaveletBank, NonPositiveExpEqualsTheGeneralKernel) {
+  std::mt19937_64 g(17u);
+  std::uniform_real_distribution<double> wide(-745.0, 0.0), wnn(-60.0, 0.0);
+  for (int k = 0; k < 200000; ++k) {
+    const double x = k % 2 ? wide(g) : wnn(g);
+    ASSERT_EQ(fast_math::exp_nonpositive_kernel(x), fast_math::exp_kernel(x)) << "x = " << x;
+  }
+  for (double x : {0.0, -0.0, -1e-300, -708.0, -708.0000001, -709.0, -1e308, -HUGE_VAL})
+    EXPECT_EQ(fast_math::exp_nonpositive_kernel(x), fast_math::exp_kernel(x)) << "x = " << x;
+  EXPECT_TRUE(std::isnan(fast_math::exp_nonpositive_kernel(std::nan(""))));
+  const fast_math::Block4 v = {-0.5, -3.0, -700.0, -800.0};
+  const fast_math::Block4 e = fast_math::exp_nonpositive_kernel<fast_math::Block4, fast_math::Block4Bits>(v);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(e[i], fast_math::exp_kernel(v[i]));  // lanes as scalars
 }
 
 TEST(WaveletBank, RejectsMoreNetworksThanJoints) {

@@ -48,8 +48,8 @@ void bank_outputs(const double* x, int inputs, int nets, int npad, int stride, c
       sq0 += nz0 * nz0;  // |z|^2, summed in input order
       sq1 += nz1 * nz1;
     }
-    const Block4 g0 = prod0 * fast_math::exp_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq0);
-    const Block4 g1 = prod1 * fast_math::exp_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq1);
+    const Block4 g0 = prod0 * fast_math::exp_nonpositive_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq0);
+    const Block4 g1 = prod1 * fast_math::exp_nonpositive_kernel<Block4, fast_math::Block4Bits>(-0.5 * sq1);
     fast_math::store4(gamma + 4 * b, g0);  // gamma has the table's padded layout
     if (b + 1 < real) fast_math::store4(gamma + 4 * b + 4, g1);
   }

@@ -28,17 +28,15 @@ namespace biped::fast_math {
 
 constexpr double kShift = 0x1.8p52;  // x + shift - shift rounds to an integer
 
-// exp for one double (D = double, U = std::uint64_t) or for a GCC/Clang
-// vector of them (D = double __attribute__((vector_size(N))), U the matching
-// unsigned vector): the same operations lane by lane, so both round alike.
-template <typename D = double, typename U = std::uint64_t>
-BIPED_KERNEL D exp_kernel(D x) {
+// exp(x) = 2^k exp(r) after the reduction below: k (as a double) and exp(r).
+// D = double (U = std::uint64_t) or a GCC/Clang vector of doubles (U the
+// matching unsigned vector): the same operations lane by lane.
+template <typename D>
+BIPED_KERNEL D exp_reduced(D xc, D& kd) {
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 significant bits: k ln2_hi exact
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
-  const D lo = D{} + -708.0, hi = D{} + 710.0;  // D{} + v: v in every lane
-  const D xc = x < -708.0 ? lo : (x > 710.0 ? hi : x);
-  const D kd = (xc * kLog2e + kShift) - kShift;
+  kd = (xc * kLog2e + kShift) - kShift;
   const D r = (xc - kd * kLn2Hi) - kd * kLn2Lo;
   // exp(r) = 1 + (r + r^2 P(r)), P(r) = sum_{k=0..10} r^k / (k + 2)!, P by
   // Estrin's scheme: depth 4 instead of Horner's 11 dependent steps (the
@@ -54,14 +52,40 @@ BIPED_KERNEL D exp_kernel(D x) {
   const D e0 = p23 * r2 + p01, e1 = p67 * r2 + p45, e2 = r2 * (1.0 / 479001600.0) + p89;
   const D poly = (e1 * r4 + e0) + e2 * r8;
   const D p = (r2 * poly + r) + 1.0;
-  // 2^k = 2^k1 2^(k - k1), k1 = round(k / 2); each factor from its exponent
-  // bits: the low 11 bits of (k1 + shift) are k1 + 2^51's tail, + 1023 the bias.
+  return p;
+}
+
+// 2^k for an integer-valued k in [-1022, 1023], from the exponent bits: the
+// low 11 bits of (k + shift) are k + 2^51's tail, + 1023 the bias.
+template <typename D, typename U>
+BIPED_KERNEL D exp2_int(D k) {
+  return std::bit_cast<D>((std::bit_cast<U>(k + kShift) + 1023u) << 52);
+}
+
+// exp over the whole double range.
+template <typename D = double, typename U = std::uint64_t>
+BIPED_KERNEL D exp_kernel(D x) {
+  const D lo = D{} + -708.0, hi = D{} + 710.0;  // D{} + v: v in every lane
+  const D xc = x < -708.0 ? lo : (x > 710.0 ? hi : x);
+  D kd;
+  const D p = exp_reduced(xc, kd);
+  // 2^k = 2^k1 2^(k - k1), k1 = round(k / 2), so k up to 1024 stays normal.
   const D k1 = (kd * 0.5 + kShift) - kShift, k2 = kd - k1;
-  const D s1 = std::bit_cast<D>((std::bit_cast<U>(k1 + kShift) + 1023u) << 52);
-  const D s2 = std::bit_cast<D>((std::bit_cast<U>(k2 + kShift) + 1023u) << 52);
-  const D y = (p * s1) * s2;
+  const D y = (p * exp2_int<D, U>(k1)) * exp2_int<D, U>(k2);
   const D zero = D{}, inf = D{} + std::numeric_limits<double>::infinity();
   return x < -708.0 ? zero : (x > 709.782712893384 ? inf : y);
+}
+
+// exp for x <= 0 (or NaN), e.g. the WNN's -|z|^2 / 2: k >= -1022 needs one
+// scale factor and no overflow branch. Equal to exp_kernel bit for bit there
+// (both scalings are exact but for the one final rounding).
+template <typename D = double, typename U = std::uint64_t>
+BIPED_KERNEL D exp_nonpositive_kernel(D x) {
+  const D lo = D{} + -708.0;
+  const D xc = x < -708.0 ? lo : x;
+  D kd;
+  const D y = exp_reduced(xc, kd) * exp2_int<D, U>(kd);
+  return x < -708.0 ? D{} : y;
 }
 
 // sin(x), cos(x): reduction to |r| <= pi/4, then the fdlibm __kernel_sin /
