@@ -156,15 +156,15 @@ RunStatus ClosedLoopStepper::reset(const InitialState& x0, std::string& why) {
   return check(0.0, q_, dq_, x_, trig_, why);
 }
 
-void ClosedLoopStepper::dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal) {
+void ClosedLoopStepper::dynamics(const PlantTerms& pt, const Vec5& dq, StepEvaluation& ev, bool with_nominal) {
   const Vec5 dth = absolute_of(dq);
   if (with_nominal) {
     Dynamics d;
-    Model::dynamics_with(s_.nominal->inertial(), s_.nominal->params().gravity_mps2, d, plant_at(t).inertial,
+    Model::dynamics_with(s_.nominal->inertial(), s_.nominal->params().gravity_mps2, d, pt.inertial,
                          s_.plant->gravity(), ev.truth, ev.trig, dth);
     to_relative(d, ev.nominal);
   } else {
-    Model::dynamics_with(plant_at(t).inertial, s_.plant->gravity(), ev.trig, dth, ev.truth);
+    Model::dynamics_with(pt.inertial, s_.plant->gravity(), ev.trig, dth, ev.truth);
   }
 }
 
@@ -173,7 +173,8 @@ void ClosedLoopStepper::evaluate_at(double t, const GaitSample& ref, const Vec5&
                                     std::span<const double> x, StepEvaluation& ev, std::span<double> dx) {
   ev.t = t;
   ev.ref = &ref;
-  dynamics(t, dq, ev, true);
+  const PlantTerms& pt = plant_at(t);  // valid while no other time is looked up
+  dynamics(pt, dq, ev, true);
   const SpdFactor true_mass(ev.truth.H);  // independent of the controller: overlaps its compute
   const ControlContext ctx{t, &q, &dq, &ref, &ev.nominal};
   s_.controller->compute(ctx, x, ev.control, dx);
@@ -186,7 +187,7 @@ void ClosedLoopStepper::evaluate_at(double t, const GaitSample& ref, const Vec5&
       ev.saturated |= 1u << l;
     }
   }
-  ev.ddq = true_acceleration(true_mass, ev.truth, ev.control.tau_q, plant_at(t).disturbance);
+  ev.ddq = true_acceleration(true_mass, ev.truth, ev.control.tau_q, pt.disturbance);
 }
 
 void ClosedLoopStepper::evaluate() {
@@ -244,8 +245,9 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
       const double ts = t + k * hs;
       auto acc = [&](double tt, const Vec5& qq, const Vec5& vv) {
         ev2_.trig = Trig::of(absolute_of(qq));
-        dynamics(tt, vv, ev2_, false);  // the held torque needs no nominal model
-        return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, tau, plant_at(tt).disturbance);
+        const PlantTerms& pt = plant_at(tt);
+        dynamics(pt, vv, ev2_, false);  // the held torque needs no nominal model
+        return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, tau, pt.disturbance);
       };
       const Vec5 a1 = acc(ts, q_new, dq_new);
       const Vec5 qa = q_new + 0.5 * hs * dq_new, va = dq_new + 0.5 * hs * a1;

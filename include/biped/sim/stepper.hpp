@@ -88,8 +88,9 @@ class ClosedLoopStepper {
     int next = 0;
   };
   const PlantTerms& plant_at(double t);
-  // Plant dynamics at (t, q, dq, trig): nominal (if wanted) and true relative dynamics.
-  void dynamics(double t, const Vec5& dq, StepEvaluation& ev, bool with_nominal);
+  // Plant dynamics at (q, dq, trig) with the true robot's terms pt of the
+  // evaluation's time: nominal (if wanted, in q) and true (absolute) dynamics.
+  void dynamics(const PlantTerms& pt, const Vec5& dq, StepEvaluation& ev, bool with_nominal);
   void evaluate_at(double t, const GaitSample& ref, const Vec5& q, const Vec5& dq, std::span<const double> x, StepEvaluation& ev,
                    std::span<double> dx);
   RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
