@@ -72,32 +72,10 @@ inline Vec5 absolute_of(const Vec5& q) {
   return th;
 }
 
-// q = T theta (relative.hpp): q0 = th0, q1 = th0 - th1, q2 = th1 - th2, q3 = th2 + th3, q4 = th3 - th4.
-inline Vec5 relative_of(const Vec5& th) {
-  Vec5 q;
-  q[0] = th[0];
-  q[1] = th[0] - th[1];
-  q[2] = th[1] - th[2];
-  q[3] = th[2] + th[3];
-  q[4] = th[3] - th[4];
-  return q;
-}
-
-// tau_theta = T^T tau_q (tau_q = S^T tau_theta and S = T^-1).
-inline Vec5 absolute_torque_of(const Vec5& tq) {
-  Vec5 tt;
-  tt[0] = tq[0] + tq[1];
-  tt[1] = tq[2] - tq[1];
-  tt[2] = tq[3] - tq[2];
-  tt[3] = tq[3] + tq[4];
-  tt[4] = -tq[4];
-  return tt;
-}
-
 // The true acceleration in q from H theta_dd + B + G = T^T (tau_q - d), q_dd = T theta_dd:
 // the same solution as H_q q_dd + B_q + G_q = tau_q - d (H_q = S^T H S), without forming H_q.
 inline Vec5 true_acceleration(const SpdFactor& H, const Dynamics& d, const Vec5& tau_q, const Vec5& disturbance) {
-  return relative_of(H.solve(absolute_torque_of(tau_q - disturbance) - d.B - d.G));
+  return to_relative(H.solve(torque_to_absolute(tau_q - disturbance) - d.B - d.G));
 }
 
 }  // namespace

@@ -20,8 +20,6 @@
 
 namespace biped {
 
-inline constexpr int kWnnSignalKinds = 10;  // the WnnInput enumerators
-
 class WaveletBank {
  public:
   static constexpr int kMaxNetworks = 4;  // one per actuated joint

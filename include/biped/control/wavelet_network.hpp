@@ -61,14 +61,17 @@ struct WnnParams {
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 
+inline constexpr int kWnnSignalKinds = static_cast<int>(WnnInput::AnkleVelocity) + 1;  // WnnInput's enumerators
+
 // The signals a network may read, for one joint, in WnnInput's order.
 struct WnnSignals {
   double e, de, q, dq, qd, dqd, ddqd, phase, q0, dq0;
 };
+static_assert(sizeof(WnnSignals) == kWnnSignalKinds * sizeof(double), "one WnnSignals field per WnnInput");
 
 // The signal of kind `in` (a table of members, not a switch: no branch).
 inline double wnn_signal(const WnnSignals& sg, WnnInput in) {
-  static constexpr double WnnSignals::*kField[] = {&WnnSignals::e,    &WnnSignals::de,    &WnnSignals::q,
+  static constexpr double WnnSignals::*kField[kWnnSignalKinds] = {&WnnSignals::e,    &WnnSignals::de,    &WnnSignals::q,
                                                    &WnnSignals::dq,   &WnnSignals::qd,    &WnnSignals::dqd,
                                                    &WnnSignals::ddqd, &WnnSignals::phase, &WnnSignals::q0,
                                                    &WnnSignals::dq0};
@@ -106,7 +109,6 @@ class WaveletNetwork {
   std::vector<double> m_;      // nodes x inputs, row-major
   std::vector<double> inv_d_;  // 1 / d, nodes x inputs
 };
-
 
 // Portable uniform draw in [0, 1) from a 64-bit generator (the standard
 // distributions differ between library implementations; this does not).

@@ -19,12 +19,31 @@ const Mat5& T_matrix();  // q = T theta
 const Mat5& S_matrix();  // theta = S q  (S = T^-1)
 const Mat54& E_matrix(); // tau_theta = E u
 
-inline Vec5 to_relative(const Vec5& theta) { return T_matrix() * theta; }
+// q = T theta with T's structure (each row has at most two entries of +-1):
+// the same values as T_matrix() * theta, without the 5x5 product.
+inline Vec5 to_relative(const Vec5& theta) {
+  Vec5 q;
+  q[0] = theta[0];
+  q[1] = theta[0] - theta[1];
+  q[2] = theta[1] - theta[2];
+  q[3] = theta[2] + theta[3];
+  q[4] = theta[3] - theta[4];
+  return q;
+}
 inline Vec5 to_absolute(const Vec5& q) { return S_matrix() * q; }
 
 // tau_q = S^T tau_theta; for tau_theta = E u this is exactly [0, u].
 inline Vec5 torque_to_relative(const Vec5& tau_theta) { return S_matrix().transpose() * tau_theta; }
-inline Vec5 torque_to_absolute(const Vec5& tau_q) { return T_matrix().transpose() * tau_q; }
+// tau_theta = T^T tau_q, with T's structure as to_relative.
+inline Vec5 torque_to_absolute(const Vec5& tau_q) {
+  Vec5 t;
+  t[0] = tau_q[0] + tau_q[1];
+  t[1] = tau_q[2] - tau_q[1];
+  t[2] = tau_q[3] - tau_q[2];
+  t[3] = tau_q[3] + tau_q[4];
+  t[4] = -tau_q[4];
+  return t;
+}
 
 // H_q q_dd + B_q + G_q = tau_q
 struct RelativeDynamics {
