@@ -100,25 +100,27 @@ void check_walk_scenario(const WalkScenario& sc, const std::string& source) {
   p.throw_if_any(source);
 }
 
+void apply_walk_override(YAML::Node& root, const std::string& assignment) {
+  WalkScenario defaults;
+  YAML::Node def = schema::write_yaml([&](schema::Visitor& v) { describe(v, defaults); });
+  // The gait's keys depend on its kind: a missing gait starts as {kind: phase}, so `gait.kind=clock` switches it.
+  YAML::Node gait(YAML::NodeType::Map);
+  gait["kind"] = "phase";
+  def["gait"] = gait;
+  io::apply_override(root, assignment, def);
+}
+
 WalkScenario load_walk_scenario(const std::filesystem::path& path) { return load_walk_scenario(path, {}); }
 
 WalkScenario load_walk_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const std::string source = io::display_path(path);
   YAML::Node root = io::load_yaml_file(path);
   Problems p;
-  if (!overrides.empty()) {
-    WalkScenario defaults;
-    YAML::Node def = schema::write_yaml([&](schema::Visitor& v) { describe(v, defaults); });
-    // The gait's keys depend on its kind: a missing gait starts as {kind: phase}, so `gait.kind=clock` switches it.
-    YAML::Node gait(YAML::NodeType::Map);
-    gait["kind"] = "phase";
-    def["gait"] = gait;
-    for (const auto& o : overrides) {
-      try {
-        io::apply_override(root, o, def);
-      } catch (const io::ScenarioError& e) {
-        for (const auto& line : e.problems()) p.add_line(line);
-      }
+  for (const auto& o : overrides) {
+    try {
+      apply_walk_override(root, o);
+    } catch (const io::ScenarioError& e) {
+      for (const auto& line : e.problems()) p.add_line(line);
     }
   }
   p.throw_if_any(source);

@@ -59,6 +59,10 @@ WalkScenario walk_scenario_from_yaml(const YAML::Node& root, const std::string& 
 WalkScenario load_walk_scenario(const std::filesystem::path& path);
 // With "path=value" overrides applied first (`--set`, as for a single-step file).
 WalkScenario load_walk_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+// One "path=value" override of a walking tree (`--set`): io::apply_override with
+// the walking defaults, so an index into a list the file left out starts from
+// them. Throws io::ScenarioError for a malformed override.
+void apply_walk_override(YAML::Node& root, const std::string& assignment);
 // The checks across keys of a read scenario (the walk's bounds, the gait
 // reachable, the true robot valid, every range), as the reader runs them on what
 // it read: what a campaign runs on each sample. Throws io::ScenarioError.
