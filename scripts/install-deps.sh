@@ -13,6 +13,9 @@ packages=(
   libbenchmark-dev     # benchmarks
   gnuplot-nox          # PNG/SVG/GIF figures (pngcairo, svg, gif terminals)
   clang libclang-rt-14-dev  # sanitizer and fuzzer builds
+  # The Python package (python/, docs/PYTHON.md) and its tests and examples
+  pybind11-dev python3-dev python3-numpy python3-venv python3-pip python3-setuptools python3-wheel
+  python3-pytest python3-pandas python3-distributed python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

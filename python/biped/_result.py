@@ -1,0 +1,48 @@
+"""biped.Result: what biped.run returns."""
+import csv
+import io
+
+import numpy as np
+
+
+def table(text):
+    """A CSV text (steps.csv, samples.csv) as columns: a pandas.DataFrame when
+    pandas is installed, else a dict of numpy arrays (numbers exactly as written)."""
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        return {}
+    header, body = rows[0], rows[1:]
+    cols = {}
+    for j, name in enumerate(header):
+        values = [r[j] for r in body]
+        try:
+            if name in ("index", "step"):
+                cols[name] = np.array([int(v) for v in values], dtype=np.int64)
+            else:
+                cols[name] = np.array([float(v) for v in values], dtype=float)
+        except ValueError:
+            cols[name] = np.array(values, dtype=object)
+    try:
+        import pandas as pd
+    except ImportError:
+        return cols
+    return pd.DataFrame(cols)
+
+
+class Result:
+    """The result of biped.run.
+
+    controllers: {name: ControllerResult}, in the order they ran.
+    summary: summary.json as ``biped run`` writes it (single step; None for a walk).
+    walking: True for a walking scenario.
+    """
+
+    def __init__(self, raw):
+        self.name = raw["name"]
+        self.walking = raw["walking"]
+        self.controllers = dict(raw["controllers"])
+        self.summary = raw.get("summary")
+        self.wall_time_s = raw.get("wall_time_s")
+
+    def __repr__(self):
+        return f"<biped.Result {self.name}: {', '.join(self.controllers)}>"
