@@ -1,10 +1,11 @@
 # Two entry points for a fresh Debian 12 clone (see README):
 #   make run   -> installs dependencies, builds the Release CLI only, runs the paper's experiment
-#   make test  -> installs dependencies, builds everything (CLI, tests, tools), runs the whole test suite
+#   make test  -> installs dependencies, builds everything (CLI, tests, tools, Python package), runs the whole test suite
+#   make python -> the Python package installed into .venv/ (a venv with the system's site packages)
 JOBS ?= $(shell nproc)
 ARGS ?=
 
-.PHONY: deps configure build run test bench sanitize fuzz clean
+.PHONY: deps configure build run test python bench sanitize fuzz clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -25,6 +26,15 @@ run: configure
 test: build
 	ctest --preset release -j $(JOBS)
 
+# The extension is built in build/release (with the CLI's objects), then
+# installed with the pure-Python files by setup.py; offline (--no-index).
+PYTHON ?= /usr/bin/python3
+python: configure
+	@cmake --build --preset release -j $(JOBS) --target _biped
+	@test -x .venv/bin/python || $(PYTHON) -m venv --system-site-packages .venv
+	BIPED_BUILD_DIR=build/release .venv/bin/python -m pip install -q --no-build-isolation --no-index --no-deps .
+	@.venv/bin/python -c "import biped; print('biped', biped.__version__, 'installed in .venv: .venv/bin/python -c \"import biped\"')"
+
 bench: deps
 	@cmake --preset bench >/dev/null
 	@cmake --build --preset bench -j $(JOBS)
@@ -36,7 +46,7 @@ sanitize: deps
 	ctest --preset asan -j $(JOBS)
 
 clean:
-	rm -rf build
+	rm -rf build .venv
 
 # Scenario-loader fuzzers (clang + libFuzzer, ASan + UBSan) in build/fuzz,
 # each run for FUZZ_TIME seconds; a crash fails the target (fuzz/run.sh).

@@ -15,3 +15,12 @@ def test_example_runs(source, tmp_path, script, figure, args):
                        capture_output=True, text=True, env=env)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / figure).stat().st_size > 1000
+
+
+def test_readme_example_runs(source, monkeypatch, capsys):
+    text = (source / "README.md").read_text()
+    start = text.index("```python\nimport biped") + len("```python\n")
+    code = text[start:text.index("```", start)]
+    monkeypatch.chdir(source)
+    exec(compile(code, "README.md", "exec"), {})
+    assert "(601, 4)" in capsys.readouterr().out
