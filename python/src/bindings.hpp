@@ -34,7 +34,7 @@ py::object to_python(const nlohmann::ordered_json& j);
 // A Python value (dict, list, tuple, str, bool, int, float, None) as a YAML tree;
 // numbers are written as Python's repr (the shortest text that reads back exactly).
 YAML::Node to_yaml(const py::handle& v, const std::string& path);
-// A Python value as the value text of an override "path=value" (`--set`).
-std::string override_text(const py::handle& v);
+// A Python value as the value text of the override "path=value" (`--set`); `path` names it in errors.
+std::string override_text(const py::handle& v, const std::string& path);
 
 }  // namespace biped::py_bind

@@ -68,12 +68,12 @@ YAML::Node to_yaml(const py::handle& v, const std::string& path) {
                                    py::str(py::repr(v)).cast<std::string>()));
 }
 
-std::string override_text(const py::handle& v) {
+std::string override_text(const py::handle& v, const std::string& path) {
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   YAML::Emitter e;
   e.SetSeqFormat(YAML::Flow);
   e.SetMapFormat(YAML::Flow);
-  e << to_yaml(v, "");
+  e << to_yaml(v, path);
   return e.c_str();
 }
 

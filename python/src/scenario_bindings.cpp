@@ -20,7 +20,7 @@ by the CLI's strict loader whenever it changes (docs/SCENARIO.md, WALKING.md, MO
       .def(
           "set",
           [](PyScenario& s, const std::string& path, const py::object& value) {
-            s.set(path + "=" + override_text(value));
+            s.set(path + "=" + override_text(value, path));
             return &s;
           },
           py::arg("path"), py::arg("value"), py::return_value_policy::reference_internal,

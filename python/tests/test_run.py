@@ -33,9 +33,9 @@ def test_arrays_are_views_that_keep_the_result_alive(paper_run):
     for a in (c.t, c.q, c.dq, c.q_ref, c.tau):
         assert not a.flags.owndata and a.base is not None
         assert not a.flags.writeable
-    # q and dq are two views into the same records: no copy between them.
-    assert np.shares_memory(c.q, c.q_ref) is False
-    assert c.q.ctypes.data != c.dq.ctypes.data and c.q.strides[0] == c.dq.strides[0] > 5 * 8
+    # t, q and dq are strided views into the same records (t, then q's five doubles, then dq's).
+    assert c.q.ctypes.data - c.t.ctypes.data == 8 and c.dq.ctypes.data - c.q.ctypes.data == 5 * 8
+    assert c.t.strides[0] == c.q.strides[0] == c.dq.strides[0] > 15 * 8
     q = biped.run({"sim": {"duration_s": 0.05}, "controllers": [{"kind": "ctc"}]}).controllers["ctc"].q
     gc.collect()
     assert q.shape == (51, 5) and np.isfinite(q).all()  # the result lives as long as its arrays
@@ -64,3 +64,18 @@ def test_walking_run_has_the_step_table(source):
     assert c.status == "completed" and c.metrics["steps"] == 3 and c.s is None and c.step.shape == c.t.shape
     assert list(c.steps["step"]) == [0, 1, 2] or list(c.steps["step"]) == [1, 2, 3]
     assert c.metrics["status"] == c.status
+
+
+def test_walking_metrics_equal_biped_walk(source, tmp_path):
+    import json
+    from conftest import cli
+    cli("walk", source / "scenarios/walk.yaml", "--set", "walk.steps=3", "--out", tmp_path)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    res = biped.run(biped.load_scenario(source / "scenarios/walk.yaml").set("walk.steps", 3))
+    (c,) = res.controllers.values()
+    assert c.metrics == expected
+
+
+def test_kind_python_in_a_file_is_a_clear_error():
+    with pytest.raises(ValueError, match="kind python runs a Python object"):
+        biped.run({"sim": {"duration_s": 0.05}, "controllers": [{"name": "p", "kind": "python"}]})
