@@ -4,6 +4,8 @@
 // parses it, and merges shards run on dask workers, as `biped mc-merge` does.
 #include <fmt/format.h>
 
+#include <atomic>
+
 #include "bindings.hpp"
 #include "biped/campaign/campaign.hpp"
 #include "py_scenario.hpp"
@@ -30,10 +32,23 @@ std::string mc_shard(const PyScenario& ps, std::uint64_t runs, unsigned threads,
   ro.shard = {shard_i, shard_n};
   std::string text = header ? campaign::samples_csv_header(campaign::value_paths(c), c.controllers, c.metrics()) : "";
   ro.on_row = [&](const campaign::SampleRow& r) { text += campaign::samples_csv_row(r); };  // one thread at a time
+  // Ctrl-C: the coordinating thread (this one) looks at Python's signals about every
+  // 0.2 s; a KeyboardInterrupt stops the campaign at a sample boundary and is raised.
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+  ro.stop = &stop;
+  ro.progress = [&](std::uint64_t, std::uint64_t, double) {
+    py::gil_scoped_acquire gil;
+    if (!interrupted && PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop = true;
+    }
+  };
   {
     py::gil_scoped_release nogil;
     campaign::run_campaign(c, ro);
   }
+  if (interrupted) throw py::error_already_set();
   return text;
 }
 

@@ -55,3 +55,17 @@ def test_mc_bad_input(campaign, source):
         biped.mc(path, runs=0)
     with pytest.raises(ValueError, match="not a Monte Carlo campaign"):
         biped.mc(source / "scenarios/paper.yaml")
+
+
+def test_ctrl_c_stops_a_campaign_with_keyboard_interrupt(campaign):
+    import os
+    import signal
+    import threading
+    path, _ = campaign
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            biped.mc(path, runs=10**6, threads=2)  # hours of samples: stopped at a sample boundary
+    finally:
+        timer.cancel()
