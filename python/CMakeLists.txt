@@ -38,6 +38,9 @@ file(GLOB BIPED_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 pybind11_add_module(_biped ${BIPED_BINDING_SOURCES})
 target_link_libraries(_biped PRIVATE biped_lib)
 target_compile_definitions(_biped PRIVATE BIPED_PY_VERSION="${PROJECT_VERSION}")
+# The bindings are glue (the hot loop is the library's, at -O3): -O1 halves their
+# compile time, and a Python controller's call costs the same (docs/PYTHON.md, Costs).
+target_compile_options(_biped PRIVATE -O1)
 set_target_properties(_biped PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${BIPED_PYTHON_DIR})
 # The pure-Python files next to the extension (copied at every build: an edit shows at once).
 file(GLOB BIPED_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/biped/*.py ${CMAKE_CURRENT_SOURCE_DIR}/biped/*.pyi
@@ -47,6 +50,10 @@ add_custom_target(biped_python_files ALL
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${BIPED_PY_FILES} ${BIPED_PYTHON_DIR}
   DEPENDS ${BIPED_PY_FILES} COMMENT "biped Python package files")
 add_dependencies(_biped biped_python_files)
+if(BIPED_PCH)  # pybind11's headers are most of each binding file's compile time
+  target_precompile_headers(_biped PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h> <Eigen/Dense>
+                            <fmt/format.h> <nlohmann/json.hpp> <yaml-cpp/yaml.h> <string> <vector>)
+endif()
 
 if(BIPED_BUILD_TESTS)
   # One ctest test per pytest file (they run in parallel), on the build tree's package.
