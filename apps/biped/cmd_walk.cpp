@@ -4,7 +4,9 @@
 #include <iostream>
 
 #include "biped/io/output.hpp"
+#include "biped/io/gnuplot.hpp"
 #include "biped/scenario/walk_output.hpp"
+#include "biped/scenario/walk_steps_figure.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -35,28 +37,52 @@ void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
       to_string(r.status), r.steps.size(), r.end_time_s, r.distance_m(), r.mean_speed_mps(),
       r.scuff_count, r.reason.empty() ? "" : " (" + r.reason + ")");
   std::cout << "  stance contact: " << walk_contact_verdict(r, c.walk.mu) << "\n";
+  std::cout << "  tracking: " << walk_tracking_line(r, c.controllers.front().observer_seed().has_value()) << "\n";
 }
 }  // namespace
 
 bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d, bool write, bool quiet) {
   // One controller: its files in DIR. Several: DIR/<name>/ each, every one walked
-  // on the same robot from the same state.
+  // on the same robot from the same state, and their per-step comparison in DIR.
   const std::size_t n = sc.controllers.size();
-  if (n > 1 && write) {
+  const bool comparing = n > 1 && write;
+  if (comparing) {
     std::vector<std::string> planned;
     for (const auto& c : sc.controllers) planned.push_back(c.name + "/");
+    for (const auto& f : walk_steps_figure_files()) planned.push_back(f);
     io::start_outputs(d, planned);
     for (const auto& c : sc.controllers) io::prepare_output_dir(d / c.name);
   }
   bool all_ok = true;
+  std::vector<WalkResult> results;  // the steps of each walk, for the comparison
   for (std::size_t i = 0; i < n; ++i) {
     const WalkScenario one = sc.only(i);
-    const WalkRun run = run_walk(one);
+    WalkRun run = run_walk(one);
     report_walk(one, run.result, quiet);
     all_ok = all_ok && run.result.ok();
     if (write)
-      for (const auto& p : write_walk_results(n > 1 ? d / one.controllers.front().name : d, one, run.result))
+      for (const auto& p : write_walk_results(comparing ? d / one.controllers.front().name : d, one, run.result))
         print_wrote(p);
+    if (comparing) {
+      run.result.rows = {};
+      results.push_back(std::move(run.result));
+    }
+  }
+  if (comparing) {
+    std::vector<WalkCurve> curves;
+    for (std::size_t i = 0; i < n; ++i)
+      curves.push_back({sc.controllers[i].name, sc.controllers[i].observer_seed().has_value(), &results[i]});
+    try {
+      print_wrote(write_walk_steps_figure(
+          d, curves, fmt::format("{}: {} steps, uncertainty {}", sc.name, sc.walk.max_steps, sc.uncertainty_preset)));
+    } catch (const io::OutputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Without gnuplot the walks' data is complete and says so; a figure gnuplot failed on is a failure.
+      const bool missing = !io::gnuplot::available();
+      std::cerr << "biped: " << (missing ? "warning: " : "") << "figure not drawn: " << e.what() << "\n";
+      all_ok = all_ok && missing;
+    }
   }
   return all_ok;
 }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "biped/io/output.hpp"
 #include "biped/io/process.hpp"
 
 namespace biped::io::gnuplot {
@@ -55,6 +56,14 @@ Run run_script(const std::filesystem::path& dir, const std::string& script, cons
   argv.push_back(script.find('/') == std::string::npos ? "./" + script : script);
   const ProcessResult r = run_process(argv, dir);
   return {r.exit_code, r.output};
+}
+
+void draw(const std::filesystem::path& dir, const std::string& script) {
+  if (!available()) throw std::runtime_error(std::string(kMissing) + "; the script is in " + display_path(dir / script));
+  const Run run = run_script(dir, script);
+  if (!run.ok())
+    throw std::runtime_error(fmt::format("gnuplot failed on {} (exit status {}){}", display_path(dir / script),
+                                         run.exit_code, run.output.empty() ? "" : ":\n" + run.output));
 }
 
 }  // namespace biped::io::gnuplot

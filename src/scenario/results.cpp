@@ -89,13 +89,7 @@ nlohmann::ordered_json build_info() {
 }
 
 
-nlohmann::ordered_json metrics_json(const ControllerRun& run) {
-  const RunMetrics& m = run.metrics;
-  nlohmann::ordered_json j;
-  j["kind"] = run.spec.kind;
-  j["status"] = to_string(run.result.status);
-  j["end_time_s"] = run.result.end_time_s;
-  if (!run.result.reason.empty()) j["reason"] = run.result.reason;
+void add_run_metrics_json(nlohmann::ordered_json& j, const RunMetrics& m, bool has_observer) {
   j["max_abs_error"] = to_json_vector(m.max_abs_error);
   j["rms_error"] = to_json_vector(m.rms_error);
   j["final_abs_error"] = to_json_vector(m.final_abs_error);
@@ -107,7 +101,7 @@ nlohmann::ordered_json metrics_json(const ControllerRun& run) {
   j["ankle_drift"] = finite_or_null(m.ankle_drift);
   j["final_ankle_drift"] = finite_or_null(m.final_ankle_drift);
   j["max_abs_upsilon"] = to_json_vector(m.max_abs_upsilon);
-  if (run.spec.observer_seed()) {
+  if (has_observer) {
     j["observer_correlation"] = to_json_vector(m.observer_correlation);
     j["observer_explained"] = to_json_vector(m.observer_explained);
   }
@@ -121,6 +115,15 @@ nlohmann::ordered_json metrics_json(const ControllerRun& run) {
   j["time_saturated_s"] = to_json_vector(m.time_saturated);
   j["min_swing_foot_height_m"] = finite_or_null(m.min_swing_foot_height);
   j["swing_foot_clear"] = m.swing_foot_clear;
+}
+
+nlohmann::ordered_json metrics_json(const ControllerRun& run) {
+  nlohmann::ordered_json j;
+  j["kind"] = run.spec.kind;
+  j["status"] = to_string(run.result.status);
+  j["end_time_s"] = run.result.end_time_s;
+  if (!run.result.reason.empty()) j["reason"] = run.result.reason;
+  add_run_metrics_json(j, run.metrics, run.spec.observer_seed().has_value());
   // Repeated steps: the metrics of every trial (the ones above are the last trial's).
   if (run.trial_metrics.size() > 1) {
     nlohmann::ordered_json trials = nlohmann::ordered_json::array();

@@ -37,8 +37,9 @@ std::string walk_steps_csv(const WalkResult& r) {
       "step,t_start,duration,length,speed,impulse_x,impulse_y,ke_before,ke_after,energy_lost,impact_valid,"
       "max_abs_y,max_abs_y_late,min_foot_before_mid,scuffed,min_normal_force,max_friction_ratio,momentum_error,"
       "x_stance_world,q0_plus,dq0_plus,max_normal_force,contact_valid,time_normal_violated,time_friction_violated,"
-      "first_violation_t\n";
-  for (const StepStats& st : r.steps)
+      "first_violation_t,max_e1,max_e2,max_e3,max_e4,rms_e1,rms_e2,rms_e3,rms_e4,corr1,corr2,corr3,corr4,"
+      "max_upsilon1,max_upsilon2,max_upsilon3,max_upsilon4\n";
+  for (const StepStats& st : r.steps) {
     s += fmt::format("{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
                      "{:.6g},{:.6g},{:.3g},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{}\n",
                      st.index, st.t_start_s, st.duration_s, st.length_m, st.speed_mps, st.impulse[0], st.impulse[1],
@@ -48,6 +49,12 @@ std::string walk_steps_csv(const WalkResult& r) {
                      st.q_plus[0], st.dq_plus[0], st.max_normal_force_N, st.contact_valid ? 1 : 0,
                      st.time_normal_violated_s, st.time_friction_violated_s,
                      st.first_violation.any() ? fmt::format("{:.9f}", st.first_violation.t_s) : std::string());
+    s.pop_back();  // the row continues with the step's tracking metrics
+    const RunMetrics& m = st.tracking;
+    for (const Vec4* v : {&m.max_abs_error, &m.rms_error, &m.observer_correlation, &m.max_abs_upsilon})
+      for (int l = 0; l < 4; ++l) s += fmt::format(",{:.6g}", (*v)[l]);
+    s += "\n";
+  }
   return s;
 }
 
@@ -59,6 +66,53 @@ nlohmann::ordered_json violation_json(const ContactViolation& v) {
 }
 
 }  // namespace
+
+nlohmann::ordered_json last_steps_json(const std::vector<StepStats>& steps, std::size_t n, bool has_observer) {
+  const std::size_t k = std::min(n, steps.size());
+  nlohmann::ordered_json j;
+  j["count"] = k;
+  if (k == 0) return j;
+  Vec4 max_e = Vec4::Zero(), sum_rms2 = Vec4::Zero(), min_corr = Vec4::Constant(1.0), mean_corr = Vec4::Zero();
+  double time = 0.0;
+  for (std::size_t i = steps.size() - k; i < steps.size(); ++i) {
+    const StepStats& s = steps[i];
+    const RunMetrics& m = s.tracking;
+    max_e = max_e.cwiseMax(m.max_abs_error);
+    sum_rms2 += m.rms_error.cwiseAbs2() * s.duration_s;  // each step's mean square over its time
+    min_corr = min_corr.cwiseMin(m.observer_correlation);
+    mean_corr += m.observer_correlation / static_cast<double>(k);
+    time += s.duration_s;
+  }
+  j["first_step"] = steps[steps.size() - k].index;
+  j["last_step"] = steps.back().index;
+  j["max_abs_error"] = io::to_json_vector(max_e);
+  j["rms_error"] = io::to_json_vector(time > 0.0 ? Vec4((sum_rms2 / time).cwiseSqrt()) : Vec4::Zero());
+  if (has_observer) {
+    j["min_observer_correlation"] = io::to_json_vector(min_corr);
+    j["mean_observer_correlation"] = io::to_json_vector(mean_corr);
+  }
+  return j;
+}
+
+std::string walk_tracking_line(const WalkResult& r, bool has_observer) {
+  auto v4 = [](const Vec4& v) { return fmt::format("[{:.2e} {:.2e} {:.2e} {:.2e}]", v[0], v[1], v[2], v[3]); };
+  std::string s = fmt::format("max |e| {} RMS {} rad over the walk", v4(r.tracking.max_abs_error),
+                              v4(r.tracking.rms_error));
+  const auto last = last_steps_json(r.steps, kLastSteps, has_observer);
+  if (last["count"].get<std::size_t>() == 0) return s;
+  auto vec = [](const nlohmann::ordered_json& a) {
+    Vec4 v;
+    for (int l = 0; l < 4; ++l) v[l] = a[static_cast<std::size_t>(l)].get<double>();
+    return v;
+  };
+  s += fmt::format("; last {} steps: max |e| {} RMS {}", last["count"].get<std::size_t>(),
+                   v4(vec(last["max_abs_error"])), v4(vec(last["rms_error"])));
+  if (has_observer) {
+    const Vec4 c = vec(last["min_observer_correlation"]);
+    s += fmt::format(", lowest per-step corr(Upsilon_hat, Upsilon) [{:.3f} {:.3f} {:.3f} {:.3f}]", c[0], c[1], c[2], c[3]);
+  }
+  return s;
+}
 
 nlohmann::ordered_json walk_contact_json(const WalkResult& r, double mu) {
   const WalkContact c = r.contact();
@@ -136,6 +190,11 @@ nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResul
   j["contact"] = walk_contact_json(r, sc.walk.mu);
   j["post_impact_blend_tau"] = sc.walk.post_impact_blend_tau;
   j["max_abs_y_late_rad"] = max_late;
+  const bool observer = sc.controllers.front().observer_seed().has_value();
+  nlohmann::ordered_json tracking;
+  io::add_run_metrics_json(tracking, r.tracking, observer);
+  j["tracking"] = tracking;
+  j["last_steps"] = last_steps_json(r.steps, kLastSteps, observer);
   if (!r.steps.empty()) {
     const auto& l = r.steps.back();
     j["last_step"] = {{"duration_s", l.duration_s},   {"length_m", l.length_m},
@@ -227,14 +286,7 @@ std::filesystem::path write_walk_contact_figure(const std::filesystem::path& dir
       label("", text.title), label("", B), label("", A), mu, mu, label("", B), label("", A), k, k, label("F_y, ", B),
       label("F_x, ", B), label("F_y, ", A), label("F_x, ", A), k, label("", B, ": dashed"), label("", A, ": solid"));
   io::write_file_atomic(dir / "contact_before_after.gp", gp);
-  if (!io::gnuplot::available())
-    throw std::runtime_error(std::string(io::gnuplot::kMissing) + "; the script is in " +
-                             io::display_path(dir / "contact_before_after.gp"));
-  const io::gnuplot::Run run = io::gnuplot::run_script(dir, "contact_before_after.gp");
-  if (!run.ok())
-    throw std::runtime_error(fmt::format("gnuplot failed on {} (exit status {}){}",
-                                         io::display_path(dir / "contact_before_after.gp"), run.exit_code,
-                                         run.output.empty() ? "" : ":\n" + run.output));
+  io::gnuplot::draw(dir, "contact_before_after.gp");
   return dir / "contact_before_after.png";
 }
 

@@ -281,9 +281,19 @@ struct Walker::Impl {
   }
 
   void new_step() {
+    step_metrics = MetricsAccumulator(metric_limits());
     cur = StepStats{};
     cur.min_normal_force_N = 1e300;
     cur.max_normal_force_N = -1e300;
+  }
+
+  ContactLimits metric_limits() const { return ContactLimits{o.mu, defaults::kSwingFootTolerance}; }
+
+  // The accepted state's sample into the step's and the walk's metrics.
+  void add_metrics_sample() {
+    const Sample sm = st.sample();
+    step_metrics.add(sm);
+    walk_metrics.add(sm);
   }
 
   Vec2 point(Point p, const Vec5& q) const { return true0.position(p, to_absolute(q)); }
@@ -335,7 +345,9 @@ struct Walker::Impl {
     res.end_time_s = st.time();
     res.q_final = q ? *q : st.q();
     res.dq_final = dq ? *dq : st.dq();
+    if (walk_metrics.samples() > 0) res.tracking = walk_metrics.result();
     if (cur.min_normal_force_N < 1e300) {  // the step in progress had samples
+      if (step_metrics.samples() > 0) cur.tracking = step_metrics.result();
       cur.index = step;
       cur.t_start_s = t_step;
       cur.duration_s = st.step_time();
@@ -418,6 +430,7 @@ struct Walker::Impl {
     cur.dq_plus = tr.dq_plus;
     cur.x_stance_world_m = xs;
     cur.momentum_error = std::abs(L1 - L0);
+    cur.tracking = step_metrics.result();
     res.steps.push_back(cur);
     if (!cur.impact_valid && o.stop_on_invalid_impact) {
       new_step();  // the step is complete (in res.steps): nothing is in progress
@@ -450,6 +463,7 @@ struct Walker::Impl {
     const Vec2 hip = point(Point::Hip, q);
     const Vec2 foot = point(Point::SwingFoot, q);
     contact_sample(st.ground_reaction(), t, tau, h);
+    add_metrics_sample();
     const Vec4 y = q.tail<4>() - ev.ref->q.tail<4>();
     const double ymax = y.cwiseAbs().maxCoeff();
     cur.max_abs_y = std::max(cur.max_abs_y, ymax);
@@ -511,6 +525,7 @@ struct Walker::Impl {
     const Vec4 ye = st.q().tail<4>() - eve.ref->q.tail<4>();
     if (o.record) res.rows.push_back(row(eve, ye));
     contact_sample(st.ground_reaction(), te, ref.last().tau, 0.0);
+    add_metrics_sample();
     // Lost at the touchdown instant: the run ends there, before the impact (the step stays unfinished).
     if (o.stop_on_contact_violation && !cur.contact_valid)
       return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, o.mu)), false;
@@ -526,6 +541,7 @@ struct Walker::Impl {
   const Model& true0;
   WalkResult res;
   StepStats cur;
+  MetricsAccumulator step_metrics, walk_metrics{metric_limits()};
   std::string why;
   double t_step = 0.0, xs = 0.0;  // plant time at the step's start; stance foot's world x
   int step = 0;

@@ -45,4 +45,9 @@ struct Run {
 Run run_script(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& extra_args = {},
                const std::string& exe = "gnuplot");
 
+// Runs DIR/SCRIPT (run_script) to draw one figure. Throws std::runtime_error
+// naming the script: kMissing (the script is kept), or gnuplot's exit status
+// and what it printed.
+void draw(const std::filesystem::path& dir, const std::string& script);
+
 }  // namespace biped::io::gnuplot

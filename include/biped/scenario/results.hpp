@@ -27,6 +27,9 @@ std::string trajectory_csv(const Trajectory& traj);
 nlohmann::ordered_json build_info();
 
 nlohmann::ordered_json metrics_json(const ControllerRun& run);
+// The RunMetrics fields of metrics_json (max_abs_error ... swing_foot_clear) added
+// to j; the observer's only when the controller has one.
+void add_run_metrics_json(nlohmann::ordered_json& j, const RunMetrics& m, bool has_observer);
 nlohmann::ordered_json summary_json(const ScenarioResult& result);
 
 // The files write_results() writes, relative to DIR: <controller>.csv..., summary.json.

@@ -18,6 +18,15 @@ std::string walk_steps_csv(const WalkResult& r);
 nlohmann::ordered_json walk_contact_json(const WalkResult& r, double mu);
 // One line for the terminal: "valid in every step (...)" or "VIOLATED in k of n step(s), first at ...".
 std::string walk_contact_verdict(const WalkResult& r, double mu);
+// The tracking over the last n completed steps (fewer when the walk has fewer):
+// count, first_step, last_step, per joint the max |e| over them, the RMS error
+// over their time, and (with an observer) the lowest and the mean of the
+// per-step corr(Upsilon_hat, Upsilon). summary.json's "last_steps", n = kLastSteps.
+inline constexpr std::size_t kLastSteps = 10;
+nlohmann::ordered_json last_steps_json(const std::vector<StepStats>& steps, std::size_t n, bool has_observer);
+// One line for the terminal: max |e| and RMS e per joint over the walk and
+// over the last kLastSteps steps, with the lowest per-step corr there.
+std::string walk_tracking_line(const WalkResult& r, bool has_observer);
 nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResult& r);
 // Before/after figure of the stance contact of two recorded walks of the same
 // scenario (e.g. the paper's approach and the post-impact blend): per-step min

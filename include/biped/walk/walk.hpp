@@ -33,6 +33,7 @@
 #include "biped/model/impact.hpp"
 #include "biped/plant/true_plant.hpp"
 #include "biped/sim/integrator.hpp"
+#include "biped/sim/metrics.hpp"
 
 namespace biped {
 
@@ -154,6 +155,11 @@ struct StepStats {
   Vec5 q_plus = Vec5::Zero(), dq_plus = Vec5::Zero();  // after impact + relabel
   double x_stance_world_m = 0.0;
   double momentum_error = 0.0;  // |L+ - L-| about the impact point (should be ~1e-12)
+  // The single-support metrics of sim/metrics.hpp over the step's samples (the
+  // accepted states and the touchdown instant): the tracking error e = y of
+  // joints 1..4 against the reference the controller received, torque,
+  // chattering, and the observer's corr(Upsilon_hat, Upsilon).
+  RunMetrics tracking;
 };
 
 // One recorded sample (world coordinates: the ground is y = 0, x forward).
@@ -192,6 +198,7 @@ struct WalkResult {
   std::optional<StepStats> unfinished;
   std::vector<WalkRow> rows;
   int scuff_count = 0;
+  RunMetrics tracking;  // the same metrics over every sample of the walk
   Vec5 q_final = Vec5::Zero(), dq_final = Vec5::Zero();
   bool ok() const { return status == WalkStatus::Completed; }
   double distance_m() const;
