@@ -23,9 +23,10 @@ using biped::test_support::slurp;
 
 namespace {
 
-const std::vector<std::string> kAllFigures{"fig5_tracking", "fig6_abs_error_hybrid", "fig7_abs_error_ctc",
-                                           "errors_all",    "torques",               "sliding",
-                                           "observer",      "ground_reaction",       "wnn_weights"};
+const std::vector<std::string> kAllFigures{
+    "fig5_tracking",   "fig6_abs_error_hybrid", "fig7_abs_error_ctc", "errors_all",      "torques",        "sliding",
+    "observer",        "ground_reaction",       "wnn_weights",        "fig4_stick_diagram", "fig6_paper_form",
+    "fig7_paper_form"};
 
 fs::path temp_dir(const std::string& tag) {
   const fs::path d = fs::temp_directory_path() / ("biped-test-figures-" + tag + "-" + std::to_string(::getpid()));
@@ -191,7 +192,7 @@ TEST(Figures, MissingAndShortCsvsAreNamedAndLeftOut) {
   std::vector<std::string> names;
   for (const auto& s : scripts) names.push_back(s.stem().string());
   EXPECT_EQ(names, (std::vector<std::string>{"fig5_tracking", "fig7_abs_error_ctc", "errors_all", "torques",
-                                             "ground_reaction"}));
+                                             "ground_reaction", "fig4_stick_diagram", "fig7_paper_form"}));
   // The name is shown as written, not as enhanced-text markup (my_ctc, not my subscript ctc): the
   // string's value is my\_ctc, written in a double-quoted gnuplot literal with its backslash doubled.
   EXPECT_NE(slurp(dir / "figures" / "torques.gp").find("my\\\\_ctc (CTC)"), std::string::npos);

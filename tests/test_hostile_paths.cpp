@@ -64,8 +64,8 @@ controllers:
 )";
 
 // The figures of a one-controller (CTC) run.
-const std::vector<std::string> kCtcFigures{"fig5_tracking", "fig7_abs_error_ctc", "errors_all", "torques",
-                                           "ground_reaction"};
+const std::vector<std::string> kCtcFigures{"fig5_tracking",   "fig7_abs_error_ctc", "errors_all",     "torques",
+                                           "ground_reaction", "fig4_stick_diagram", "fig7_paper_form"};
 
 class HostilePath : public ::testing::TestWithParam<Hostile> {
  protected:
@@ -128,7 +128,8 @@ TEST_P(HostilePath, Reproduce) {
   for (const char* f : {"ctc.csv", "smc.csv", "hybrid_smc.csv", "summary.json"}) expect_file(fs::path(out("repro")) / f);
   expect_pngs(fs::path(out("repro")) / "figures", {"fig5_tracking", "fig6_abs_error_hybrid", "fig7_abs_error_ctc",
                                                    "errors_all", "torques", "sliding", "observer", "ground_reaction",
-                                                   "wnn_weights"});
+                                                   "wnn_weights", "fig4_stick_diagram", "fig6_paper_form",
+                                                   "fig7_paper_form"});
 }
 
 TEST_P(HostilePath, RunThenPlot) {

@@ -65,8 +65,8 @@ TEST_F(OutputOwnership, ARerunWithFewerControllersLeavesNoneOfTheOld) {
   for (const auto& e : fs::directory_iterator(root_ / "dir/figures"))
     if (e.path().extension() == ".png") figures.push_back(e.path().stem().string());
   std::sort(figures.begin(), figures.end());
-  EXPECT_EQ(figures, (std::vector<std::string>{"errors_all", "fig5_tracking", "fig7_abs_error_ctc", "ground_reaction",
-                                               "my_figure", "torques"}));
+  EXPECT_EQ(figures, (std::vector<std::string>{"errors_all", "fig4_stick_diagram", "fig5_tracking", "fig7_abs_error_ctc",
+                                               "fig7_paper_form", "ground_reaction", "my_figure", "torques"}));
 }
 
 TEST_F(OutputOwnership, AnotherCommandInTheSameFolderReplacesTheRun) {

@@ -71,7 +71,7 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
 }
 
 Command register_reproduce(CLI::App& root) {
-  auto* app = root.add_subcommand("reproduce", "Run the paper's experiment (CTC, SMC, hybrid WNN-SMC): Table 2, Figs. 5-7");
+  auto* app = root.add_subcommand("reproduce", "Run the paper's experiment (CTC, SMC, hybrid WNN-SMC): Table 2, Figs. 4-7");
   auto o = std::make_shared<ReproduceOpts>();
   app->add_option("--mode", o->mode, "continuous (controller inside every RK4 stage) or sampled (1 kHz, held)")
       ->check(CLI::IsMember({"continuous", "sampled"}))

@@ -1,9 +1,12 @@
 #include "biped/scenario/figures.hpp"
 
+#include "figure_model.hpp"
+
 #include "biped/control/registry.hpp"
 #include "biped/io/gnuplot.hpp"
 #include "biped/io/output.hpp"
 #include "biped/model/defaults.hpp"
+#include "biped/scenario/scenario_yaml.hpp"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -45,11 +48,8 @@ bool figure_format_from_string(const std::string& s, FigureFormat& out) {
   return true;
 }
 
-namespace {
+namespace figure_model {
 
-constexpr double kDefaultPhi = 0.1;
-constexpr double kDefaultMu = defaults::kFriction;
-constexpr double kLogClamp = 1e-12;  // |x| below this is drawn at this value on log axes
 
 // ---------------------------------------------------------------- small helpers
 
@@ -76,25 +76,6 @@ std::string file_safe(const std::string& s) {
 
 // ---------------------------------------------------------------- CSV
 
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;  // column-major
-  std::size_t rows() const { return cols.empty() ? 0 : cols[0].size(); }
-  int index(const std::string& n) const {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == n) return static_cast<int>(i);
-    return -1;
-  }
-  bool has(const std::string& n) const { return index(n) >= 0; }
-  // Present with at least one finite value: gnuplot fails on a plot with no point
-  // to draw (a run that diverged at once records NaN).
-  bool usable(const std::string& n) const {
-    if (!has(n)) return false;
-    const auto& c = col(n);
-    return std::any_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); });
-  }
-  const std::vector<double>& col(const std::string& n) const { return cols.at(static_cast<std::size_t>(index(n))); }
-};
 
 std::vector<std::string> split_commas(const std::string& line) {
   std::vector<std::string> f;
@@ -155,28 +136,7 @@ Table read_csv(const fs::path& p) {
 
 // ---------------------------------------------------------------- the run
 
-struct Ctrl {
-  std::string name, kind, status, label;
-  std::string csv_rel;  // path of the CSV as seen from the figures directory
-  Table table;
-  double phi = kDefaultPhi;
-  std::vector<double> corr;  // observer_correlation from summary.json (may be empty)
-  std::string color, dash;
-  double lw = 2.0;
-  int col(const std::string& n) const { return table.index(n) + 1; }  // gnuplot's 1-based column
-};
 
-struct Run {
-  fs::path dir;
-  std::vector<Ctrl> ctrls;
-  double mu = kDefaultMu;
-  std::vector<const Ctrl*> of_kind(const std::string& k) const {
-    std::vector<const Ctrl*> v;
-    for (const auto& c : ctrls)
-      if (c.kind == k) v.push_back(&c);
-    return v;
-  }
-};
 
 // The kind's display name and style come from the controller registry; a kind
 // it does not know (a summary.json from elsewhere) is drawn in a neutral style.
@@ -198,7 +158,6 @@ std::string style_of(const Ctrl& c) {
   return fmt::format("lw {} {} lc rgb {}", c.lw, c.dash, gq(c.color));
 }
 
-using Warn = std::function<void(const std::string&)>;
 
 Run load_run(const fs::path& dir, const Warn& warn) {
   Run run;
@@ -241,6 +200,12 @@ Run load_run(const fs::path& dir, const Warn& warn) {
     } catch (const YAML::Exception& e) {
       warn(fmt::format("{}: {}; using Phi = {} and mu = {}", display_path(yaml_path), e.what(), kDefaultPhi, kDefaultMu));
     }
+    // The nominal robot of the stick diagram (Fig. 4).
+    try {
+      run.model = scenario_from_yaml(YAML::LoadFile(yaml_path.string()), yaml_path.string()).model;
+    } catch (const std::exception& e) {
+      warn(fmt::format("{}: {}; the stick diagram uses the paper's robot", display_path(yaml_path), e.what()));
+    }
   }
 
   std::vector<std::string> problems;
@@ -260,6 +225,7 @@ Run load_run(const fs::path& dir, const Warn& warn) {
     if (auto it = phi_by_name.find(name); it != phi_by_name.end()) c.phi = it->second;
     else if (i < phi_by_index.size() && std::isfinite(phi_by_index[i])) c.phi = phi_by_index[i];
     if (entry.is_object() && entry.contains("phi") && entry["phi"].is_number()) c.phi = entry["phi"].get<double>();
+    if (entry.is_object() && entry.contains("per_trial") && entry["per_trial"].is_array()) c.per_trial = entry["per_trial"];
 
     const fs::path csv = dir / (name + ".csv");
     c.csv_rel = "../" + (name + ".csv");
@@ -300,25 +266,9 @@ Run load_run(const fs::path& dir, const Warn& warn) {
 
 // ---------------------------------------------------------------- figure model
 
-struct Panel {
-  std::string title, xlabel = "t [s]", ylabel;
-  bool logy = false;
-  double log_floor = kLogClamp;
-  std::string yrange;  // "[lo:hi]"; empty: autoscale
-  std::vector<std::string> items;  // plot items
-};
 
-struct Figure {
-  std::string name, title, what;
-  int rows = 1, cols = 1;
-  double xmin = 0, xmax = 1;
-  int key_entries = 0;  // entries of the shared key (panel 1's titled items), for its layout
-  int key_chars = 0;    // longest entry (bytes of markup; an estimate of its width)
-  double left = 0.095;  // left margin (screen fraction): room for the y tic labels and label
-  std::vector<Panel> panels;
-};
 
-const char* kJointName[5] = {"ankle", "stance knee", "stance hip", "swing hip", "swing knee"};
+const char* const kJointName[5] = {"ankle", "stance knee", "stance hip", "swing hip", "swing knee"};
 
 std::string data_item(const Ctrl& c, const std::string& using_expr, const std::string& style_str,
                       const std::string& title, const std::string& axes = "") {
@@ -669,6 +619,8 @@ std::vector<Figure> build_figures(const Run& run) {
     }
   }
 
+  for (auto& f : paper_figures(run)) figs.push_back(std::move(f));
+
   for (auto& f : figs) {
     if (f.panels.empty()) continue;
     const auto titles = key_titles(f.panels.front());
@@ -745,6 +697,7 @@ std::string script_text(const Figure& f, const Run& run, const FigureOptions& op
     out(fmt::format("set xlabel {}", gq(p.xlabel)));
     out(fmt::format("set ylabel {}", gq(p.ylabel)));
     if (!p.yrange.empty()) out("set yrange " + p.yrange);
+    for (const auto& line : p.setup) out(line);
     if (p.logy) {
       out("set logscale y");
       out("set format y \"10^{%L}\"");
@@ -754,6 +707,9 @@ std::string script_text(const Figure& f, const Run& run, const FigureOptions& op
       out(fmt::format("set key at screen 0.5,{:.3f} center top horizontal maxcols {} reverse Left samplen 4 "
                       "spacing 1.1 width 1 box lc rgb \"#bbbbbb\" font \",12\"",
                       key_top, per_row));
+    else if (!p.key.empty())
+      out(fmt::format("set key {} horizontal maxcols 2 samplen 3 spacing 1.0 box lc rgb \"#bbbbbb\" opaque font \",11\"",
+                      p.key));
     else
       out("unset key");
     std::string plot = "plot \\\n";
@@ -783,12 +739,15 @@ std::vector<Planned> write_scripts(const fs::path& run_dir, const FigureOptions&
   // The figures of this run replace every figure biped drew here before (a
   // rerun with fewer controllers leaves none of the old ones).
   std::vector<std::string> files;
-  for (const auto& f : figs)
+  for (const auto& f : figs) {
     for (const char* e : {".gp", ".png", ".svg"}) files.push_back("figures/" + f.name + e);
+    for (const auto& d : f.data) files.push_back("figures/" + d.first);
+  }
   record_outputs(run_dir, files, "figures/");
   prepare_output_dir(dir);
   std::vector<Planned> out;
   for (const auto& f : figs) {
+    for (const auto& d : f.data) write_file_atomic(dir / d.first, d.second);
     const fs::path p = dir / (f.name + ".gp");
     write_file_atomic(p, script_text(f, run, opt));
     out.push_back({p, f.name});
@@ -796,7 +755,9 @@ std::vector<Planned> write_scripts(const fs::path& run_dir, const FigureOptions&
   return out;
 }
 
-}  // namespace
+}  // namespace figure_model
+
+using namespace figure_model;
 
 bool gnuplot_available(const std::string& exe) { return gnuplot::available(exe); }
 

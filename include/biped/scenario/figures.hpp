@@ -18,6 +18,16 @@
 //   observer               WNN estimate Upsilon_hat vs true Upsilon, per hybrid controller
 //   ground_reaction        stance-foot F_y and F_x with the friction cone ±mu F_y
 //   wnn_weights            Frobenius norm of the WNN weights of the hybrid controllers
+// and the paper's figures in the paper's form (src/scenario/paper_figures.cpp),
+// each with the numbers it draws in <name>.dat beside its script:
+//   fig4_stick_diagram     the robot at 9 evenly spaced instants of the reference step
+//                          (equal scales), and the swing-foot path with its height magnified
+//   fig6_paper_form        sum_l |e_l| of the hybrid SMC (classical SMC beside it), linear axis
+//   fig7_paper_form        sum_l |e_l| of CTC and the hybrid SMC, linear axis; a second
+//                          panel zooms the y axis to the hybrid's scale when the peaks
+//                          differ more than 20x
+//   learning_curve         (trials > 1) per trial: worst-joint max |e| and RMS e (log
+//                          scale), corr(Upsilon_hat_l, Upsilon_l) of the WNN controllers
 // When several controllers share a kind, the single-controller figures (fig6,
 // fig7, observer) are drawn once per controller; the first keeps the plain name,
 // the others get a "_<controller>" suffix.
