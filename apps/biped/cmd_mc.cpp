@@ -32,7 +32,6 @@ namespace biped::cli {
 namespace {
 namespace fs = std::filesystem;
 
-constexpr std::uint64_t kMaxThreads = 256;
 
 struct McOpts {
   std::string file;
@@ -86,17 +85,6 @@ class StopOnSignals {
  private:
   struct sigaction old_int_ {}, old_term_ {};
 };
-
-// A non-negative integer option: plain digits only (no sign, no spaces), in lo..hi.
-std::uint64_t parse_count(const std::string& option, const std::string& text, std::uint64_t lo, std::uint64_t hi) {
-  errno = 0;
-  char* end = nullptr;
-  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE ||
-      v < lo || v > hi)
-    throw std::invalid_argument(fmt::format("{}: must be an integer in {}..{} (digits only), got '{}'", option, lo, hi, text));
-  return v;
-}
 
 void progress_line(std::uint64_t done, std::uint64_t total, double t, bool tty, int& last_decile, std::uint64_t skip) {
   const double rate = t > 0 ? static_cast<double>(done - skip) / t : 0.0;
@@ -170,11 +158,6 @@ void claim_campaign_dir(const fs::path& dir) {
   campaign::clear_campaign_outputs(dir);
 }
 
-unsigned thread_count(const McOpts& o) {
-  if (!o.threads.empty()) return static_cast<unsigned>(parse_count("--threads", o.threads, 1, kMaxThreads));
-  return static_cast<unsigned>(std::clamp<std::uint64_t>(std::thread::hardware_concurrency(), 1, kMaxThreads));
-}
-
 void print_failures(const nlohmann::ordered_json& statistics) {
   for (const auto& [cname, e] : statistics["controllers"].items()) {
     const auto failures = e["failures"].get<std::uint64_t>();
@@ -197,34 +180,21 @@ void print_failures(const nlohmann::ordered_json& statistics) {
 // (samples.partial.csv already holds `keep_bytes` bytes: its header and those rows).
 int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campaign::RunOptions ro, const fs::path& dir,
                 std::uint64_t keep_bytes, bool plots) {
-  campaign::FileAppender rows(dir / campaign::kPartialSamplesFile, keep_bytes);
-  if (keep_bytes == 0) rows.append(campaign::samples_csv_header(meta.value_paths, c.controllers, c.metrics()));
-  rows.flush();
   const bool tty = ::isatty(2) != 0;
   int last_decile = static_cast<int>(10 * ro.skip / std::max<std::uint64_t>(1, meta.samples_total));
   ro.progress = [&, skip = ro.skip](std::uint64_t d, std::uint64_t t, double el) {
     if (!g_stop.load()) progress_line(d, t, el, tty, last_decile, skip);  // once stopping, the end message says it
-  };
-  ro.on_row = [&](const campaign::SampleRow& r) {
-    rows.append(campaign::samples_csv_row(r));
-    rows.flush();  // on disk as it finishes: a hard stop loses at most the rows in progress
   };
   const StopOnSignals signals;
   ro.stop = &g_stop;
   std::cerr << fmt::format("biped mc: {} samples x {} controllers of {} (seed {}, shard {}, {} threads, {} distributions){}\n",
                            meta.samples_total, c.controllers.size(), io::display_path(meta.file), meta.seed, meta.shard, ro.threads,
                            c.dists.size(), ro.skip ? fmt::format(", resuming after {} done", ro.skip) : "");
-  const campaign::CampaignRun run = campaign::run_campaign(c, ro);
+  const auto [run, summary] = campaign::run_campaign_into_dir(c, meta, ro, dir, keep_bytes);
   if (tty) std::fprintf(stderr, "\n");
   if (!run.thread_error.empty())
     std::cerr << fmt::format("biped mc: warning: could start only {} of {} threads ({}); ran on {}\n", run.threads,
                              ro.threads, run.thread_error, run.threads);
-  rows.close();
-  meta.status = run.interrupted() ? "interrupted" : "complete";
-  meta.samples_done = run.done;
-  meta.threads = run.threads;
-  meta.wall_time_s += run.wall_time_s;
-  const auto summary = campaign::finish_campaign_dir(dir, meta, c.controllers.size());
   if (const int code = signals.exit_code()) {
     std::cerr << fmt::format("biped mc: {} after {} of {} samples; wrote {}/samples.csv and summary.json (status {})",
                              code == kExitTerminated ? "terminated" : "interrupted", run.done, run.total, io::display_path(dir),
@@ -252,20 +222,6 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
   return any_failed ? kExitRunFailed : kExitOk;
 }
 
-campaign::CampaignMeta meta_of(const campaign::Campaign& c, const std::string& file, const std::string& name,
-                               std::uint64_t runs, const campaign::Shard& shard) {
-  campaign::CampaignMeta meta;
-  meta.file = file;
-  meta.name = name;
-  meta.runs = runs;
-  meta.seed = c.seed;
-  meta.shard = shard.text();
-  meta.samples_total = shard.size(runs);
-  meta.value_paths = campaign::value_paths(c);
-  for (const auto& d : c.dists) meta.value_distributions.push_back(d.describe());
-  return meta;
-}
-
 int run_mc(const McOpts& o) {
   if (o.file.empty()) throw std::invalid_argument("mc: a campaign FILE is required (or --resume DIR)");
   const std::string sha = campaign::file_sha256(o.file);
@@ -279,13 +235,13 @@ int run_mc(const McOpts& o) {
     throw std::invalid_argument("--shard: must be i/N with 0 <= i < N (digits only), got '" + o.shard + "'");
   if (ro.shard.size(runs) == 0)
     throw std::invalid_argument(fmt::format("--shard {}: holds no sample of a campaign of {} runs (i must be < runs)", o.shard, runs));
-  ro.threads = thread_count(o);
-  const std::string name = c.tree["name"] ? c.tree["name"].as<std::string>("campaign") : "campaign";
+  ro.threads = thread_count(o.threads);
+  const std::string name = campaign::campaign_name(c);
   const fs::path dir = o.out.empty() ? fs::path("out") / (name + "_mc") : fs::path(o.out);
   io::prepare_output_dir(dir);  // before any sample: a bad folder fails now, not after the campaign
   claim_campaign_dir(dir);
 
-  campaign::CampaignMeta meta = meta_of(c, o.file, name, runs, ro.shard);
+  campaign::CampaignMeta meta = campaign::campaign_meta(c, o.file, name, runs, ro.shard);
   meta.file_path = fs::canonical(o.file).string();
   meta.file_sha256 = sha;
   nlohmann::ordered_json resume;
@@ -332,9 +288,9 @@ int resume_mc(const McOpts& o) {
   ro.runs = campaign::json_u64(rec, "runs", rfile);
   if (ro.runs < 1 || ro.runs > campaign::kMaxRuns || !campaign::parse_shard(campaign::json_string(rec, "shard", rfile), ro.shard))
     throw std::invalid_argument(rfile + ": runs or shard out of range");
-  ro.threads = thread_count(o);
+  ro.threads = thread_count(o.threads);
   campaign::CampaignMeta meta =
-      meta_of(c, campaign::json_string(rec, "file", rfile), campaign::json_string(rec, "name", rfile), ro.runs, ro.shard);
+      campaign::campaign_meta(c, campaign::json_string(rec, "file", rfile), campaign::json_string(rec, "name", rfile), ro.runs, ro.shard);
   meta.file_path = fs::canonical(path).string();
   meta.file_sha256 = sha;
 

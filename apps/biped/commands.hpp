@@ -2,6 +2,7 @@
 // Each subcommand of the `biped` CLI lives in its own cmd_*.cpp and registers
 // itself here. The CLI holds no physics: it parses, calls the library, prints.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -77,5 +78,11 @@ bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d
 
 // Parse "a,b,c,d,e" style vectors; throws CLI::ValidationError naming the option.
 std::vector<double> parse_doubles(const std::string& option, const std::string& text, std::size_t expected);
+// A non-negative integer option: plain digits only (no sign, no spaces), in lo..hi;
+// throws std::invalid_argument naming the option (CLI11's range messages are unreadable).
+std::uint64_t parse_count(const std::string& option, const std::string& text, std::uint64_t lo, std::uint64_t hi);
+// --threads: 1..kMaxThreads; empty: the hardware's threads.
+inline constexpr std::uint64_t kMaxThreads = 256;
+unsigned thread_count(const std::string& text);
 
 }  // namespace biped::cli

@@ -1,4 +1,8 @@
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <thread>
 #include <fmt/format.h>
 #include <sstream>
 
@@ -27,6 +31,22 @@ std::vector<double> parse_doubles(const std::string& option, const std::string& 
     throw std::invalid_argument(
         fmt::format("{}: expected {} comma-separated numbers, got {} in '{}'", option, expected, out.size(), text));
   return out;
+}
+
+// A non-negative integer option: plain digits only (no sign, no spaces), in lo..hi.
+std::uint64_t parse_count(const std::string& option, const std::string& text, std::uint64_t lo, std::uint64_t hi) {
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE ||
+      v < lo || v > hi)
+    throw std::invalid_argument(fmt::format("{}: must be an integer in {}..{} (digits only), got '{}'", option, lo, hi, text));
+  return v;
+}
+
+unsigned thread_count(const std::string& text) {
+  if (!text.empty()) return static_cast<unsigned>(parse_count("--threads", text, 1, kMaxThreads));
+  return static_cast<unsigned>(std::clamp<std::uint64_t>(std::thread::hardware_concurrency(), 1, kMaxThreads));
 }
 
 }  // namespace biped::cli

@@ -508,6 +508,8 @@ nlohmann::ordered_json metric_statistics(std::vector<double> v) {
           {"p5", defined_or_null(percentile(v, 0.05))},
           {"p50", defined_or_null(percentile(v, 0.50))},
           {"p95", defined_or_null(percentile(v, 0.95))},
+          {"min", n ? nlohmann::ordered_json(v.front()) : nlohmann::ordered_json(nullptr)},
+          {"max", n ? nlohmann::ordered_json(v.back()) : nlohmann::ordered_json(nullptr)},
           {"ci95", ci}};
 }
 
@@ -1118,6 +1120,44 @@ nlohmann::ordered_json finish_campaign_dir(const std::filesystem::path& dir, con
   const auto summary = campaign_summary_json(meta, controller_count, statistics);
   io::write_file_atomic(dir / kSummaryFile, io::json_text(summary) + "\n");
   return summary;
+}
+
+CampaignMeta campaign_meta(const Campaign& c, const std::string& file, const std::string& name, std::uint64_t runs,
+                           const Shard& shard) {
+  CampaignMeta meta;
+  meta.file = file;
+  meta.name = name;
+  meta.runs = runs;
+  meta.seed = c.seed;
+  meta.shard = shard.text();
+  meta.samples_total = shard.size(runs);
+  meta.value_paths = value_paths(c);
+  for (const auto& d : c.dists) meta.value_distributions.push_back(d.describe());
+  return meta;
+}
+
+std::string campaign_name(const Campaign& c) {
+  return c.tree["name"] ? c.tree["name"].as<std::string>("campaign") : "campaign";
+}
+
+DirSession run_campaign_into_dir(const Campaign& c, CampaignMeta& meta, RunOptions ro, const std::filesystem::path& dir,
+                                 std::uint64_t keep_bytes) {
+  FileAppender rows(dir / kPartialSamplesFile, keep_bytes);
+  if (keep_bytes == 0) rows.append(samples_csv_header(meta.value_paths, c.controllers, c.metrics()));
+  rows.flush();
+  ro.on_row = [&](const SampleRow& r) {
+    rows.append(samples_csv_row(r));
+    rows.flush();  // on disk as it finishes: a hard stop loses at most the rows in progress
+  };
+  DirSession s;
+  s.run = run_campaign(c, ro);
+  rows.close();
+  meta.status = s.run.interrupted() ? "interrupted" : "complete";
+  meta.samples_done = s.run.done;
+  meta.threads = s.run.threads;
+  meta.wall_time_s += s.run.wall_time_s;
+  s.summary = finish_campaign_dir(dir, meta, c.controllers.size());
+  return s;
 }
 
 }  // namespace biped::campaign

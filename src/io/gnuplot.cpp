@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "biped/io/output.hpp"
 #include "biped/io/process.hpp"
 
 namespace biped::io::gnuplot {
@@ -55,6 +56,16 @@ Run run_script(const std::filesystem::path& dir, const std::string& script, cons
   argv.push_back(script.find('/') == std::string::npos ? "./" + script : script);
   const ProcessResult r = run_process(argv, dir);
   return {r.exit_code, r.output};
+}
+
+std::filesystem::path render(const std::filesystem::path& dir, const std::string& script, const std::string& png) {
+  if (!available())
+    throw std::runtime_error(std::string(kMissing) + "; the script is in " + display_path(dir / script));
+  const Run run = run_script(dir, script);
+  if (!run.ok())
+    throw std::runtime_error("gnuplot failed on " + display_path(dir / script) + " (exit status " +
+                             std::to_string(run.exit_code) + ")" + (run.output.empty() ? "" : ":\n" + run.output));
+  return dir / png;
 }
 
 }  // namespace biped::io::gnuplot

@@ -227,15 +227,7 @@ std::filesystem::path write_walk_contact_figure(const std::filesystem::path& dir
       label("", text.title), label("", B), label("", A), mu, mu, label("", B), label("", A), k, k, label("F_y, ", B),
       label("F_x, ", B), label("F_y, ", A), label("F_x, ", A), k, label("", B, ": dashed"), label("", A, ": solid"));
   io::write_file_atomic(dir / "contact_before_after.gp", gp);
-  if (!io::gnuplot::available())
-    throw std::runtime_error(std::string(io::gnuplot::kMissing) + "; the script is in " +
-                             io::display_path(dir / "contact_before_after.gp"));
-  const io::gnuplot::Run run = io::gnuplot::run_script(dir, "contact_before_after.gp");
-  if (!run.ok())
-    throw std::runtime_error(fmt::format("gnuplot failed on {} (exit status {}){}",
-                                         io::display_path(dir / "contact_before_after.gp"), run.exit_code,
-                                         run.output.empty() ? "" : ":\n" + run.output));
-  return dir / "contact_before_after.png";
+  return io::gnuplot::render(dir, "contact_before_after.gp", "contact_before_after.png");
 }
 
 std::vector<std::filesystem::path> write_walk_results(const std::filesystem::path& dir, const WalkScenario& sc,

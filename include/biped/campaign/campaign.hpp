@@ -143,8 +143,8 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt);
 // kFailedListed listed in `failed` with index, status and reason, the rest
 // counted in `failed_not_listed`), contact_valid fraction, the success rate
 // (completed with contact valid) with its Wilson 95% interval, and for each
-// metric over the completed runs mean, std (n-1), p5/p50/p95 and the 95% CI of
-// the mean. With no completed run every statistic is null; with one, std and
+// metric over the completed runs mean, std (n-1), p5/p50/p95, min, max and the
+// 95% CI of the mean. With no completed run every statistic is null; with one, std and
 // ci95 are null (not defined). A pure function of the rows in index order.
 nlohmann::ordered_json summary_statistics(const std::vector<std::string>& controllers,
                                           const std::vector<SampleRow>& rows,
@@ -289,4 +289,20 @@ std::string unfinished_campaign(const std::filesystem::path& dir);
 // written last. Returns the summary.
 nlohmann::ordered_json finish_campaign_dir(const std::filesystem::path& dir, const CampaignMeta& meta,
                                            std::size_t controller_count);
+
+// The meta of a new campaign of `runs` samples of c (its seed) in `shard`.
+CampaignMeta campaign_meta(const Campaign& c, const std::string& file, const std::string& name, std::uint64_t runs,
+                           const Shard& shard);
+// The campaign's `name:` ("campaign" without one).
+std::string campaign_name(const Campaign& c);
+// A session of c into dir (biped mc, biped compare): the rows streamed into
+// dir/samples.partial.csv (after its first keep_bytes bytes, a resumed file; 0:
+// a new file with its header), run_campaign with ro (on_row is set here), meta's
+// status, samples done, threads and wall time updated, and finish_campaign_dir.
+struct DirSession {
+  CampaignRun run;
+  nlohmann::ordered_json summary;
+};
+DirSession run_campaign_into_dir(const Campaign& c, CampaignMeta& meta, RunOptions ro, const std::filesystem::path& dir,
+                                 std::uint64_t keep_bytes);
 }  // namespace biped::campaign

@@ -45,4 +45,9 @@ struct Run {
 Run run_script(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& extra_args = {},
                const std::string& exe = "gnuplot");
 
+// Runs DIR/SCRIPT (already written) that draws DIR/PNG and returns DIR/PNG.
+// Throws std::runtime_error naming the script when gnuplot is missing (the
+// script is kept) or fails (with what it printed).
+std::filesystem::path render(const std::filesystem::path& dir, const std::string& script, const std::string& png);
+
 }  // namespace biped::io::gnuplot
