@@ -209,6 +209,23 @@ TEST_P(HostilePath, Compare) {
   EXPECT_EQ(j["rows"].size(), 1u);
 }
 
+// A walking file (walk.yaml cut to 2 steps) and a campaign compared under hostile names.
+TEST_P(HostilePath, CompareWalkAndCampaign) {
+  std::string walk = slurp(root_ / in("walk"));
+  walk.replace(walk.find("steps: 50"), 9, "steps: 2");
+  std::ofstream(root_ / in("walk2")) << walk;
+  const auto r = cli({"compare", "--runs", "2", "--threads", "1", "--out=" + out("cmpk"), "--", in("walk2"), in("campaign")});
+  expect_ok(r);
+  const fs::path dir = out("cmpk");
+  for (const char* f : {"benchmark.md", "benchmark.json", "error_vs_chattering.png", "campaign_success.png",
+                        "hostile_mc_mc/samples.csv", "hostile_mc_mc/summary.json"})
+    expect_file(dir / f);
+  const auto j = nlohmann::json::parse(slurp(root_ / dir / "benchmark.json"));
+  EXPECT_EQ(j["walking_rows"].size(), 1u);
+  EXPECT_EQ(j["campaign_rows"].size(), 1u);
+  if (name().find('\xff') == std::string::npos) EXPECT_EQ(j["campaign_rows"][0]["file"], in("campaign"));
+}
+
 TEST_P(HostilePath, Validate) {
   const auto r = cli({"validate", "--resolved", "--", in("scenario")});
   expect_ok(r);

@@ -76,16 +76,21 @@ nlohmann::ordered_json benchmark_json(const std::vector<BenchmarkRow>& rows) {
   return {{"rows", a}, {"build", io::build_info()}};
 }
 
-std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, const std::vector<BenchmarkRow>& rows) {
+std::vector<ChatteringPoint> chattering_points(const std::vector<BenchmarkRow>& rows) {
+  std::vector<ChatteringPoint> p;
+  for (const auto& r : rows) p.push_back({r.scenario + "/" + r.controller, r.chattering, r.max_error});
+  return p;
+}
+
+std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, const std::vector<ChatteringPoint>& in) {
   // Rows at the same point (to 3 digits) share one label: "paper/smc, paper/hybrid_smc".
   std::vector<std::pair<std::string, std::string>> points;  // "x y" -> label
-  for (const auto& r : rows) {
+  for (const auto& r : in) {
     if (!(std::isfinite(r.chattering) && std::isfinite(r.max_error) && r.chattering > 0 && r.max_error > 0)) continue;
     const std::string at = fmt::format("{:.3g} {:.3g}", r.chattering, r.max_error);
-    const std::string name = r.scenario + "/" + r.controller;  // names: [A-Za-z0-9_.-], safe in a data file
     auto it = std::find_if(points.begin(), points.end(), [&](const auto& p) { return p.first == at; });
-    if (it == points.end()) points.emplace_back(at, name);
-    else it->second += ", " + name;
+    if (it == points.end()) points.emplace_back(at, r.label);
+    else it->second += ", " + r.label;
   }
   std::string dat = "# chattering(N m) max_error(rad) label\n";
   for (const auto& [at, label] : points) dat += fmt::format("{} \"{}\"\n", at, label);
@@ -95,21 +100,13 @@ std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, c
       "set output 'error_vs_chattering.png'\n"
       "set logscale xy\nset grid\nset key off\n"
       "set xlabel 'chattering: RMS torque change per step, worst joint (N m)'\n"
-      "set ylabel 'max |e|, worst joint (rad)'\n"
+      "set ylabel 'max |e| (walks: max |y|), worst joint (rad)'\n"
       "set title 'biped compare: tracking error against chattering'\n"
       "plot 'error_vs_chattering.dat' using 1:2 with points pt 7 ps 1.5, "
       "'' using 1:2:3 with labels offset 1,0.6 left font 'Sans,9'\n"
       "unset output\n";
   io::write_file_atomic(dir / "error_vs_chattering.gp", gp);
-  if (!io::gnuplot::available())
-    throw std::runtime_error(std::string(io::gnuplot::kMissing) + "; the script is in " +
-                             io::display_path(dir / "error_vs_chattering.gp"));
-  const io::gnuplot::Run run = io::gnuplot::run_script(dir, "error_vs_chattering.gp");
-  if (!run.ok())
-    throw std::runtime_error(fmt::format("gnuplot failed on {} (exit status {}){}",
-                                         io::display_path(dir / "error_vs_chattering.gp"), run.exit_code,
-                                         run.output.empty() ? "" : ":\n" + run.output));
-  return dir / "error_vs_chattering.png";
+  return io::gnuplot::render(dir, "error_vs_chattering.gp", "error_vs_chattering.png");
 }
 
 }  // namespace biped

@@ -25,8 +25,15 @@ struct BenchmarkRow {
 std::vector<BenchmarkRow> benchmark_rows(const ScenarioResult& result, const Scenario& sc, const std::string& file);
 std::string benchmark_markdown(const std::vector<BenchmarkRow>& rows);
 nlohmann::ordered_json benchmark_json(const std::vector<BenchmarkRow>& rows);
+// A point of the error-vs-chattering figure: "scenario/controller" (names are
+// [A-Za-z0-9_.-], safe in a data file), worst-joint chattering and max error.
+struct ChatteringPoint {
+  std::string label;
+  double chattering = 0, max_error = 0;
+};
+std::vector<ChatteringPoint> chattering_points(const std::vector<BenchmarkRow>& rows);
 // DIR/error_vs_chattering.dat, .gp and .png (log-log, one labelled point per row).
 // Throws std::runtime_error when gnuplot is missing or fails (the script is kept).
-std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, const std::vector<BenchmarkRow>& rows);
+std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, const std::vector<ChatteringPoint>& points);
 
 }  // namespace biped

@@ -1,0 +1,118 @@
+#include "biped/scenario/benchmark_walk.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "biped/io/json_util.hpp"
+#include "biped/scenario/walk_output.hpp"
+
+namespace biped {
+
+namespace {
+// The trajectory columns of a row, from the samples of a recorded walk.
+void trajectory_metrics(const WalkResult& r, WalkBenchmarkRow& row) {
+  Vec4 max_y = Vec4::Zero(), sum_y2 = Vec4::Zero(), peak_u = Vec4::Zero(), sum_du2 = Vec4::Zero();
+  std::size_t n_du = 0;
+  double energy = 0.0;
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const WalkRow& w = r.rows[k];
+    max_y = max_y.cwiseMax(w.y.cwiseAbs());
+    sum_y2 += w.y.cwiseProduct(w.y);
+    peak_u = peak_u.cwiseMax(w.u.cwiseAbs());
+    if (k == 0 || r.rows[k - 1].step != w.step) continue;
+    const WalkRow& p = r.rows[k - 1];
+    sum_du2 += (w.u - p.u).cwiseProduct(w.u - p.u);
+    ++n_du;
+    energy += p.u.cwiseProduct(p.dq.tail<4>()).cwiseAbs().sum() * (w.t - p.t);
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, r.rows.size()));
+  row.max_abs_y_rad = max_y.maxCoeff();
+  row.rms_y_rad = (sum_y2 / n).cwiseSqrt().maxCoeff();
+  row.peak_torque_Nm = peak_u.maxCoeff();
+  row.chattering_Nm = n_du ? (sum_du2 / static_cast<double>(n_du)).cwiseSqrt().maxCoeff() : 0.0;
+  row.energy_J = energy;
+}
+}  // namespace
+
+WalkBenchmarkRow walk_benchmark_row(const WalkScenario& sc, std::size_t i, const std::string& file) {
+  WalkScenario one = sc.only(i);
+  one.walk.record = true;
+  one.walk.record_every = 1;  // recording does not change the walk, only what is kept
+  const WalkResult r = run_walk(one).result;
+  const auto s = walk_summary_json(one, r);  // the numbers `biped walk` writes
+  WalkBenchmarkRow row;
+  row.scenario = sc.name;
+  row.file = file;
+  row.controller = s["controller_name"];
+  row.kind = s["controller"];
+  row.reference = s["reference"];
+  row.uncertainty = s["uncertainty"];
+  row.status = s["status"];
+  row.reason = s["reason"];
+  row.steps = s["steps"];
+  row.steps_requested = one.walk.max_steps;
+  row.end_time_s = s["end_time_s"];
+  row.distance_m = s["distance_m"];
+  row.mean_speed_mps = s["mean_speed_mps"];
+  row.scuff_count = s["scuff_count"];
+  row.contact_valid = s["contact"]["contact_valid"];
+  row.min_normal_force_N = s["contact"]["min_normal_force_N"];
+  row.max_friction_ratio = s["contact"]["max_friction_ratio"];
+  row.max_energy_lost_J = s["impacts"]["max_energy_lost_J"];
+  row.max_abs_y_late_rad = s["max_abs_y_late_rad"];
+  trajectory_metrics(r, row);
+  return row;
+}
+
+std::string walk_benchmark_markdown(const std::vector<WalkBenchmarkRow>& rows) {
+  std::string s =
+      "| scenario | controller | uncertainty | status | steps | distance (m) | mean speed (m/s) | min F_y (N) | "
+      "max \\|F_x\\|/F_y | stance contact | max impact loss (J) | max \\|y\\| (rad) | max \\|y\\|, τ > 0.25 (rad) | "
+      "RMS y (rad) | peak \\|u\\| (N m) | RMS Δu per step (N m) | work ∫\\|u q̇\\| (J) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows)
+    s += fmt::format("| {} | {} | {} | {} | {} / {} | {:.3f} | {:.3f} | {:.1f} | {:.3f} | {} | {:.2f} | {:.3e} | {:.3e} | "
+                     "{:.3e} | {:.1f} | {:.3f} | {:.1f} |\n",
+                     r.scenario, r.controller, r.uncertainty, r.status, r.steps, r.steps_requested, r.distance_m,
+                     r.mean_speed_mps, r.min_normal_force_N, r.max_friction_ratio, r.contact_valid ? "valid" : "VIOLATED",
+                     r.max_energy_lost_J, r.max_abs_y_rad, r.max_abs_y_late_rad, r.rms_y_rad, r.peak_torque_Nm,
+                     r.chattering_Nm, r.energy_J);
+  s += "\nThe walk's numbers (steps walked / requested, distance, speed, contact, impact loss, max \\|y\\| over "
+       "phase τ > 0.25, after the impact transient) are those of `biped walk`'s summary.json; y = q1..q4 - h_d is the output error, and the tracking, "
+       "torque and work columns are over every integration step of the walk, worst joint (Δu not across impacts).\n";
+  return s;
+}
+
+nlohmann::ordered_json walk_benchmark_json(const std::vector<WalkBenchmarkRow>& rows) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& r : rows)
+    a.push_back({{"scenario", r.scenario},
+                 {"file", r.file},
+                 {"controller", r.controller},
+                 {"kind", r.kind},
+                 {"reference", r.reference},
+                 {"uncertainty", r.uncertainty},
+                 {"status", r.status},
+                 {"reason", r.reason},
+                 {"steps", r.steps},
+                 {"steps_requested", r.steps_requested},
+                 {"end_time_s", io::finite_or_null(r.end_time_s)},
+                 {"distance_m", io::finite_or_null(r.distance_m)},
+                 {"mean_speed_mps", io::finite_or_null(r.mean_speed_mps)},
+                 {"scuff_count", r.scuff_count},
+                 {"contact_valid", r.contact_valid},
+                 {"min_normal_force_N", io::finite_or_null(r.min_normal_force_N)},
+                 {"max_friction_ratio", io::finite_or_null(r.max_friction_ratio)},
+                 {"max_energy_lost_J", io::finite_or_null(r.max_energy_lost_J)},
+                 {"max_abs_y_late_rad", io::finite_or_null(r.max_abs_y_late_rad)},
+                 {"max_abs_y_rad", io::finite_or_null(r.max_abs_y_rad)},
+                 {"rms_y_rad", io::finite_or_null(r.rms_y_rad)},
+                 {"peak_torque_Nm", io::finite_or_null(r.peak_torque_Nm)},
+                 {"chattering_Nm", io::finite_or_null(r.chattering_Nm)},
+                 {"energy_J", io::finite_or_null(r.energy_J)}});
+  return a;
+}
+
+}  // namespace biped
