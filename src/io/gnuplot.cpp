@@ -58,12 +58,14 @@ Run run_script(const std::filesystem::path& dir, const std::string& script, cons
   return {r.exit_code, r.output};
 }
 
-void draw(const std::filesystem::path& dir, const std::string& script) {
-  if (!available()) throw std::runtime_error(std::string(kMissing) + "; the script is in " + display_path(dir / script));
+std::filesystem::path render(const std::filesystem::path& dir, const std::string& script, const std::string& png) {
+  if (!available())
+    throw std::runtime_error(std::string(kMissing) + "; the script is in " + display_path(dir / script));
   const Run run = run_script(dir, script);
   if (!run.ok())
-    throw std::runtime_error(fmt::format("gnuplot failed on {} (exit status {}){}", display_path(dir / script),
-                                         run.exit_code, run.output.empty() ? "" : ":\n" + run.output));
+    throw std::runtime_error("gnuplot failed on " + display_path(dir / script) + " (exit status " +
+                             std::to_string(run.exit_code) + ")" + (run.output.empty() ? "" : ":\n" + run.output));
+  return dir / png;
 }
 
 }  // namespace biped::io::gnuplot

@@ -286,8 +286,7 @@ std::filesystem::path write_walk_contact_figure(const std::filesystem::path& dir
       label("", text.title), label("", B), label("", A), mu, mu, label("", B), label("", A), k, k, label("F_y, ", B),
       label("F_x, ", B), label("F_y, ", A), label("F_x, ", A), k, label("", B, ": dashed"), label("", A, ": solid"));
   io::write_file_atomic(dir / "contact_before_after.gp", gp);
-  io::gnuplot::draw(dir, "contact_before_after.gp");
-  return dir / "contact_before_after.png";
+  return io::gnuplot::render(dir, "contact_before_after.gp", "contact_before_after.png");
 }
 
 std::vector<std::filesystem::path> write_walk_results(const std::filesystem::path& dir, const WalkScenario& sc,

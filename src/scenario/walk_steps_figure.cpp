@@ -79,8 +79,7 @@ std::filesystem::path write_walk_steps_figure(const std::filesystem::path& dir, 
         corr);
   script += "unset multiplot\nunset output\n";
   io::write_file_atomic(dir / "steps_by_controller.gp", script);
-  gp::draw(dir, "steps_by_controller.gp");
-  return dir / "steps_by_controller.png";
+  return gp::render(dir, "steps_by_controller.gp", "steps_by_controller.png");
 }
 
 }  // namespace biped
