@@ -15,6 +15,22 @@ ModelParams ModelParams::paper() {
   return p;
 }
 
+ModelParams ModelParams::rabbit() {
+  // Chevallereau et al., "RABBIT: a testbed for advanced control theory", IEEE
+  // Control Systems Magazine 23(5), 2003, Table 1: tibia 3.2 kg, 0.20 kg m^2,
+  // 0.4 m, COM 0.128 m from the knee; femur 6.8 kg, 0.47 kg m^2, 0.4 m, COM
+  // 0.163 m from the hip; torso 12 kg, 1.33 kg m^2, 0.625 m, COM 0.2 m above
+  // the hip. d_i is measured from the link's lower joint (params.hpp), so the
+  // shank's is 0.4 - 0.128 and the thigh's 0.4 - 0.163.
+  ModelParams p;
+  const LinkParams shank{3.2, 0.20, 0.4, 0.4 - 0.128};
+  const LinkParams thigh{6.8, 0.47, 0.4, 0.4 - 0.163};
+  const LinkParams torso{12.0, 1.33, 0.625, 0.2};
+  p.link = {shank, thigh, torso, thigh, shank};
+  p.gravity_mps2 = defaults::kGravity;
+  return p;
+}
+
 double ModelParams::total_mass() const {
   double m = 0.0;
   for (const auto& l : link) m += l.mass_kg;

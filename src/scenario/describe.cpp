@@ -26,6 +26,13 @@ void describe(Visitor& v, LinkParams& l) {
 }
 
 void describe(Visitor& v, ModelParams& m) {
+  std::string base = "paper";
+  v.choice({"base", "",
+            "the robot the other keys modify: paper (Table 1) or rabbit (Chevallereau et al. 2003, docs/MODEL.md); "
+            "`model: rabbit` is short for {base: rabbit}",
+            false},
+           base, {"paper", "rabbit"});
+  if (v.reading() && v.given("base")) m = base == "rabbit" ? ModelParams::rabbit() : ModelParams::paper();
   v.number({"gravity_mps2", "m/s^2", "gravity"}, m.gravity_mps2, limits::gravity());
   Rows links;
   links.names = {"stance_shank", "stance_thigh", "torso", "swing_thigh", "swing_shank"};
@@ -164,7 +171,8 @@ void describe(Visitor& v, Scenario& sc) {
     sc.uncertainty = UncertaintyLaw::paper(period);
     sc.sim.duration_s = period;
   }
-  v.section({"model", "", "the nominal robot (what the controllers know)"}, [&](Visitor& m) { describe(m, sc.model); });
+  v.section({"model", "", "the nominal robot (what the controllers know): `paper`, `rabbit` or a map"},
+            [&](Visitor& m) { describe(m, sc.model); }, "base");
   v.section({"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},
             [&](Visitor& u) { describe(u, sc.uncertainty); }, "base");
   v.section({"initial", "", "offsets of the initial state from the reference's start"}, [&](Visitor& i) {

@@ -465,6 +465,12 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
         if (cur.Scalar() == "none") base.uncertainty = UncertaintyLaw::none();
         cur = YAML::Clone(scenario_to_yaml(base)["uncertainty"]);
       }
+      if (cur.IsScalar() && i == 1 && segs[0].key == "model" && (cur.Scalar() == "paper" || cur.Scalar() == "rabbit")) {
+        // `model: rabbit` then a single field: start from that robot, written out.
+        Scenario base = paper;
+        if (cur.Scalar() == "rabbit") base.model = ModelParams::rabbit();
+        cur = YAML::Clone(scenario_to_yaml(base)["model"]);
+      }
       if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
       if (!cur.IsMap())
         throw ScenarioError(src, {fmt::format("{}: cannot set key '{}', {} is {}", here, s.key,

@@ -28,6 +28,9 @@ struct ModelParams {
 
   // Paper Table 1: torso 14.79 kg, thighs 5.28 kg, shanks 2.23 kg; I = 0.033 kg m^2.
   static ModelParams paper();
+  // The planar 5-link RABBIT (Chevallereau et al., IEEE CSM 2003): torso 12 kg,
+  // femurs 6.8 kg, tibias 3.2 kg, legs 0.8 m (params.cpp cites the table).
+  static ModelParams rabbit();
 
   // Human-readable problems (empty when valid), each naming the field and value,
   // e.g. "link[2].mass_kg: must be > 0, got -1".
