@@ -91,6 +91,13 @@ void expect_same(const Scenario& a, const Scenario& b) {
       EXPECT_EQ(x.params_as<CtcParams>().kd, y.params_as<CtcParams>().kd);
       continue;
     }
+    if (x.kind != "smc" && x.kind != "hybrid_smc") {  // another registered kind: its written keys
+      YAML::Emitter ex, ey;
+      io::emit_yaml(ex, io::controller_to_yaml(x));
+      io::emit_yaml(ey, io::controller_to_yaml(y));
+      EXPECT_EQ(std::string(ex.c_str()), std::string(ey.c_str())) << x.name;
+      continue;
+    }
     EXPECT_EQ(x.params_as<SmcParams>().lambda1, y.params_as<SmcParams>().lambda1);
     EXPECT_EQ(x.params_as<SmcParams>().lambda2, y.params_as<SmcParams>().lambda2);
     EXPECT_EQ(x.params_as<SmcParams>().k, y.params_as<SmcParams>().k);

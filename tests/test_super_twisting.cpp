@@ -10,6 +10,7 @@
 
 #include "biped/control/registry.hpp"
 #include "biped/control/super_twisting.hpp"
+#include "biped/model/relative.hpp"
 #include "biped/io/yaml_read.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/sim/scenario.hpp"
@@ -120,3 +121,76 @@ TEST(SuperTwisting, ImpactClearsTheIntegralOnly) {
   c.reset_at_impact(x);
   EXPECT_EQ(x, (std::vector<double>{0, 0, 0, 0, 5, 6, 7, 8}));
 }
+
+namespace {
+
+// The generalized algorithm's law, written out for one joint (header formula),
+// against what the controller computes: u and dv/dt at a few surface values.
+TEST(SuperTwisting, GeneralizedLawIsMorenoOsoriosWithLevantAtK3Zero) {
+  const Scenario sc = scenario_of(paper_with("continuous", ", super_twisting: {k3: [0, 20, 20, 20]}"));
+  EXPECT_NE(error_of(paper_with("continuous", ", super_twisting: {k3: -1}"))
+                .find("controllers[1].super_twisting.k3: must be >= 0, got -1"),
+            std::string::npos)
+      << error_of(paper_with("continuous", ", super_twisting: {k3: -1}"));
+  const auto& p = sc.controllers[1].params_as<SuperTwistingParams>();
+  const SuperTwistingController c(p, "gst");
+  const Model nominal(ModelParams::paper());
+  GaitSample ref{};
+  ref.q.setZero();
+  ref.dq.setZero();
+  ref.ddq.setZero();
+  for (const double s : {-0.3, -1e-4, 0.0, 2e-6, 0.5}) {
+    // de = s with e = 0 and int e = 0 gives the surface s on every joint.
+    Vec5 q = Vec5::Zero(), dq = Vec5::Zero();
+    dq.tail<4>().setConstant(s);
+    std::vector<double> x{0, 0, 0, 0, 0.1, 0.2, 0.3, 0.4}, dx(8);
+    const RelativeDynamics rd = relative_dynamics(nominal, q, dq);
+    ControlContext ctx{};
+    ctx.nominal = &rd;
+    ctx.ref = &ref;
+    ctx.q = &q;
+    ctx.dq = &dq;
+    ControlOutput out{};
+    c.compute(ctx, x, out, dx);
+    for (int l = 0; l < 4; ++l) {
+      const double k1 = p.k1_used()[l], k2 = p.k2_used()[l], k3 = p.k3[l];
+      const double sg = s > 0 ? 1.0 : (s < 0 ? -1.0 : 0.0), root = std::sqrt(std::abs(s)) * sg;
+      const double phi1 = root + k3 * s;
+      const double dphi1 = k3 == 0.0 ? 0.0 : 0.5 / std::max(std::sqrt(std::abs(s)), 1e-300) + k3;
+      const double v = x[4 + static_cast<std::size_t>(l)];
+      const double dv = k3 == 0.0 ? -k2 * sg : (s == 0.0 ? 0.0 : -2.0 * k2 * dphi1 * phi1);
+      EXPECT_NEAR(out.s[l], s, 1e-15);
+      EXPECT_NEAR(out.U[l + 1], -p.lambda1[l] * s - k1 * phi1 + v, 1e-9 * (1 + std::abs(k1 * phi1))) << s << " " << l;
+      EXPECT_NEAR(dx[4 + static_cast<std::size_t>(l)], dv, 1e-9 * (1 + std::abs(dv))) << "s = " << s << " joint " << l;
+    }
+  }
+}
+
+// At 1 kHz on the paper's plant (docs/RESULTS.md §5) the generalized law at
+// k3 = 20, L = 100 chatters at most a fifth of the paper's SMC with a lower RMS
+// error over the step, and after the reaching phase its error is 10x below the
+// SMC's; Levant's law alone (k3 = 0, L = 100) never reaches the surface.
+TEST(SuperTwisting, GeneralizedLawAt1kHzChattersLessThanTheSmcAtLowerRmsError) {
+  const ScenarioResult r = run_scenario(scenario_of(
+      "sim: {mode: sampled, dt_s: 0.001}\ncontrollers:\n  - {name: smc, kind: smc}\n"
+      "  - {name: gst, kind: super_twisting, super_twisting: {k3: 20, lipschitz: 100}}\n"
+      "  - {name: st, kind: super_twisting, super_twisting: {lipschitz: 100}}\n"));
+  for (const auto& run : r.runs) ASSERT_TRUE(run.result.ok()) << run.spec.name << ": " << run.result.reason;
+  const RunMetrics& smc = r.runs[0].metrics;
+  const RunMetrics& gst = r.runs[1].metrics;
+  EXPECT_LT(gst.chattering.maxCoeff(), 0.2 * smc.chattering.maxCoeff());
+  EXPECT_LT(gst.rms_error.maxCoeff(), smc.rms_error.maxCoeff());
+  EXPECT_GT(r.runs[2].metrics.max_abs_error.maxCoeff(), 10 * gst.max_abs_error.maxCoeff());
+  const auto& a = r.runs[0].result.trajectory.samples;
+  const auto& b = r.runs[1].result.trajectory.samples;
+  double late_smc = 0, late_gst = 0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (b[i].t >= 0.2)
+      for (int l = 1; l < 5; ++l) {
+        late_gst = std::max(late_gst, std::abs(b[i].q[l] - b[i].qd[l]));
+        late_smc = std::max(late_smc, std::abs(a[i].q[l] - a[i].qd[l]));
+      }
+  EXPECT_LT(late_gst, 0.1 * late_smc);
+}
+
+}  // namespace

@@ -15,6 +15,10 @@ void describe(schema::Visitor& v, SuperTwistingParams& p) {
             p.lipschitz.data(), 4, true, io::yaml::above(0.0));
   v.numbers({"k1", "", "gain of -k1 |s|^(1/2) sign(s); 0: 1.5 sqrt(L)"}, p.k1.data(), 4, true, gain);
   v.numbers({"k2", "rad/s^3", "gain of dv/dt = -k2 sign(s); 0: 1.1 L"}, p.k2.data(), 4, true, gain);
+  v.numbers({"k3", "1/s",
+             "linear term of the generalized super-twisting (Moreno-Osorio): u = -k1 phi1(s) + v, phi1 = |s|^(1/2) "
+             "sign(s) + k3 s, dv/dt = -2 k2 phi1'(s) phi1(s); 0: Levant's algorithm"},
+            p.k3.data(), 4, true, gain);
 }
 
 
@@ -49,6 +53,7 @@ std::vector<std::string> SuperTwistingParams::problems(const std::string& prefix
   check("lipschitz", lipschitz, true);
   check("k1", k1, false);
   check("k2", k2, false);
+  check("k3", k3, false);
   return out;
 }
 
@@ -78,8 +83,10 @@ void SuperTwistingController::compute(const ControlContext& ctx, std::span<const
   Vec4 u, dv;
   for (int l = 0; l < 4; ++l) {
     const double sign = s[l] > 0.0 ? 1.0 : (s[l] < 0.0 ? -1.0 : 0.0);
-    u[l] = -k1_[l] * std::sqrt(std::abs(s[l])) * sign + v[l];
-    dv[l] = -k2_[l] * sign;
+    const double root = std::sqrt(std::abs(s[l])) * sign, k3 = p_.k3[l];
+    // phi1 = |s|^(1/2) sign s + k3 s;  2 phi1' phi1 = sign s + 3 k3 |s|^(1/2) sign s + 2 k3^2 s.
+    u[l] = -k1_[l] * (root + k3 * s[l]) + v[l];
+    dv[l] = k3 == 0.0 ? -k2_[l] * sign : -k2_[l] * (sign + 3.0 * k3 * root + 2.0 * k3 * k3 * s[l]);
   }
   const Vec4 Ua = ctx.ref->ddq.tail<4>() - p_.lambda1.cwiseProduct(de) - p_.lambda2.cwiseProduct(e) + u;
   Eigen::Map<Vec4>(dx.data()) = e;  // d/dt int e = e

@@ -27,6 +27,14 @@
 // sign(s) it does not chatter in continuous time, and a sampled loop converges
 // to |s| = O(h^2) instead of O(h) (Levant 1993).
 //
+// With k3 > 0 the generalized super-twisting algorithm of Moreno and Osorio
+// (2012; Moreno, "A linear framework for the robust stability analysis of a
+// generalized super-twisting algorithm", CCE 2009): phi1(s) = |s|^(1/2) sign(s)
+// + k3 s, u = -k1 phi1(s) + v, dv/dt = -2 k2 phi1'(s) phi1(s) = -k2 (sign(s) +
+// 3 k3 |s|^(1/2) sign(s) + 2 k3^2 s). The linear terms act far from the
+// surface (a fast reaching phase without a larger k2); k3 = 0 is Levant's law
+// exactly.
+//
 // Adaptive state layout x: [int e (4) | v (4)].
 #include <vector>
 
@@ -43,6 +51,7 @@ struct SuperTwistingParams {
   Vec4 lipschitz = Vec4::Constant(500.0); // L, bound of |dUpsilon/dt|, rad/s^3
   Vec4 k1 = Vec4::Zero();                 // rad^(1/2)/s^(3/2); 0: 1.5 sqrt(L)
   Vec4 k2 = Vec4::Zero();                 // rad/s^3; 0: 1.1 L
+  Vec4 k3 = Vec4::Zero();                 // 1/s, the generalized algorithm's linear term; 0: Levant's
   // The gains in use: k1, k2 where given, Levant's rule elsewhere.
   Vec4 k1_used() const;
   Vec4 k2_used() const;
