@@ -301,7 +301,8 @@ void walk_row(const WalkResult& r, ControllerRow& cr) {
     lost = std::max(lost, st.ke_before_J - st.ke_after_J);
   }
   cr.metrics = {static_cast<double>(r.steps.size()), r.distance_m(), r.mean_speed_mps(), contact.min_normal_force_N,
-                contact.max_friction_ratio, late, lost};
+                contact.max_friction_ratio, late, lost, r.tracking.max_abs_error.maxCoeff(),
+                r.tracking.rms_error.maxCoeff()};
   cr.contact_valid = contact.valid;
 }
 

@@ -22,14 +22,17 @@ const MetricSet& metric_set(MetricSetKind kind) {
     m.push_back({"ankle_drift", "rad", true});
     return make(MetricSetKind::SingleStep, std::move(m));
   }();
-  // Walking: how far and how fast, and what the stance contact needed (docs/WALKING.md).
+  // Walking: how far and how fast, what the stance contact needed, and the tracking
+  // error over the walk, worst joint (docs/WALKING.md).
   static const MetricSet walking = make(MetricSetKind::Walking, {{"steps", "steps", false},
                                                                  {"distance_m", "m", false},
                                                                  {"mean_speed_mps", "m/s", false},
                                                                  {"min_normal_force_N", "N", false},
                                                                  {"max_friction_ratio", "|F_x| / F_y", true},
                                                                  {"max_abs_y_late_rad", "rad", true},
-                                                                 {"max_energy_lost_J", "J", false}});
+                                                                 {"max_energy_lost_J", "J", false},
+                                                                 {"max_abs_error_rad", "rad", true},
+                                                                 {"rms_error_rad", "rad", true}});
   return kind == MetricSetKind::Walking ? walking : single;
 }
 
