@@ -64,8 +64,8 @@ controllers:
 )";
 
 // The figures of a one-controller (CTC) run.
-const std::vector<std::string> kCtcFigures{"fig5_tracking", "fig7_abs_error_ctc", "errors_all", "torques",
-                                           "ground_reaction"};
+const std::vector<std::string> kCtcFigures{"fig5_tracking",   "fig7_abs_error_ctc", "errors_all",     "torques",
+                                           "ground_reaction", "fig4_stick_diagram", "fig7_paper_form"};
 
 class HostilePath : public ::testing::TestWithParam<Hostile> {
  protected:
@@ -128,7 +128,8 @@ TEST_P(HostilePath, Reproduce) {
   for (const char* f : {"ctc.csv", "smc.csv", "hybrid_smc.csv", "summary.json"}) expect_file(fs::path(out("repro")) / f);
   expect_pngs(fs::path(out("repro")) / "figures", {"fig5_tracking", "fig6_abs_error_hybrid", "fig7_abs_error_ctc",
                                                    "errors_all", "torques", "sliding", "observer", "ground_reaction",
-                                                   "wnn_weights"});
+                                                   "wnn_weights", "fig4_stick_diagram", "fig6_paper_form",
+                                                   "fig7_paper_form"});
 }
 
 TEST_P(HostilePath, RunThenPlot) {
@@ -207,6 +208,23 @@ TEST_P(HostilePath, Compare) {
   for (const char* f : {"benchmark.md", "benchmark.json", "error_vs_chattering.png"}) expect_file(fs::path(out("cmp")) / f);
   const auto j = nlohmann::json::parse(slurp(root_ / out("cmp") / "benchmark.json"));
   EXPECT_EQ(j["rows"].size(), 1u);
+}
+
+// A walking file (walk.yaml cut to 2 steps) and a campaign compared under hostile names.
+TEST_P(HostilePath, CompareWalkAndCampaign) {
+  std::string walk = slurp(root_ / in("walk"));
+  walk.replace(walk.find("steps: 50"), 9, "steps: 2");
+  std::ofstream(root_ / in("walk2")) << walk;
+  const auto r = cli({"compare", "--runs", "2", "--threads", "1", "--out=" + out("cmpk"), "--", in("walk2"), in("campaign")});
+  expect_ok(r);
+  const fs::path dir = out("cmpk");
+  for (const char* f : {"benchmark.md", "benchmark.json", "error_vs_chattering.png", "campaign_success.png",
+                        "hostile_mc_mc/samples.csv", "hostile_mc_mc/summary.json"})
+    expect_file(dir / f);
+  const auto j = nlohmann::json::parse(slurp(root_ / dir / "benchmark.json"));
+  EXPECT_EQ(j["walking_rows"].size(), 1u);
+  EXPECT_EQ(j["campaign_rows"].size(), 1u);
+  if (name().find('\xff') == std::string::npos) EXPECT_EQ(j["campaign_rows"][0]["file"], in("campaign"));
 }
 
 TEST_P(HostilePath, Validate) {
