@@ -67,29 +67,50 @@ nlohmann::ordered_json violation_json(const ContactViolation& v) {
 
 }  // namespace
 
-nlohmann::ordered_json last_steps_json(const std::vector<StepStats>& steps, std::size_t n, bool has_observer) {
-  const std::size_t k = std::min(n, steps.size());
-  nlohmann::ordered_json j;
-  j["count"] = k;
-  if (k == 0) return j;
-  Vec4 max_e = Vec4::Zero(), sum_rms2 = Vec4::Zero(), min_corr = Vec4::Constant(1.0), mean_corr = Vec4::Zero();
+namespace {
+
+// The tracking over the last n completed steps (last_steps_json's numbers).
+struct LastSteps {
+  std::size_t count = 0;
+  int first_step = 0, last_step = 0;
+  Vec4 max_e = Vec4::Zero(), rms_e = Vec4::Zero(), min_corr = Vec4::Constant(1.0), mean_corr = Vec4::Zero();
+};
+
+LastSteps last_steps(const std::vector<StepStats>& steps, std::size_t n) {
+  LastSteps l;
+  l.count = std::min(n, steps.size());
+  if (l.count == 0) return l;
+  Vec4 sum_rms2 = Vec4::Zero();
   double time = 0.0;
-  for (std::size_t i = steps.size() - k; i < steps.size(); ++i) {
+  for (std::size_t i = steps.size() - l.count; i < steps.size(); ++i) {
     const StepStats& s = steps[i];
     const RunMetrics& m = s.tracking;
-    max_e = max_e.cwiseMax(m.max_abs_error);
+    l.max_e = l.max_e.cwiseMax(m.max_abs_error);
     sum_rms2 += m.rms_error.cwiseAbs2() * s.duration_s;  // each step's mean square over its time
-    min_corr = min_corr.cwiseMin(m.observer_correlation);
-    mean_corr += m.observer_correlation / static_cast<double>(k);
+    l.min_corr = l.min_corr.cwiseMin(m.observer_correlation);
+    l.mean_corr += m.observer_correlation / static_cast<double>(l.count);
     time += s.duration_s;
   }
-  j["first_step"] = steps[steps.size() - k].index;
-  j["last_step"] = steps.back().index;
-  j["max_abs_error"] = io::to_json_vector(max_e);
-  j["rms_error"] = io::to_json_vector(time > 0.0 ? Vec4((sum_rms2 / time).cwiseSqrt()) : Vec4::Zero());
+  l.first_step = steps[steps.size() - l.count].index;
+  l.last_step = steps.back().index;
+  l.rms_e = time > 0.0 ? Vec4((sum_rms2 / time).cwiseSqrt()) : Vec4::Zero();
+  return l;
+}
+
+}  // namespace
+
+nlohmann::ordered_json last_steps_json(const std::vector<StepStats>& steps, std::size_t n, bool has_observer) {
+  const LastSteps l = last_steps(steps, n);
+  nlohmann::ordered_json j;
+  j["count"] = l.count;
+  if (l.count == 0) return j;
+  j["first_step"] = l.first_step;
+  j["last_step"] = l.last_step;
+  j["max_abs_error"] = io::to_json_vector(l.max_e);
+  j["rms_error"] = io::to_json_vector(l.rms_e);
   if (has_observer) {
-    j["min_observer_correlation"] = io::to_json_vector(min_corr);
-    j["mean_observer_correlation"] = io::to_json_vector(mean_corr);
+    j["min_observer_correlation"] = io::to_json_vector(l.min_corr);
+    j["mean_observer_correlation"] = io::to_json_vector(l.mean_corr);
   }
   return j;
 }
@@ -98,19 +119,12 @@ std::string walk_tracking_line(const WalkResult& r, bool has_observer) {
   auto v4 = [](const Vec4& v) { return fmt::format("[{:.2e} {:.2e} {:.2e} {:.2e}]", v[0], v[1], v[2], v[3]); };
   std::string s = fmt::format("max |e| {} RMS {} rad over the walk", v4(r.tracking.max_abs_error),
                               v4(r.tracking.rms_error));
-  const auto last = last_steps_json(r.steps, kLastSteps, has_observer);
-  if (last["count"].get<std::size_t>() == 0) return s;
-  auto vec = [](const nlohmann::ordered_json& a) {
-    Vec4 v;
-    for (int l = 0; l < 4; ++l) v[l] = a[static_cast<std::size_t>(l)].get<double>();
-    return v;
-  };
-  s += fmt::format("; last {} steps: max |e| {} RMS {}", last["count"].get<std::size_t>(),
-                   v4(vec(last["max_abs_error"])), v4(vec(last["rms_error"])));
-  if (has_observer) {
-    const Vec4 c = vec(last["min_observer_correlation"]);
-    s += fmt::format(", lowest per-step corr(Upsilon_hat, Upsilon) [{:.3f} {:.3f} {:.3f} {:.3f}]", c[0], c[1], c[2], c[3]);
-  }
+  const LastSteps l = last_steps(r.steps, kLastSteps);
+  if (l.count == 0) return s;
+  s += fmt::format("; last {} steps: max |e| {} RMS {}", l.count, v4(l.max_e), v4(l.rms_e));
+  if (has_observer)
+    s += fmt::format(", lowest per-step corr(Upsilon_hat, Upsilon) [{:.3f} {:.3f} {:.3f} {:.3f}]", l.min_corr[0],
+                     l.min_corr[1], l.min_corr[2], l.min_corr[3]);
   return s;
 }
 

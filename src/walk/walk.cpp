@@ -289,9 +289,11 @@ struct Walker::Impl {
 
   ContactLimits metric_limits() const { return ContactLimits{o.mu, defaults::kSwingFootTolerance}; }
 
-  // The accepted state's sample into the step's and the walk's metrics.
-  void add_metrics_sample() {
+  // The evaluated state's sample (its ground reaction included) into the stance
+  // contact at (t, tau), weighted `weight` s, and the step's and the walk's metrics.
+  void contact_and_metrics_sample(double t, double tau, double weight) {
     const Sample sm = st.sample();
+    contact_sample(sm.grf, t, tau, weight);
     step_metrics.add(sm);
     walk_metrics.add(sm);
   }
@@ -462,8 +464,7 @@ struct Walker::Impl {
     const double tau = ref.last().tau;
     const Vec2 hip = point(Point::Hip, q);
     const Vec2 foot = point(Point::SwingFoot, q);
-    contact_sample(st.ground_reaction(), t, tau, h);
-    add_metrics_sample();
+    contact_and_metrics_sample(t, tau, h);
     const Vec4 y = q.tail<4>() - ev.ref->q.tail<4>();
     const double ymax = y.cwiseAbs().maxCoeff();
     cur.max_abs_y = std::max(cur.max_abs_y, ymax);
@@ -524,8 +525,7 @@ struct Walker::Impl {
     const StepEvaluation& eve = st.evaluation();
     const Vec4 ye = st.q().tail<4>() - eve.ref->q.tail<4>();
     if (o.record) res.rows.push_back(row(eve, ye));
-    contact_sample(st.ground_reaction(), te, ref.last().tau, 0.0);
-    add_metrics_sample();
+    contact_and_metrics_sample(te, ref.last().tau, 0.0);
     // Lost at the touchdown instant: the run ends there, before the impact (the step stays unfinished).
     if (o.stop_on_contact_violation && !cur.contact_valid)
       return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, o.mu)), false;
