@@ -12,6 +12,7 @@ packages=(
   libgtest-dev         # unit tests
   libbenchmark-dev     # benchmarks
   gnuplot-nox          # PNG/SVG/GIF figures (pngcairo, svg, gif terminals)
+  libpagmo-dev         # biped tune's optimisers (PSO, CMA-ES, SADE, NSGA-II)
   clang libclang-rt-14-dev  # sanitizer and fuzzer builds
   # The Python package (python/, docs/PYTHON.md) and its tests and examples
   pybind11-dev python3-dev python3-numpy python3-venv python3-pip python3-setuptools python3-wheel

@@ -50,6 +50,9 @@ foreach(line IN LISTS BIPED_MODULE_LINES)
   endif()
 endforeach()
 
+# pagmo2 is the tune module's alone (its optimisers), linked where it is used.
+target_link_libraries(biped_tune PRIVATE Pagmo::pagmo)
+
 # A folder of sources that is not a listed module would silently not be built.
 file(GLOB BIPED_SOURCE_FOLDERS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(folder IN LISTS BIPED_SOURCE_FOLDERS)

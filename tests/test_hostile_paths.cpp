@@ -63,6 +63,16 @@ controllers:
   - {name: ctc, kind: ctc}
 )";
 
+// The campaign tuned: kp over its two robots, two generations of four.
+const char* kTuneSection = R"(tune:
+  controller: ctc
+  robots: 2
+  budget: 8
+  population: 4
+  parameters:
+    ctc.kp: {min: 100, max: 10000, scale: log}
+)";
+
 // The figures of a one-controller (CTC) run.
 const std::vector<std::string> kCtcFigures{"fig5_tracking",   "fig7_abs_error_ctc", "errors_all",     "torques",
                                            "ground_reaction", "fig4_stick_diagram", "fig7_paper_form"};
@@ -75,6 +85,7 @@ class HostilePath : public ::testing::TestWithParam<Hostile> {
     fs::create_directories(root_ / name());
     std::ofstream(root_ / in("scenario")) << kOneController;
     std::ofstream(root_ / in("campaign")) << kCampaign;
+    std::ofstream(root_ / in("tune")) << kCampaign << kTuneSection;
     fs::copy_file(kSource / "scenarios/walk.yaml", root_ / in("walk"));
   }
   void TearDown() override {
@@ -225,6 +236,19 @@ TEST_P(HostilePath, CompareWalkAndCampaign) {
   EXPECT_EQ(j["walking_rows"].size(), 1u);
   EXPECT_EQ(j["campaign_rows"].size(), 1u);
   if (name().find('\xff') == std::string::npos) EXPECT_EQ(j["campaign_rows"][0]["file"], in("campaign"));
+}
+
+TEST_P(HostilePath, TuneThenRunBest) {
+  const auto t = cli({"tune", "--threads", "1", "--out=" + out("tune"), "--", in("tune")});
+  expect_ok(t);
+  const fs::path dir = out("tune");
+  for (const char* f : {"history.csv", "summary.json", "best.yaml", "resume.json"}) expect_file(dir / f);
+  expect_pngs(dir, {"convergence"});
+  const auto r = cli({"run", "--no-plots", "--out=" + out("tunerun"), "--", (dir / "best.yaml").string()});
+  expect_ok(r);
+  expect_file(fs::path(out("tunerun")) / "samples.csv");
+  const auto again = cli({"tune", "--threads", "1", "--resume", dir.string()});
+  expect_ok(again);
 }
 
 TEST_P(HostilePath, Validate) {

@@ -26,6 +26,7 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "commands.hpp"
+#include "stop_signals.hpp"
 
 namespace biped::cli {
 
@@ -40,50 +41,6 @@ struct McOpts {
   std::string shard = "0/1";
   std::string resume;
   bool plots = true;
-};
-
-// --- Signals: the handler only sets flags (async-signal-safe); the library sees
-// the stop token and stops at a sample boundary. A second signal exits at once:
-// the rows are in samples.partial.csv, never under a final name.
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};
-
-extern "C" void on_stop_signal(int sig) {
-  if (g_signal.exchange(sig) != 0) ::_exit(128 + sig);
-  g_stop.store(true);
-  static const char msg[] =
-      "\nbiped mc: stopping: finishing the samples in progress, then writing what is done (again to exit at once)\n";
-  const ssize_t ignored = ::write(2, msg, sizeof msg - 1);
-  (void)ignored;
-}
-
-// SIGINT and SIGTERM stop the campaign while this object lives.
-class StopOnSignals {
- public:
-  StopOnSignals() {
-    g_stop = false;
-    g_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART;
-    ::sigaction(SIGINT, &sa, &old_int_);
-    ::sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopOnSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopOnSignals(const StopOnSignals&) = delete;
-  StopOnSignals& operator=(const StopOnSignals&) = delete;
-  // 130 after SIGINT, 143 after SIGTERM, 0 without a signal.
-  int exit_code() const {
-    const int s = g_signal.load();
-    return s == SIGINT ? kExitInterrupted : s == SIGTERM ? kExitTerminated : s ? 128 + s : 0;
-  }
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
 };
 
 void progress_line(std::uint64_t done, std::uint64_t total, double t, bool tty, int& last_decile, std::uint64_t skip) {
@@ -183,10 +140,11 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
   const bool tty = ::isatty(2) != 0;
   int last_decile = static_cast<int>(10 * ro.skip / std::max<std::uint64_t>(1, meta.samples_total));
   ro.progress = [&, skip = ro.skip](std::uint64_t d, std::uint64_t t, double el) {
-    if (!g_stop.load()) progress_line(d, t, el, tty, last_decile, skip);  // once stopping, the end message says it
+    if (!StopOnSignals::stopping()) progress_line(d, t, el, tty, last_decile, skip);  // once stopping, the end message says it
   };
-  const StopOnSignals signals;
-  ro.stop = &g_stop;
+  const StopOnSignals signals(
+      "\nbiped mc: stopping: finishing the samples in progress, then writing what is done (again to exit at once)\n");
+  ro.stop = &StopOnSignals::token();
   std::cerr << fmt::format("biped mc: {} samples x {} controllers of {} (seed {}, shard {}, {} threads, {} distributions){}\n",
                            meta.samples_total, c.controllers.size(), io::display_path(meta.file), meta.seed, meta.shard, ro.threads,
                            c.dists.size(), ro.skip ? fmt::format(", resuming after {} done", ro.skip) : "");
@@ -324,6 +282,14 @@ int resume_mc(const McOpts& o) {
   return run_session(c, meta, ro, dir, keep, o.plots);
 }
 }  // namespace
+
+int run_campaign_file(const std::string& file, const std::string& out, bool plots) {
+  McOpts o;
+  o.file = file;
+  o.out = out;
+  o.plots = plots;
+  return run_mc(o);
+}
 
 Command register_mc(CLI::App& root) {
   auto* app = root.add_subcommand("mc", "Monte Carlo campaign over a scenario file with distributions (docs/MONTE_CARLO.md)");

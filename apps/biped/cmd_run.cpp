@@ -1,5 +1,6 @@
 // `biped run FILE [--set path=value ...] [--out DIR] [--json] [--no-plots]`:
-// a walking scenario (docs/WALKING.md) runs as `biped walk FILE --out DIR`; otherwise
+// a walking scenario (docs/WALKING.md) runs as `biped walk FILE --out DIR`, a
+// campaign (docs/MONTE_CARLO.md) as `biped mc FILE --out DIR`; otherwise
 // load a scenario strictly (nothing runs when it is invalid: exit 2), run every
 // controller, write DIR/scenario.resolved.yaml, DIR/summary.json and one CSV per
 // controller (docs/OUTPUTS.md), then the figures. Exit 1 when a controller's run
@@ -50,8 +51,21 @@ int run_walking_file(const RunOpts& o) {
   return walk_file(a);
 }
 
+// A campaign file (campaign:, as best.yaml of biped tune) runs as `biped mc FILE --out DIR`.
+int run_campaign(const RunOpts& o) {
+  if (o.json) throw std::invalid_argument("--json: not for a campaign (its summary.json is in the output folder)");
+  if (!o.overrides.empty())
+    throw std::invalid_argument("--set: not for a campaign file (edit the file, or rerun one sample with biped mc --sample K)");
+  return run_campaign_file(o.file, o.out, o.plots);
+}
+
 int run_file(const RunOpts& o) {
-  if (is_walking_scenario(io::load_yaml_file(o.file))) return run_walking_file(o);
+  const YAML::Node root = io::load_yaml_file(o.file);
+  if (root.IsMap() && root["tune"])
+    throw std::invalid_argument(io::display_path(o.file) + ": a tune file (it has tune:): run it with biped tune " +
+                                io::display_path(o.file) + " (docs/TUNING.md)");
+  if (root.IsMap() && root["campaign"]) return run_campaign(o);
+  if (is_walking_scenario(root)) return run_walking_file(o);
   // Loading throws io::ScenarioError (an std::invalid_argument): exit 2, nothing written.
   const Scenario sc = io::load_scenario_file(o.file, o.overrides);
   const std::filesystem::path dir = o.out.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(o.out);

@@ -1,13 +1,14 @@
 // `biped validate FILE...`: strict check of input files, nothing is simulated.
-// Each file is checked by the loader of its kind: a campaign (a top-level
-// `campaign:` section), a walking scenario (a `walk:` section or a phase gait),
-// else a single-step scenario.
+// Each file is checked by the loader of its kind: a tune file (a top-level
+// `tune:` section), a campaign (`campaign:`), a walking scenario (a `walk:`
+// section or a phase gait), else a single-step scenario.
 #include <iostream>
 
 #include "biped/campaign/campaign.hpp"
 #include "biped/io/output.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/scenario/walk_scenario.hpp"
+#include "biped/tune/tune_spec.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -19,10 +20,11 @@ struct ValidateOpts {
   bool resolved = false;
 };
 
-enum class FileKind { Scenario, Walk, Campaign };
+enum class FileKind { Scenario, Walk, Campaign, Tune };
 
 FileKind kind_of(const YAML::Node& root) {
   if (!root.IsMap()) return FileKind::Scenario;
+  if (tune::is_tune_file(root)) return FileKind::Tune;
   if (root["campaign"]) return FileKind::Campaign;
   return is_walking_scenario(root) ? FileKind::Walk : FileKind::Scenario;
 }
@@ -31,8 +33,8 @@ FileKind kind_of(const YAML::Node& root) {
 void validate_file(const std::string& f, const ValidateOpts& o) {
   const std::string shown = io::display_path(f);
   const FileKind kind = kind_of(io::load_yaml_file(f));
-  if (kind == FileKind::Campaign && !o.overrides.empty())
-    throw std::invalid_argument(shown + ": --set applies to scenarios, not to a campaign (write the value in the file)");
+  if ((kind == FileKind::Campaign || kind == FileKind::Tune) && !o.overrides.empty())
+    throw std::invalid_argument(shown + ": --set applies to scenarios, not to a campaign or tune file (write the value in the file)");
   switch (kind) {
     case FileKind::Scenario: {
       const Scenario sc = io::load_scenario_file(f, o.overrides);
@@ -55,15 +57,22 @@ void validate_file(const std::string& f, const ValidateOpts& o) {
                                 : io::scenario_to_yaml_text(campaign::sample_scenario(c, 0)));
       return;
     }
+    case FileKind::Tune: {
+      const tune::TuneProblem p = tune::load_tune_file(f);
+      std::cout << shown << ": ok (tune file: " << p.spec.controller << ", " << p.spec.parameters.size()
+                << " parameters, " << p.spec.robots << " robots)\n";
+      if (o.resolved) std::cout << "# robot 0\n" << io::scenario_to_yaml_text(campaign::sample_scenario(p.campaign, 0));
+      return;
+    }
   }
 }
 }  // namespace
 
 Command register_validate(CLI::App& root) {
-  auto* app = root.add_subcommand("validate", "Check scenario, walking and campaign files strictly (every problem, "
+  auto* app = root.add_subcommand("validate", "Check scenario, walking, campaign and tune files strictly (every problem, "
                                               "with its path and value)");
   auto o = std::make_shared<ValidateOpts>();
-  app->add_option("files", o->files, "scenario, walking or campaign YAML files")->required();
+  app->add_option("files", o->files, "scenario, walking, campaign or tune YAML files")->required();
   app->add_option("--set", o->overrides, "override path=value (as for `biped run`), applied to every file");
   app->add_flag("--resolved", o->resolved, "print each valid file fully resolved (every key, defaults included)");
   return {app, [o]() {

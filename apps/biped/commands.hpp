@@ -48,6 +48,7 @@ Command register_mc(CLI::App&);
 Command register_mc_merge(CLI::App&);
 Command register_schema(CLI::App&);
 Command register_compare(CLI::App&);
+Command register_tune(CLI::App&);
 
 // Draw RUN_DIR/figures/ (io/figures). print_list: list the files written on
 // stdout (else one line on stderr). Without gnuplot: a warning, and true. When
@@ -75,6 +76,10 @@ int walk_file(const WalkArgs& a);
 // prints each walk's table and summary line and, with `write`, its files into
 // dir (several controllers: dir/<name>/ each). True when every walk completed.
 bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& dir, bool write, bool quiet);
+
+// `biped mc FILE --out OUT` with the file's runs and seed (and `biped run` on a
+// campaign file); out empty: out/<name>_mc.
+int run_campaign_file(const std::string& file, const std::string& out, bool plots);
 
 // Parse "a,b,c,d,e" style vectors; throws CLI::ValidationError naming the option.
 std::vector<double> parse_doubles(const std::string& option, const std::string& text, std::size_t expected);

@@ -134,7 +134,8 @@ std::string g17(double v) {
   return buf;
 }
 
-// Type-7 (linear interpolation) percentile of sorted values.
+}  // namespace
+
 double percentile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return std::nan("");
   const double h = (static_cast<double>(sorted.size()) - 1.0) * p;
@@ -142,7 +143,6 @@ double percentile(const std::vector<double>& sorted, double p) {
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
-}  // namespace
 
 const std::vector<std::string>& metric_names() { return metric_set(MetricSetKind::SingleStep).names; }
 

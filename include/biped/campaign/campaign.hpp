@@ -149,6 +149,9 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt);
 nlohmann::ordered_json summary_statistics(const std::vector<std::string>& controllers,
                                           const std::vector<SampleRow>& rows,
                                           const MetricSet& metrics = metric_set(MetricSetKind::SingleStep));
+// Type-7 (linear interpolation) percentile, p in [0, 1], of values sorted
+// ascending (NaN for none): the p5/p50/p95 of every summary.
+double percentile(const std::vector<double>& sorted, double p);
 // Wilson's score interval for `successes` of `n` at 95% (z = 1.959964); {0, 1} for n = 0.
 std::pair<double, double> wilson_interval_95(std::uint64_t successes, std::uint64_t n);
 // The same statistics, bit for bit, from a samples.csv (rows in index order),
