@@ -71,7 +71,7 @@ inline std::vector<std::filesystem::path> scenario_files(const std::filesystem::
   auto other_kind = [](const std::filesystem::path& p) {
     try {
       const YAML::Node n = YAML::LoadFile(p.string());
-      return n.IsMap() && (n["walk"] || n["campaign"]);
+      return n.IsMap() && (n["walk"] || n["campaign"] || n["tune"]);
     } catch (const YAML::Exception&) {
       return false;
     }

@@ -1,0 +1,164 @@
+"""Tables and figure of docs/TUNING.md's fair comparison from scripts/fair_tuning.sh's folder.
+
+python3 scripts/fair_tuning.py OUT CONTROLLER...   (standard library only)
+
+Writes OUT/tuned_mc.yaml (the seed-1 gains of every controller on 1000 new robots,
+campaign seed 2), OUT/tables.md, and OUT/pareto_fair.png (gnuplot) when the
+NSGA-II fronts are there. Run it again after `biped mc OUT/tuned_mc.yaml --out
+OUT/validation` for the out-of-sample table.
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+TORQUE_LIMIT = 150.0
+CHATTER_BUDGETS = [0.3, 0.5, 1.0, 2.0, math.inf]
+
+
+def summary(path):
+    with open(os.path.join(path, "summary.json")) as f:
+        return json.load(f)["tune"]
+
+
+def g(v):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.3g}"
+
+
+def seeds_table(out, controllers):
+    rows = ["| controller | file's gains | best, seed 1 | seed 2 | seed 3 | tuned gains (seed 1) |", "|---|---|---|---|---|---|"]
+    for c in controllers:
+        s = [summary(os.path.join(out, f"pso_{c}_seed{k}")) for k in (1, 2, 3)]
+        init = s[0]["initial_cost"]
+        gains = ", ".join(f"{k.split('.', 1)[1]} {v:.4g}" for k, v in s[0]["best"]["parameters"].items())
+        first = "infeasible: " + s[0]["initial"].get("first_violation", "") if init is None else g(init)
+        rows.append(f"| {c} | {first} | {g(s[0]['best_cost'])} | {g(s[1]['best_cost'])} | {g(s[2]['best_cost'])} | {gains} |")
+    return "\n".join(rows)
+
+
+def tuned_campaign(out, controllers):
+    """The seed-1 best.yaml files joined: one campaign of the four tuned controllers, new robots."""
+    head, entries = None, []
+    for c in controllers:
+        with open(os.path.join(out, f"pso_{c}_seed1", "best.yaml")) as f:
+            text = f.read()
+        before, after = text.split("\ncontrollers:\n", 1)
+        if head is None:
+            head = before
+        entries.append(after.rstrip("\n"))
+    lines = [ln for ln in head.splitlines() if not ln.startswith("#")]
+    text = "\n".join(lines)
+    text = text.replace("campaign:\n  seed: 1\n  runs: 32", "campaign:\n  seed: 2\n  runs: 1000")
+    assert "seed: 2" in text, "campaign block not found in best.yaml"
+    text = text.replace("name: tune_fair_" + controllers[0], "name: tuned_fair_mc", 1)
+    text = "\n".join(
+        'description: "the four controllers tuned on the same 32 robots at 1 kHz, on 1000 new ones"'
+        if ln.startswith("description:") else ln for ln in text.splitlines())
+    body = ("# The seed-1 tuned gains of scripts/fair_tuning.sh on 1000 robots none was tuned on.\n" + text +
+            "\ncontrollers:\n" + "\n".join(entries) + "\n")
+    with open(os.path.join(out, "tuned_mc.yaml"), "w") as f:
+        f.write(body)
+
+
+def wilson(k, n, z=1.959964):
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return c - h, c + h
+
+
+def percentile(sorted_v, p):
+    if not sorted_v:
+        return float("nan")
+    h = (len(sorted_v) - 1) * p
+    lo = math.floor(h)
+    hi = min(lo + 1, len(sorted_v) - 1)
+    return sorted_v[lo] + (h - lo) * (sorted_v[hi] - sorted_v[lo])
+
+
+def validation_table(out, controllers):
+    path = os.path.join(out, "validation", "samples.csv")
+    if not os.path.exists(path):
+        return "(run `biped mc OUT/tuned_mc.yaml --out OUT/validation` first)"
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    table = ["| controller | completed, contact valid (95 % CI) | within 150 N m | max error p50 | p95 | worst | peak torque p95 | worst |",
+             "|---|---|---|---|---|---|---|---|"]
+    for c in controllers:
+        err, tq, ok, within = [], [], 0, 0
+        for r in rows:
+            if r[f"{c}.status"] != "completed":
+                continue
+            e = max(float(r[f"{c}.max_abs_error[{j}]"]) for j in range(4))
+            t = max(float(r[f"{c}.max_abs_torque[{j}]"]) for j in range(4))
+            err.append(e)
+            tq.append(t)
+            ok += r[f"{c}.contact_valid"] == "1"
+            within += r[f"{c}.contact_valid"] == "1" and t <= TORQUE_LIMIT
+        err.sort()
+        tq.sort()
+        lo, hi = wilson(ok, len(rows))
+        table.append(f"| {c} | {ok}/{len(rows)} ({lo:.3f}-{hi:.3f}) | {within}/{len(rows)} | {g(percentile(err, .5))} | "
+                     f"{g(percentile(err, .95))} | {g(err[-1] if err else None)} | {g(percentile(tq, .95))} | {g(tq[-1] if tq else None)} |")
+    return "\n".join(table)
+
+
+def front(out, c):
+    with open(os.path.join(out, f"nsga2_{c}", "pareto.csv")) as f:
+        rows = list(csv.DictReader(f))
+    return [(float(r["p95(max_abs_error)"]), float(r["p95(chattering)"])) for r in rows]
+
+
+def pareto_table(out, controllers):
+    head = "| controller | " + " | ".join("chattering <= " + (f"{b:g} N m" if b < math.inf else "any") for b in CHATTER_BUDGETS) + " |"
+    rows = [head, "|---|" + "---|" * len(CHATTER_BUDGETS)]
+    for c in controllers:
+        f = front(out, c)
+        cells = []
+        for b in CHATTER_BUDGETS:
+            ok = [e for e, ch in f if ch <= b]
+            cells.append(g(min(ok)) if ok else "none")
+        rows.append(f"| {c} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def pareto_figure(out, controllers):
+    colours = ["#000000", "#0072B2", "#D55E00", "#CC79A7"]
+    plots = []
+    for i, c in enumerate(controllers):
+        with open(os.path.join(out, f"front_{c}.dat"), "w") as f:
+            for e, ch in sorted(front(out, c), key=lambda p: p[1]):
+                f.write(f"{ch:.6g} {e:.6g}\n")
+        plots.append(f"'front_{c}.dat' u 1:2 w lp pt 7 ps 0.8 lw 2 lc rgb '{colours[i % 4]}' t '{c.replace('_', ' ')}'")
+    script = ("set terminal pngcairo size 1000,650 enhanced font 'Sans,12'\nset output 'pareto_fair.png'\n"
+              "set title 'Tuned on the same 32 robots at 1 kHz, NSGA-II, 400 evaluations each: the non-dominated gains'\n"
+              "set grid\nset logscale xy\nset format y '10^{%L}'\nset key top right box\n"
+              "set xlabel 'p95 over the robots of the chattering, worst joint (N m)'\n"
+              "set ylabel 'p95 over the robots of max |e|, worst joint (rad)'\n"
+              "plot " + ", ".join(plots) + "\n")
+    with open(os.path.join(out, "pareto_fair.gp"), "w") as f:
+        f.write(script)
+    subprocess.run(["gnuplot", "pareto_fair.gp"], cwd=out, check=True)
+
+
+def main():
+    out, controllers = sys.argv[1], sys.argv[2:]
+    tuned_campaign(out, controllers)
+    parts = ["## PSO, budget 200 (192 evaluations), p95 of max error over the 32 robots", seeds_table(out, controllers),
+             "## The seed-1 gains on 1000 new robots (campaign seed 2)", validation_table(out, controllers)]
+    if all(os.path.exists(os.path.join(out, f"nsga2_{c}", "pareto.csv")) for c in controllers):
+        parts += ["## NSGA-II fronts: the lowest p95 max error within a p95 chattering budget", pareto_table(out, controllers)]
+        pareto_figure(out, controllers)
+    text = "\n\n".join(parts) + "\n"
+    with open(os.path.join(out, "tables.md"), "w") as f:
+        f.write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
