@@ -8,6 +8,7 @@
 #include <random>
 
 #include "biped/model/double_support.hpp"
+#include "biped/model/impact.hpp"
 #include "support.hpp"
 
 namespace biped {
@@ -33,6 +34,14 @@ Vec5 swap_legs(const Vec5& v) {
   Vec5 w;
   w << -v[4], -v[3], v[2], -v[1], -v[0];
   return w;
+}
+
+// Pre-touchdown rates: independent normals of standard deviation sigma (rad/s).
+Vec5 random_rates(std::mt19937& rng, double sigma) {
+  std::normal_distribution<double> n(0.0, sigma);
+  Vec5 v;
+  for (int i = 0; i < 5; ++i) v[i] = n(rng);
+  return v;
 }
 
 // A random closed-chain state: a posture, a velocity with the front foot at rest, torques.
@@ -160,6 +169,89 @@ TEST(DoubleSupport, TouchdownVelocityStopsTheFrontFootAndIsTheNearestInH) {
   EXPECT_LT(std::abs((plus - dth).dot(m.mass_matrix(th) * w)), 1e-12);
   // A second touchdown changes nothing.
   EXPECT_LT((double_support_velocity(m, th, plus) - plus).cwiseAbs().maxCoeff(), 1e-13);
+}
+
+
+// The two-foot touchdown against the extended coordinates of model/impact.hpp:
+// q_e = (theta, x_b, y_b), De the 7x7 kinetic-energy matrix, and two stops, the
+// front foot ([J_f, I2] dq_e+ = 0) and the rear foot (v_b+ = 0), solved as one
+// 11x11 KKT system whose multipliers are the two impulses. Independent of
+// double_support_impact(), which finds the rear impulse from the linear momentum.
+TEST(DoubleSupport, TouchdownImpulsesMatchTheExtendedCoordinatesWithBothFeetStopped) {
+  const Model m(ModelParams::paper());
+  std::mt19937 rng(13);
+  double worst = 0.0, worst_L = 0.0, worst_carnot = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const Vec5 th = posture(rng), dth = random_rates(rng, 1.0);
+    const DoubleSupportImpact r = double_support_impact(m, th, dth, 0.7);
+    const double M = m.total_mass();
+    const Mat5 H = m.mass_matrix(th);
+    const Mat25 Jc = m.jacobian(Point::Com, th), Jf = m.jacobian(Point::SwingFoot, th);
+    Eigen::Matrix<double, 11, 11> K = Eigen::Matrix<double, 11, 11>::Zero();
+    K.block<5, 5>(0, 0) = H;
+    K.block<5, 2>(0, 5) = M * Jc.transpose();
+    K.block<2, 5>(5, 0) = M * Jc;
+    K.block<2, 2>(5, 5) = M * Mat2::Identity();
+    Eigen::Matrix<double, 4, 7> E = Eigen::Matrix<double, 4, 7>::Zero();
+    E.block<2, 5>(0, 0) = Jf;
+    E.block<2, 2>(0, 5) = Mat2::Identity();
+    E.block<2, 2>(2, 5) = Mat2::Identity();
+    K.block<7, 4>(0, 7) = -E.transpose();
+    K.block<4, 7>(7, 0) = E;
+    Eigen::Matrix<double, 11, 1> rhs = Eigen::Matrix<double, 11, 1>::Zero();
+    Eigen::Matrix<double, 7, 1> dqe = Eigen::Matrix<double, 7, 1>::Zero();
+    dqe.head<5>() = dth;
+    rhs.head<7>() = K.block<7, 7>(0, 0) * dqe;
+    const Eigen::Matrix<double, 11, 1> x = K.fullPivLu().solve(rhs);
+    const double scale = 1 + r.front_impulse.norm() + r.rear_impulse.norm();
+    worst = std::max({worst, (x.head<5>() - r.dtheta_plus).cwiseAbs().maxCoeff() / (1 + dth.norm()),
+                      (x.segment<2>(7) - r.front_impulse).cwiseAbs().maxCoeff() / scale,
+                      (x.segment<2>(9) - r.rear_impulse).cwiseAbs().maxCoeff() / scale});
+    // Angular momentum about the front foot is kept (the rear impulse acts at the
+    // origin, its moment about the front foot is -p_f x Lambda_r), and about the rear
+    // foot it changes by p_f x Lambda_f: both from link COMs and inertias (model/impact.hpp).
+    const Vec2 pf = m.position(Point::SwingFoot, th);
+    const double cross_f = pf[0] * r.front_impulse[1] - pf[1] * r.front_impulse[0];
+    const double dL_rear = angular_momentum_about(m, th, r.dtheta_plus, Vec2::Zero(), Vec2::Zero()) -
+                           angular_momentum_about(m, th, dth, Vec2::Zero(), Vec2::Zero());
+    worst_L = std::max(worst_L, std::abs(dL_rear - cross_f) / (1 + std::abs(cross_f)));
+    // Carnot: a plastic impact loses the kinetic energy of the velocity jump.
+    const Vec5 jump = r.dtheta_plus - dth;
+    worst_carnot = std::max(worst_carnot, std::abs(r.ke_before_J - r.ke_after_J - 0.5 * jump.dot(H * jump)) /
+                                              (1 + r.ke_before_J));
+    EXPECT_LT((Jf * r.dtheta_plus).norm(), 1e-12) << k;
+    EXPECT_LE(r.ke_after_J, r.ke_before_J + 1e-12) << k;
+  }
+  report("two_foot_touchdown_vs_extended", worst);
+  report("two_foot_touchdown_momentum", worst_L);
+  report("two_foot_touchdown_carnot", worst_carnot);
+  EXPECT_LT(worst, 1e-11);
+  EXPECT_LT(worst_L, 1e-11);
+  EXPECT_LT(worst_carnot, 1e-11);
+}
+
+// Complementarity of the touchdown: when keeping the rear foot down would need it
+// to pull (Lambda_r,y < 0) the two-foot touchdown is refused and says so.
+TEST(DoubleSupport, TouchdownRefusesARearFootThatWouldPull) {
+  const Model m(ModelParams::paper());
+  std::mt19937 rng(17);
+  int refused = 0, kept = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec5 th = posture(rng), dth = random_rates(rng, 2.0);
+    const DoubleSupportImpact r = double_support_impact(m, th, dth, 0.7);
+    EXPECT_EQ(r.rear_normal_ok, r.rear_impulse[1] >= 0.0);
+    EXPECT_EQ(r.front_normal_ok, r.front_impulse[1] > 0.0);
+    EXPECT_EQ(r.valid(), r.problem().empty()) << r.problem();
+    if (!r.rear_normal_ok) {
+      ++refused;
+      EXPECT_NE(r.problem().find("rear-foot impulse F_y"), std::string::npos) << r.problem();
+    }
+    if (r.rear_normal_ok) ++kept;
+  }
+  // Both outcomes occur among random pre-impact rates, so the checks above were exercised
+  // (the walking tests have touchdowns that are valid in every respect).
+  EXPECT_GT(refused, 10);
+  EXPECT_GT(kept, 10);
 }
 
 }  // namespace
