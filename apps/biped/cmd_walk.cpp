@@ -37,6 +37,16 @@ void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
       to_string(r.status), r.steps.size(), r.end_time_s, r.distance_m(), r.mean_speed_mps(),
       r.scuff_count, r.reason.empty() ? "" : " (" + r.reason + ")");
   std::cout << "  stance contact: " << walk_contact_verdict(r, c.walk.mu) << "\n";
+  if (walk_has_double_support(c)) {
+    const WalkDoubleSupport d = r.double_support();
+    std::cout << fmt::format("  double support: {} of {} step(s), {:.1f} % of the time, transitions {}; rear foot min "
+                             "F_y = {:.1f} N, max |F_x|/F_y = {:.3f}; front foot min F_y = {:.1f} N, max |F_x|/F_y = "
+                             "{:.3f}{}\n",
+                             d.steps, r.steps.size(), 100.0 * d.time_fraction, d.transitions_valid ? "valid" : "INVALID",
+                             d.rear.min_normal_force_N, d.rear.max_friction_ratio, d.front.min_normal_force_N,
+                             d.front.max_friction_ratio,
+                             d.swap_touchdowns > 0 ? fmt::format("; {} swap touchdown(s)", d.swap_touchdowns) : "");
+  }
   std::cout << "  tracking: " << walk_tracking_line(r, c.controllers.front().observer_seed().has_value()) << "\n";
 }
 }  // namespace

@@ -17,7 +17,18 @@ struct Pts {
 Pts points(const PhaseGaitParams& p, double tau) {
   const double S = p.step_length_m, h = p.clearance_m;
   const Jet t = Jet::variable(tau);
-  const double w = 2.0 * std::numbers::pi;
+  const double w = 2.0 * std::numbers::pi, f = p.double_support_fraction;
+  if (f > 0.0) {
+    // The swing foot leaves the ground at rest at tau = f (s = 0), accelerating up, and
+    // lands at rest at s = 1: 16 h s^2 (1 - s)^2 (peak h at s = 1/2). A two-foot
+    // touchdown that keeps the rear foot down needs a landing at (nearly) zero velocity
+    // (docs/WALKING.md, "Double support"). Past s = 1 the curve continues below the
+    // ground, -16 h (s - 1)^2 (C1 at s = 1), so a foot running late still lands.
+    const Jet s = (t - f) / (1.0 - f);
+    const Jet y = s.v <= 1.0 ? 16.0 * h * s * s * (1.0 - s) * (1.0 - s) : -16.0 * h * (s - 1.0) * (s - 1.0);
+    return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t),
+            -S + 2.0 * S * (s - sin(w * s) / w), y};
+  }
   return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t), -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
 }
 
@@ -35,6 +46,13 @@ std::vector<std::string> PhaseGaitParams::problems(const std::string& prefix) co
   if (!std::isfinite(hip_bob_m) || std::abs(hip_bob_m) >= 0.5 * hip_height_m)
     out.push_back(fmt::format("{}hip_bob_m: must be finite with |hip_bob_m| < hip_height_m / 2, got {}", prefix,
                               hip_bob_m));
+  if (!std::isfinite(double_support_fraction) || double_support_fraction < 0.0 || !(double_support_fraction < 0.5))
+    out.push_back(fmt::format("{}double_support_fraction: must lie in [0, 0.5), got {}", prefix,
+                              double_support_fraction));
+  if (!std::isfinite(double_support_hip_speed_mps) || double_support_hip_speed_mps < 0.0 ||
+      double_support_hip_speed_mps > 10.0)
+    out.push_back(fmt::format("{}double_support_hip_speed_mps: must lie in [0, 10], got {}", prefix,
+                              double_support_hip_speed_mps));
   if (!std::isfinite(torso_angle_rad) || std::abs(torso_angle_rad) >= 1.2)
     out.push_back(fmt::format("{}torso_angle_rad: must lie in (-1.2, 1.2), got {}", prefix, torso_angle_rad));
   return out;

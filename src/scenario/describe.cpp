@@ -87,6 +87,17 @@ void describe(Visitor& v, PhaseGaitParams& g) {
            between_open(-1.2, 1.2));
   v.number({"hip_bob_m", "m", "the hip rises by this at mid-step (y_h + b sin(pi tau)), |b| < hip_height_m / 2"},
            g.hip_bob_m, finite());
+  v.number({"double_support_fraction", "",
+            "share of each step's hip travel walked with both feet down (docs/WALKING.md, \"Double support\"); 0 = "
+            "single support joined by impacts"},
+           g.double_support_fraction, [] {
+             Range r = at_least(0.0, 0.5);
+             r.hi_open = true;
+             return r;
+           }());
+  v.number({"double_support_hip_speed_mps", "m/s",
+            "double support: the hip's horizontal speed at the lift-off (0 = the touchdown's: no regulation)"},
+           g.double_support_hip_speed_mps, at_least(0.0, 10.0));
   if (v.reading() && std::isfinite(g.hip_bob_m) && !(std::abs(g.hip_bob_m) < 0.5 * g.hip_height_m))
     v.problem(v.given("hip_bob_m") ? "hip_bob_m" : "hip_height_m",
               fmt::format("need |hip_bob_m| < hip_height_m / 2, got hip_bob_m = {}, hip_height_m = {}", g.hip_bob_m,
@@ -154,6 +165,9 @@ void describe(Visitor& v, WalkOptions& o) {
   v.number({"post_impact_blend_tau", "", "blend the reference from the post-impact state back to the gait over this "
                                          "much phase (0 = off)"},
            o.post_impact_blend_tau, blend);
+  v.number({"double_support_pull_tol_Ns", "N s",
+            "double support: the largest rear-foot touchdown impulse accepted outside the friction cone (0 = strict)"},
+           o.double_support_pull_tol_Ns, at_least(0.0));
 }
 
 void describe(Visitor& v, Scenario& sc) {

@@ -12,11 +12,12 @@
 
 namespace biped {
 
-std::string walk_rows_csv(const WalkResult& r) {
+std::string walk_rows_csv(const WalkResult& r, bool double_support) {
   std::string s =
       "t,step,tau,q0,q1,q2,q3,q4,dq0,dq1,dq2,dq3,dq4,u1,u2,u3,u4,y1,y2,y3,y4,grf_x,grf_y,"
       "stance_foot_x,stance_foot_y,stance_knee_x,stance_knee_y,hip_x,hip_y,torso_top_x,torso_top_y,"
-      "swing_knee_x,swing_knee_y,swing_foot_x,swing_foot_y\n";
+      "swing_knee_x,swing_knee_y,swing_foot_x,swing_foot_y";
+  s += double_support ? ",front_grf_x,front_grf_y,double_support\n" : "\n";
   s.reserve(s.size() + r.rows.size() * 420);
   for (const WalkRow& w : r.rows) {
     s += fmt::format("{:.9f},{},{:.9g}", w.t, w.step, w.tau);
@@ -27,18 +28,24 @@ std::string walk_rows_csv(const WalkResult& r) {
     s += fmt::format(",{:.9g},{:.9g}", w.grf[0], w.grf[1]);
     for (const Vec2* p : {&w.stance_foot, &w.stance_knee, &w.hip, &w.torso_top, &w.swing_knee, &w.swing_foot})
       s += fmt::format(",{:.9g},{:.9g}", (*p)[0], (*p)[1]);
+    if (double_support) s += fmt::format(",{:.9g},{:.9g},{}", w.front_grf[0], w.front_grf[1], w.double_support ? 1 : 0);
     s += "\n";
   }
   return s;
 }
 
-std::string walk_steps_csv(const WalkResult& r) {
+std::string walk_steps_csv(const WalkResult& r, bool double_support) {
   std::string s =
       "step,t_start,duration,length,speed,impulse_x,impulse_y,ke_before,ke_after,energy_lost,impact_valid,"
       "max_abs_y,max_abs_y_late,min_foot_before_mid,scuffed,min_normal_force,max_friction_ratio,momentum_error,"
       "x_stance_world,q0_plus,dq0_plus,max_normal_force,contact_valid,time_normal_violated,time_friction_violated,"
       "first_violation_t,max_e1,max_e2,max_e3,max_e4,rms_e1,rms_e2,rms_e3,rms_e4,corr1,corr2,corr3,corr4,"
-      "max_upsilon1,max_upsilon2,max_upsilon3,max_upsilon4\n";
+      "max_upsilon1,max_upsilon2,max_upsilon3,max_upsilon4";
+  s += double_support ? ",double_support,swap_touchdown,rear_impulse_x,rear_impulse_y,ds_duration,"
+                        "ds_rear_min_normal_force,ds_rear_max_friction_ratio,ds_front_min_normal_force,"
+                        "ds_front_max_friction_ratio,liftoff_cause,liftoff_rear_force,liftoff_foot_accel,"
+                        "liftoff_valid\n"
+                      : "\n";
   for (const StepStats& st : r.steps) {
     s += fmt::format("{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
                      "{:.6g},{:.6g},{:.3g},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{}\n",
@@ -53,6 +60,13 @@ std::string walk_steps_csv(const WalkResult& r) {
     const RunMetrics& m = st.tracking;
     for (const Vec4* v : {&m.max_abs_error, &m.rms_error, &m.observer_correlation, &m.max_abs_upsilon})
       for (int l = 0; l < 4; ++l) s += fmt::format(",{:.6g}", (*v)[l]);
+    if (double_support)
+      s += fmt::format(",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{}",
+                       st.double_support ? 1 : 0, st.touchdown_problem.empty() ? 0 : 1, st.rear_impulse[0],
+                       st.rear_impulse[1], st.ds_duration_s, st.ds_rear.min_normal_force_N,
+                       st.ds_rear.max_friction_ratio, st.ds_front.min_normal_force_N, st.ds_front.max_friction_ratio,
+                       st.liftoff_cause, st.liftoff_rear_force_N, st.liftoff_foot_accel_mps2,
+                       st.liftoff_valid ? 1 : 0);
     s += "\n";
   }
   return s;
@@ -172,6 +186,26 @@ std::string walk_contact_verdict(const WalkResult& r, double mu) {
                      first, spent, c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
 }
 
+bool walk_has_double_support(const WalkScenario& sc) {
+  return sc.reference == ReferenceKind::Phase && sc.phase_gait.double_support_fraction > 0.0;
+}
+
+nlohmann::ordered_json walk_double_support_json(const WalkScenario& sc, const WalkResult& r) {
+  const WalkDoubleSupport d = r.double_support();
+  auto foot = [](const StepStats::Foot& f) {
+    return nlohmann::ordered_json{{"min_normal_force_N", f.min_normal_force_N},
+                                  {"max_friction_ratio", f.max_friction_ratio}};
+  };
+  return {{"fraction", sc.phase_gait.double_support_fraction},
+          {"steps", d.steps},
+          {"swap_touchdowns", d.swap_touchdowns},
+          {"time_s", d.time_s},
+          {"time_fraction", d.time_fraction},
+          {"transitions_valid", d.transitions_valid},
+          {"rear_foot", foot(d.rear)},
+          {"front_foot", foot(d.front)}};
+}
+
 nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResult& r) {
   nlohmann::ordered_json j;
   j["scenario"] = sc.name;
@@ -203,6 +237,7 @@ nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResul
                   {"max_impulse_ratio", max_ratio}};
   j["contact"] = walk_contact_json(r, sc.walk.mu);
   j["post_impact_blend_tau"] = sc.walk.post_impact_blend_tau;
+  if (walk_has_double_support(sc)) j["double_support"] = walk_double_support_json(sc, r);
   j["max_abs_y_late_rad"] = max_late;
   const bool observer = sc.controllers.front().observer_seed().has_value();
   nlohmann::ordered_json tracking;
@@ -310,8 +345,9 @@ std::vector<std::filesystem::path> write_walk_results(const std::filesystem::pat
   io::start_outputs(dir, names);
   std::vector<std::filesystem::path> out;
   for (const auto& n : names) out.push_back(dir / n);
-  io::write_file_atomic(out[0], walk_rows_csv(r));
-  io::write_file_atomic(out[1], walk_steps_csv(r));
+  const bool ds = walk_has_double_support(sc);
+  io::write_file_atomic(out[0], walk_rows_csv(r, ds));
+  io::write_file_atomic(out[1], walk_steps_csv(r, ds));
   io::write_file_atomic(out[2], walk_scenario_to_yaml_text(sc));
   io::write_file_atomic(out[3], io::json_text(walk_summary_json(sc, r)) + "\n");
   return out;

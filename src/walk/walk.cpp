@@ -6,8 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "biped/model/double_support.hpp"
 #include "biped/sim/contact.hpp"
 #include "biped/sim/stepper.hpp"
+#include "biped/walk/double_support.hpp"
 
 namespace biped {
 
@@ -42,6 +44,8 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (!(scuff_report_m >= 0.0)) out.push_back(fmt::format("{}scuff_report_m: must be >= 0, got {}", prefix, scuff_report_m));
   if (!(scuff_fall_m >= scuff_report_m))
     out.push_back(fmt::format("{}scuff_fall_m: must be >= scuff_report_m, got {}", prefix, scuff_fall_m));
+  if (!std::isfinite(double_support_pull_tol_Ns) || double_support_pull_tol_Ns < 0.0)
+    out.push_back(fmt::format("{}double_support_pull_tol_Ns: must be >= 0, got {}", prefix, double_support_pull_tol_Ns));
   if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
     out.push_back(fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix,
                               post_impact_blend_tau));
@@ -157,6 +161,31 @@ WalkContact WalkResult::contact() const {
   return c;
 }
 
+WalkDoubleSupport WalkResult::double_support() const {
+  WalkDoubleSupport d;
+  d.rear.min_normal_force_N = d.front.min_normal_force_N = 1e300;
+  double total = 0.0;
+  auto add = [&](const StepStats& s) {
+    if (!s.touchdown_problem.empty()) ++d.swap_touchdowns;
+    if (!s.double_support) return;
+    ++d.steps;
+    d.rear.min_normal_force_N = std::min(d.rear.min_normal_force_N, s.ds_rear.min_normal_force_N);
+    d.front.min_normal_force_N = std::min(d.front.min_normal_force_N, s.ds_front.min_normal_force_N);
+    d.rear.max_friction_ratio = std::max(d.rear.max_friction_ratio, s.ds_rear.max_friction_ratio);
+    d.front.max_friction_ratio = std::max(d.front.max_friction_ratio, s.ds_front.max_friction_ratio);
+    if (!s.impact_valid || !s.liftoff_valid) d.transitions_valid = false;
+  };
+  for (const auto& s : steps) {
+    add(s);
+    total += s.duration_s;
+    if (s.double_support) d.time_s += s.ds_duration_s;
+  }
+  if (unfinished) add(*unfinished);
+  if (d.steps == 0) d.rear.min_normal_force_N = d.front.min_normal_force_N = 0.0;
+  d.time_fraction = total > 0.0 ? d.time_s / total : 0.0;
+  return d;
+}
+
 double WalkResult::mean_speed_mps() const {
   if (steps.empty()) return 0.0;
   double T = 0.0;
@@ -166,11 +195,40 @@ double WalkResult::mean_speed_mps() const {
 
 namespace {
 
+// Illinois (regula falsi halving the stale end) on f over [a, b], fa = f(a) > 0 >=
+// fb = f(b): the final bracket, b - a <= tol (a = b at an exact zero).
+struct Bracket {
+  double a, b;
+};
+template <class F>
+Bracket illinois(double a, double fa, double b, double fb, double tol, F&& f) {
+  int side = 0;
+  for (int it = 0; it < 200 && (b - a) > tol; ++it) {
+    const double c = (a * fb - b * fa) / (fb - fa);
+    const double fc = f(c);
+    if (fc == 0.0) return {c, c};
+    if ((fc > 0.0) == (fa > 0.0)) {
+      a = c, fa = fc;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    } else {
+      b = c, fb = fc;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return {a, b};
+}
+
 // The reason of a ContactLost ending: step, time, phase and the offending value.
 std::string contact_lost_reason(const ContactViolation& v, double mu) {
-  const std::string what = v.which == "normal_force" ? fmt::format("F_y = {:.1f} N < 0 (the ground would pull)", v.value)
-                                                     : fmt::format("|F_x|/F_y = {:.3f} > mu = {} (slipping)", v.value, mu);
-  return fmt::format("stance contact lost at t = {:.6f} s (step {}, tau = {:.4f}): {}", v.t_s, v.step, v.tau, what);
+  // Double support's front foot reports "front_normal_force" / "front_friction_ratio".
+  const bool front = v.which.starts_with("front_");
+  const bool normal = v.which == "normal_force" || v.which == "front_normal_force";
+  const std::string what = normal ? fmt::format("F_y = {:.1f} N < 0 (the ground would pull)", v.value)
+                                  : fmt::format("|F_x|/F_y = {:.3f} > mu = {} (slipping)", v.value, mu);
+  return fmt::format("{} contact lost at t = {:.6f} s (step {}, tau = {:.4f}): {}", front ? "front-foot" : "stance",
+                     v.t_s, v.step, v.tau, what);
 }
 
 // The reference of a walking step as the stepper asks for it at every RK4
@@ -274,6 +332,11 @@ struct Walker::Impl {
         true0(st.true_model()) {
     why.reserve(512);
     res.steps.reserve(static_cast<std::size_t>(o.max_steps));
+    if (ds_fraction > 0.0) {
+      const auto nx = static_cast<std::size_t>(s.controller->state_size());
+      for (auto* v : {&ds_x, &ds_x1, &ds_k1, &ds_k2}) v->assign(nx, 0.0);
+      ds_work.resize(nx);
+    }
     new_step();
     // Only a non-finite start fails the stepper's open checks; walking reports it at its first sample.
     initial_bad = st.reset({q0, dq0}, why) != RunStatus::Completed;
@@ -330,6 +393,12 @@ struct Walker::Impl {
     r.u = ev.control.tau_q.tail<4>();
     r.y = y;
     r.grf = st.ground_reaction();
+    place(r);
+    return r;
+  }
+
+  // The world positions of a row's points (its q; the stance foot at xs).
+  void place(WalkRow& r) const {
     const Vec2 off(xs, 0.0);
     r.stance_foot = off;
     r.stance_knee = off + point(Point::StanceKnee, r.q);
@@ -337,7 +406,6 @@ struct Walker::Impl {
     r.torso_top = off + point(Point::TorsoTop, r.q);
     r.swing_knee = off + point(Point::SwingKnee, r.q);
     r.swing_foot = off + point(Point::SwingFoot, r.q);
-    return r;
   }
 
   // Ends the walk at the stepper's current state (or at q, dq when given).
@@ -384,28 +452,12 @@ struct Walker::Impl {
   double locate_touchdown(double b, double g0) {
     if (b == 0.0) return 0.0;
     st.integrate(b);
-    double a = 0.0, fa = g0, fb = foot_height(st.trial_q());
+    const double fb = foot_height(st.trial_q());
     if (fb > 0.0) return -1.0;  // the interpolant dipped, the integrator's solution does not
-    int side = 0;
-    for (int it = 0; it < 200 && (b - a) > o.event_tol_s; ++it) {
-      const double c = (a * fb - b * fa) / (fb - fa);
-      st.integrate(c);
-      const double fc = foot_height(st.trial_q());
-      if (fc == 0.0) {
-        a = b = c;
-        break;
-      }
-      if ((fc > 0.0) == (fa > 0.0)) {
-        a = c, fa = fc;
-        if (side == -1) fb *= 0.5;
-        side = -1;
-      } else {
-        b = c, fb = fc;
-        if (side == 1) fa *= 0.5;
-        side = 1;
-      }
-    }
-    return b;
+    return illinois(0.0, g0, b, fb, o.event_tol_s, [&](double c) {
+             st.integrate(c);
+             return foot_height(st.trial_q());
+           }).b;
   }
 
   // The impact of the TRUE robot at the current (touchdown) state, the step's
@@ -413,6 +465,13 @@ struct Walker::Impl {
   void impact() {
     const double te = st.time();
     const Model mt = s.plant->law().time_varying() ? s.plant->model_at(te) : true0;
+    if (ds_fraction > 0.0) {
+      const DoubleSupportImpact di = double_support_impact(mt, to_absolute(st.q()), to_absolute(st.dq()), o.mu,
+                                                         o.double_support_pull_tol_Ns);
+      if (di.valid()) return enter_double_support(mt, di, te);
+      cur.touchdown_problem = di.problem();  // the rear foot cannot stay down: it lifts at the impact
+
+    }
     const ImpactTransition tr = impact_and_relabel(mt, st.q(), st.dq(), o.mu);
     const Vec5 th = to_absolute(st.q());
     const Vec2 pfoot = mt.position(Point::SwingFoot, th);
@@ -448,6 +507,220 @@ struct Walker::Impl {
     if (st.restart({tr.q_plus, tr.dq_plus}, te, why) != RunStatus::Completed)
       return finish(WalkStatus::NonFinite, why, &tr.q_plus, &tr.dq_plus);
     ref.start_step(tr.q_plus, tr.dq_plus);
+  }
+
+  // ---- Double support (walk/double_support.hpp) ----
+  //
+  // The phase runs in the walk's loop with the walk's integrator (rk4_step of
+  // sim/integrator.hpp) on another right-hand side: the same controller on the
+  // phase's reference, its command turned into torques by double_support_torque(),
+  // and the true robot with both feet pinned (model/double_support.hpp). The
+  // controller's adaptive state is integrated with it, as in single support.
+  struct DsEval {
+    GaitSample ref;
+    ControlOutput control;
+    Vec5 tau_q = Vec5::Zero(), ddq = Vec5::Zero();
+    DoubleSupportDynamics truth;
+  };
+
+  // The closed loop at t_ds into the phase (plant time t_td + t_ds), writing dx.
+  void ds_evaluate(double t_ds, const Vec5& q, const Vec5& dq, std::span<const double> x, std::span<double> dx,
+                   DsEval& e) {
+    dsref.at(t_ds, e.ref);
+    const RelativeDynamics nom = relative_dynamics(*s.nominal, q, dq);
+    const ControlContext ctx{t_ds, &q, &dq, &e.ref, &nom};
+    s.controller->compute(ctx, x, e.control, dx);
+    e.tau_q = double_support_torque(*s.nominal, q, dq, nom, e.control.U).tau_q;
+    const double t = ds_t0 + t_ds;
+    const Vec5 tau_theta = torque_to_absolute(e.tau_q - s.plant->disturbance(t));
+    if (s.plant->law().time_varying()) {
+      const Model mt = s.plant->model_at(t);
+      e.truth = double_support_dynamics(mt, to_absolute(q), to_absolute(dq), tau_theta);
+    } else {
+      e.truth = double_support_dynamics(true0, to_absolute(q), to_absolute(dq), tau_theta);
+    }
+    e.ddq = to_relative(e.truth.ddtheta);
+  }
+
+  // One RK4 step of size h from the phase's state (its stage 1 in ds_e, ds_k1) into ds_q1, ds_dq1, ds_x1.
+  void ds_step(double t_ds, double h) {
+    struct Rhs {
+      Impl& w;
+      double t_mid, t_end;
+      void position(int, const Vec5&) {}
+      Vec5 stage(int k, const Vec5& q, const Vec5& v, std::span<const double> x, std::span<double> f) {
+        w.ds_evaluate(k == 4 ? t_end : t_mid, q, v, x, f, w.ds_e2);
+        return w.ds_e2.ddq;
+      }
+    } rhs{*this, t_ds + 0.5 * h, t_ds + h};
+    rk4_step(rhs, h, ds_q, ds_dq, ds_e.ddq, ds_x, ds_k1, ds_work, ds_q1, ds_dq1, ds_x1);
+  }
+
+  static void foot_sample(StepStats::Foot& f, const Vec2& force) {
+    f.min_normal_force_N = std::min(f.min_normal_force_N, force[1]);
+    if (force[1] > 0.0) f.max_friction_ratio = std::max(f.max_friction_ratio, friction_ratio(force));
+  }
+
+  // A double-support sample: both feet's contact (the rear foot is the stance
+  // foot of the step's contact verdict, the front foot is checked by the same rule), and the record.
+  void ds_sample(double t_ds, double weight) {
+    const double t = ds_t0 + t_ds;
+    const Vec5 th = to_absolute(ds_q);
+    const double tau = (s.nominal->position(Point::Hip, th)[0] + 0.5 * s.phase->params().step_length_m) /
+                       s.phase->params().step_length_m;
+    const Vec2 rear = ds_e.truth.rear_force, front = ds_e.truth.front_force;
+    contact_sample(rear, t, tau, weight);
+    foot_sample(cur.ds_rear, rear);
+    foot_sample(cur.ds_front, front);
+    const ContactCheck c = check_contact(front, o.mu);
+    if (c.normal_violated) cur.time_normal_violated_s += weight;
+    if (c.friction_violated) cur.time_friction_violated_s += weight;
+    if (c.violated() && cur.contact_valid) {
+      cur.contact_valid = false;
+      cur.first_violation = ContactViolation{step, t, tau, c.normal_violated ? front[1] : friction_ratio(front),
+                                             c.normal_violated ? "front_normal_force" : "front_friction_ratio"};
+    }
+    const Vec4 y = ds_q.tail<4>() - ds_e.ref.q.tail<4>();
+    cur.max_abs_y = std::max(cur.max_abs_y, y.cwiseAbs().maxCoeff());
+    if (o.record && n % o.record_every == 0) {
+      WalkRow r;
+      r.t = t;
+      r.step = step;
+      r.tau = tau;
+      r.q = ds_q;
+      r.dq = ds_dq;
+      r.u = ds_e.tau_q.tail<4>();
+      r.y = y;
+      r.grf = rear;
+      r.front_grf = front;
+      r.double_support = true;
+      place(r);
+      res.rows.push_back(r);
+    }
+    ++n;
+  }
+
+  // The touchdown kept the rear foot down: the step's impact statistics, then the phase.
+  void enter_double_support(const Model& mt, const DoubleSupportImpact& di, double te) {
+    const Vec5 th = to_absolute(st.q());
+    const Vec2 pf = mt.position(Point::SwingFoot, th);
+    // Angular momentum about the rear foot changes by the front impulse's moment
+    // (the rear impulse acts there), from link COMs and inertias: independent of the KKT.
+    const double dL = angular_momentum_about(mt, th, di.dtheta_plus, Vec2::Zero(), Vec2::Zero()) -
+                      angular_momentum_about(mt, th, to_absolute(st.dq()), Vec2::Zero(), Vec2::Zero());
+    cur.momentum_error = std::abs(dL - (pf[0] * di.front_impulse[1] - pf[1] * di.front_impulse[0]));
+    cur.impulse = di.front_impulse;
+    cur.rear_impulse = di.rear_impulse;
+    cur.ke_before_J = di.ke_before_J;
+    cur.ke_after_J = di.ke_after_J;
+    cur.impact_valid = true;
+    cur.double_support = true;
+    cur.x_stance_world_m = xs;
+    cur.ds_rear.min_normal_force_N = cur.ds_front.min_normal_force_N = 1e300;
+    ds_q = st.q();
+    ds_dq = to_relative(di.dtheta_plus);
+    std::copy(st.controller_state().begin(), st.controller_state().end(), ds_x.begin());
+    if (o.reset_integral_at_impact) s.controller->reset_at_impact(ds_x);
+    ds_t0 = te;
+    if (!dsref.start(*s.nominal, s.phase->params(), ds_q, ds_dq, why))
+      return finish(WalkStatus::Fell, fmt::format("double support at t = {:.6f} s (step {}): {}", te, step, why),
+                    &ds_q, &ds_dq);
+    run_double_support();
+  }
+
+  // From the touchdown to the lift-off: at the reference's end (scheduled) or
+  // when the rear foot's normal force reaches zero (located by Illinois on the
+  // step size, like the touchdown), whichever comes first.
+  void run_double_support() {
+    const double h = o.dt_s, T = dsref.duration_s();
+    double t = 0.0;
+    bool force_zero = false;
+    for (;;) {
+      ds_evaluate(t, ds_q, ds_dq, ds_x, ds_k1, ds_e);
+      if (!ds_e.ddq.allFinite() || !ds_q.allFinite() || !ds_dq.allFinite())
+        return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", ds_t0 + t), &ds_q, &ds_dq);
+      const bool end = force_zero || t >= T - 1e-12 || ds_e.truth.rear_force[1] <= 0.0;
+      const double hs = std::min(h, T - t);
+      ds_sample(t, end ? 0.0 : hs);
+      if (o.stop_on_contact_violation && !cur.contact_valid)
+        return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, o.mu), &ds_q, &ds_dq);
+      const double hip_y = point(Point::Hip, ds_q)[1];
+      if (hip_y < o.min_hip_height_m)
+        return finish(WalkStatus::Fell,
+                      fmt::format("hip height {:.4f} m below {} m at t = {:.6f} s (step {}, double support)", hip_y,
+                                  o.min_hip_height_m, ds_t0 + t, step),
+                      &ds_q, &ds_dq);
+      if (ds_t0 + t >= o.max_time_s - 1e-12)
+        return finish(WalkStatus::TimeLimit, fmt::format("walk.max_time_s = {} s reached after {} of {} steps",
+                                                         o.max_time_s, step, o.max_steps),
+                      &ds_q, &ds_dq);
+      if (end) {
+        cur.liftoff_cause = t >= T - 1e-12 ? "scheduled" : "rear_force_zero";
+        return lift_off(t);
+      }
+      ds_step(t, hs);
+      ds_evaluate(t + hs, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
+      double taken = hs;
+      if (ds_e2.truth.rear_force[1] < 0.0) {
+        // Illinois on sigma -> F_y,rear(RK4 step of size sigma): the last bracket end with F_y >= 0.
+        const double a = illinois(0.0, ds_e.truth.rear_force[1], hs, ds_e2.truth.rear_force[1], o.event_tol_s,
+                                  [&](double c) {
+                                    ds_step(t, c);
+                                    ds_evaluate(t + c, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
+                                    return ds_e2.truth.rear_force[1];
+                                  }).a;
+        taken = a;
+        force_zero = true;
+        if (a > 0.0) ds_step(t, a);
+      }
+      if (taken > 0.0) {
+        ds_q = ds_q1;
+        ds_dq = ds_dq1;
+        ds_x.swap(ds_x1);
+        t += taken;
+      }
+    }
+  }
+
+  // The rear foot lifts: the step ends, the legs are relabelled (no impact: the
+  // state is continuous) and single support starts on the front foot. Valid when
+  // the rear foot did not pull (F_y >= 0) and, under the single-support loop that
+  // takes over, it accelerates up (it is at rest: a downward acceleration would
+  // put it into the ground, the complementarity of the contact).
+  void lift_off(double t_ds) {
+    const double tl = ds_t0 + t_ds;
+    cur.ds_duration_s = t_ds;
+    cur.liftoff_rear_force_N = ds_e.truth.rear_force[1];
+    const Vec2 pf = point(Point::SwingFoot, ds_q);
+    const Vec5 qp = relabel_relative(ds_q), dqp = relabel_relative(ds_dq);
+    std::copy(ds_x.begin(), ds_x.end(), st.controller_state_mut().begin());
+    if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
+    cur.index = step;
+    cur.t_start_s = t_step;
+    cur.duration_s = tl - t_step;
+    cur.length_m = pf[0];
+    cur.speed_mps = cur.length_m / cur.duration_s;
+    cur.q_plus = qp;
+    cur.dq_plus = dqp;
+    cur.tracking = step_metrics.result();
+    res.steps.push_back(cur);
+    xs += pf[0];
+    ++step;
+    t_step = tl;
+    new_step();
+    if (st.restart({qp, dqp}, tl, why) != RunStatus::Completed) return finish(WalkStatus::NonFinite, why, &qp, &dqp);
+    ref.start_step(qp, dqp);
+    st.evaluate();
+    const Vec5 th = to_absolute(qp), dth = to_absolute(dqp), ddth = to_absolute(st.evaluation().ddq);
+    StepStats& done = res.steps.back();
+    done.liftoff_foot_accel_mps2 =
+        (true0.jacobian(Point::SwingFoot, th) * ddth + true0.jacobian_dot_times_velocity(Point::SwingFoot, th, dth))[1];
+    done.liftoff_valid = done.liftoff_rear_force_N >= 0.0 && done.liftoff_foot_accel_mps2 >= 0.0;
+    if (!done.liftoff_valid && o.stop_on_invalid_impact)
+      return finish(WalkStatus::InvalidImpact,
+                    fmt::format("lift-off at t = {:.6f} s (step {}): rear F_y = {:.4g} N, lifting foot's acceleration "
+                                "{:.4g} m/s^2 (must be >= 0: it would go into the ground)",
+                                tl, done.index, done.liftoff_rear_force_N, done.liftoff_foot_accel_mps2));
   }
 
   // One sample of the walk (the accepted state: checks, statistics, record)
@@ -546,6 +819,14 @@ struct Walker::Impl {
   double t_step = 0.0, xs = 0.0;  // plant time at the step's start; stance foot's world x
   int step = 0;
   long n = 0;  // samples so far (record_every)
+  // Double support: the gait's fraction (0: none), the phase's reference, state and scratch.
+  double ds_fraction = s.reference == ReferenceKind::Phase ? s.phase->params().double_support_fraction : 0.0;
+  DoubleSupportReference dsref;
+  double ds_t0 = 0.0;  // plant time of the touchdown
+  Vec5 ds_q = Vec5::Zero(), ds_dq = Vec5::Zero(), ds_q1 = Vec5::Zero(), ds_dq1 = Vec5::Zero();
+  std::vector<double> ds_x, ds_x1, ds_k1, ds_k2;
+  Rk4Work ds_work;
+  DsEval ds_e, ds_e2;
   bool ended = false, initial_bad = false;
 };
 

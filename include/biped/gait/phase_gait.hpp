@@ -15,6 +15,12 @@
 //                 makes the impact remove angular momentum: docs/WALKING.md)
 //     swing foot: x_e = -S + 2S (tau - sin(2 pi tau) / (2 pi))   (cycloid: lands without sliding)
 //                 y_e = 4 h tau (1 - tau)                          (parabola: lands moving down)
+//                 with a double-support fraction f > 0 (the hip's last f S of each step
+//                 are walked with both feet down, walk/double_support.hpp) the swing
+//                 foot's curves run on s = (tau - f) / (1 - f) instead of tau, and its
+//                 height is y_e = 27/4 h s^2 (1 - s) (leaves the ground at rest,
+//                 accelerating up): the single-support phase starts at tau = f, where
+//                 the swing foot is still on the ground at -S (f = 0: the gait above, bit for bit)
 //     torso:      theta3 = torso angle (default -0.07 rad, a slight backward lean)
 //     legs:       the same two-link inverse kinematics as ClockGait.
 // q_d(tau), dq_d/dtau and d2q_d/dtau2 are exact (Jet).
@@ -35,6 +41,10 @@ struct PhaseGaitParams {
   double clearance_m = 0.04;     // h: peak of the swing-foot parabola
   double torso_angle_rad = -0.07;
   double hip_bob_m = 0.0;        // b: hip rises by b at mid-step (y_h + b sin(pi tau))
+  double double_support_fraction = 0.0;  // f in [0, 0.5): share of the step's hip travel in double support
+  // The hip's horizontal speed at the end of double support (m/s, walk/double_support.hpp);
+  // 0: the touchdown's (no speed regulation).
+  double double_support_hip_speed_mps = 0.0;
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 

@@ -11,8 +11,14 @@
 
 namespace biped {
 
-std::string walk_rows_csv(const WalkResult& r);
-std::string walk_steps_csv(const WalkResult& r);
+// With double_support (a gait with a double-support fraction) the tables gain
+// their double-support columns (docs/OUTPUTS.md); without, they are as before.
+std::string walk_rows_csv(const WalkResult& r, bool double_support = false);
+std::string walk_steps_csv(const WalkResult& r, bool double_support = false);
+// The walk's gait has a double-support phase (gait.double_support_fraction > 0).
+bool walk_has_double_support(const WalkScenario& sc);
+// summary.json's "double_support": the time fraction, both feet's contact, the transitions.
+nlohmann::ordered_json walk_double_support_json(const WalkScenario& sc, const WalkResult& r);
 // The stance-contact verdict: extremes, first violation {step, t_s, tau, which,
 // value}, the steps with a violation, and one entry per step.
 nlohmann::ordered_json walk_contact_json(const WalkResult& r, double mu);

@@ -63,6 +63,10 @@ struct WalkOptions {
   // after each impact; 0 = off (the paper's approach: the controller sees the
   // full output jump at once).
   double post_impact_blend_tau = 0.0;
+  // Double support (gait.double_support_fraction > 0): the largest rear-foot impulse
+  // (N s) a two-foot touchdown may carry outside the friction cone or pulling and
+  // still keep the rear foot down (model/double_support.hpp); 0 = strict.
+  double double_support_pull_tol_Ns = 0.0;
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 
@@ -155,6 +159,23 @@ struct StepStats {
   Vec5 q_plus = Vec5::Zero(), dq_plus = Vec5::Zero();  // after impact + relabel
   double x_stance_world_m = 0.0;
   double momentum_error = 0.0;  // |L+ - L-| about the impact point (should be ~1e-12)
+  // Double support after this step's touchdown (gait.double_support_fraction > 0,
+  // walk/double_support.hpp). The step is then its single support, the touchdown
+  // that keeps the rear foot down, the double support and the rear foot's lift-off:
+  // duration_s counts both phases, impulse is the front foot's, q_plus / dq_plus
+  // are the state after the lift-off (relabelled), the next step's start.
+  struct Foot {
+    double min_normal_force_N = 0.0, max_friction_ratio = 0.0;  // over the phase's samples (ratio: F_y > 0)
+  };
+  bool double_support = false;     // the touchdown kept the rear foot down
+  std::string touchdown_problem;   // why it could not (the swap impact of model/impact.hpp was used)
+  Vec2 rear_impulse = Vec2::Zero();  // N s, the two-foot touchdown's rear-foot impulse
+  double ds_duration_s = 0.0;
+  Foot ds_rear, ds_front;          // both feet's contact over the double support
+  std::string liftoff_cause;       // "scheduled" (the reference's end) or "rear_force_zero" (the event)
+  double liftoff_rear_force_N = 0.0;    // the rear foot's normal force at the lift-off (>= 0: no pull)
+  double liftoff_foot_accel_mps2 = 0.0;  // its vertical acceleration just after, in single support (>= 0: it leaves)
+  bool liftoff_valid = true;
   // The single-support metrics of sim/metrics.hpp over the step's samples (the
   // accepted states and the touchdown instant): the tracking error e = y of
   // joints 1..4 against the reference the controller received, torque,
@@ -169,7 +190,9 @@ struct WalkRow {
   double tau = 0.0;
   Vec5 q, dq;
   Vec4 u, y;
-  Vec2 grf;
+  Vec2 grf;                       // the stance (in double support: the rear) foot's ground reaction
+  Vec2 front_grf = Vec2::Zero();  // the front foot's in double support, zero in single support
+  bool double_support = false;
   Vec2 stance_foot, stance_knee, hip, torso_top, swing_knee, swing_foot;
 };
 
@@ -188,6 +211,16 @@ struct WalkContact {
   std::vector<int> steps_with_violation;
 };
 
+// Double support over a walk (the unfinished step included): how much of the
+// time it took and both feet's contact in it.
+struct WalkDoubleSupport {
+  int steps = 0;             // steps whose touchdown kept the rear foot down
+  int swap_touchdowns = 0;   // touchdowns where the rear foot had to lift at once
+  double time_s = 0.0, time_fraction = 0.0;  // of the finished steps' time
+  StepStats::Foot rear, front;
+  bool transitions_valid = true;  // every two-foot touchdown and lift-off
+};
+
 struct WalkResult {
   WalkStatus status = WalkStatus::Completed;
   std::string reason;
@@ -204,6 +237,7 @@ struct WalkResult {
   double distance_m() const;
   double mean_speed_mps() const;  // distance / time of the completed steps
   WalkContact contact() const;
+  WalkDoubleSupport double_support() const;
 };
 
 // Starting state on the reference at its start (tau = 0 / t = 0), with the

@@ -1,0 +1,275 @@
+// Double support in the walking cycle (walk/double_support.hpp, docs/WALKING.md,
+// "Double support"): the torque distribution of the redundant chain, the phase's
+// reference, the gait with a double-support fraction, and a walk through both
+// transitions (two-foot touchdown, rear-foot lift-off) at every step.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <yaml-cpp/yaml.h>
+
+#include "biped/model/double_support.hpp"
+#include "biped/scenario/walk_output.hpp"
+#include "biped/scenario/walk_scenario.hpp"
+#include "biped/walk/double_support.hpp"
+#include "support.hpp"
+
+namespace biped {
+namespace {
+
+using test_support::report;
+
+// A closed-chain state of the nominal model near the touchdown of the phase gait.
+struct ChainState {
+  Vec5 q, dq;
+};
+ChainState chain_state(const Model& m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  Vec5 th;
+  th << 0.25 + u(rng), 0.15 + u(rng), -0.07 + u(rng), 0.35 + u(rng), 0.25 + u(rng);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vec5 dth;
+  for (int i = 0; i < 5; ++i) dth[i] = n(rng);
+  return {to_relative(th), to_relative(double_support_velocity(m, th, dth))};
+}
+
+// The torque realises the accelerations it reports on the nominal closed chain
+// (model/double_support.hpp's KKT solve with it finds the same q_dd and front
+// force), the ankle carries none, both feet have the same friction ratio, and
+// q_dd is the nearest closed-chain acceleration to the command in joints 1..4.
+TEST(DoubleSupportControl, TorqueRealisesTheNearestConstrainedAccelerationWithEqualFrictionRatios) {
+  const Model m(ModelParams::paper());
+  std::mt19937 rng(21);
+  double worst = 0.0, worst_opt = 0.0, worst_ratio = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const auto [q, dq] = chain_state(m, rng);
+    std::normal_distribution<double> n(0.0, 5.0);
+    Vec5 U;
+    for (int i = 0; i < 5; ++i) U[i] = n(rng);
+    const RelativeDynamics dyn = relative_dynamics(m, q, dq);
+    const DoubleSupportTorque t = double_support_torque(m, q, dq, dyn, U);
+    EXPECT_EQ(t.tau_q[0], 0.0);
+    const Vec5 th = to_absolute(q), dth = to_absolute(dq);
+    const DoubleSupportDynamics d = double_support_dynamics(m, th, dth, torque_to_absolute(t.tau_q));
+    worst = std::max({worst, (to_relative(d.ddtheta) - t.ddq).cwiseAbs().maxCoeff() / (1 + t.ddq.norm()),
+                      (d.front_force - t.front_force).norm() / (1 + t.front_force.norm()),
+                      (d.rear_force - t.rear_force).norm() / (1 + t.rear_force.norm())});
+    // Optimality: the residual W (q_dd - U) is orthogonal to every closed-chain direction w.
+    const Mat25 Jq = m.jacobian(Point::SwingFoot, th) * S_matrix();
+    const Eigen::Matrix<double, 5, 3> N = Eigen::FullPivLU<Mat25>(Jq).kernel();
+    Vec5 r = t.ddq - U;
+    r[0] = 0.0;
+    worst_opt = std::max(worst_opt, (N.transpose() * r).cwiseAbs().maxCoeff() / (1 + U.norm()));
+    if (t.front_force[1] > 0.0 && t.rear_force[1] > 0.0)
+      worst_ratio = std::max(worst_ratio, std::abs(t.front_force[0] / t.front_force[1] -
+                                                   t.rear_force[0] / t.rear_force[1]));
+  }
+  report("distribution_vs_kkt", worst);
+  report("distribution_optimality", worst_opt);
+  report("friction_ratio_difference", worst_ratio);
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_LT(worst_opt, 1e-10);
+  EXPECT_LT(worst_ratio, 1e-10);
+}
+
+// The phase's reference starts at the post-touchdown state, keeps both feet where
+// they are, ends with the hip at the next step's tau = f at the planned speed, and
+// its rates are the derivatives of its positions.
+TEST(DoubleSupportControl, ReferenceStartsAtTheStateAndKeepsBothFeetDown) {
+  const Model m(ModelParams::paper());
+  PhaseGaitParams g;
+  g.step_length_m = 0.30;
+  g.hip_height_m = 0.58;
+  g.double_support_fraction = 0.1;
+  g.double_support_hip_speed_mps = 0.6;
+  const PhaseGait gait(g, m.params());
+  const PhaseSample s = gait.at(1.0);  // the touchdown posture
+  const Vec5 dq = double_support_velocity(m, s.theta, to_absolute(s.dq_dtau * 2.5));
+  DoubleSupportReference ref;
+  std::string why;
+  ASSERT_TRUE(ref.start(m, g, s.q, to_relative(dq), why)) << why;
+  ASSERT_GT(ref.duration_s(), 0.0);
+  GaitSample r0, r;
+  ref.at(0.0, r0);
+  EXPECT_LT((r0.q - s.q).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r0.dq - to_relative(dq)).cwiseAbs().maxCoeff(), 1e-9);
+  const Vec2 front = m.position(Point::SwingFoot, s.theta);
+  const double T = ref.duration_s(), h = 1e-6;
+  double foot = 0.0, fd = 0.0;
+  for (int k = 1; k < 20; ++k) {
+    const double t = T * k / 20.0;
+    GaitSample a, b;
+    ref.at(t, r);
+    ref.at(t - h, a);
+    ref.at(t + h, b);
+    foot = std::max(foot, (m.position(Point::SwingFoot, to_absolute(r.q)) - front).norm());
+    fd = std::max({fd, ((b.q - a.q) / (2 * h) - r.dq).cwiseAbs().maxCoeff(),
+                   ((b.dq - a.dq) / (2 * h) - r.ddq).cwiseAbs().maxCoeff() / 10.0});
+  }
+  ref.at(T, r);
+  const Vec2 hip = m.position(Point::Hip, to_absolute(r.q));
+  const Vec2 vhip = m.jacobian(Point::Hip, to_absolute(r.q)) * to_absolute(r.dq);
+  report("reference_front_foot_drift_m", foot);
+  report("reference_rates_vs_differences", fd);
+  EXPECT_LT(foot, 1e-12);
+  EXPECT_LT(fd, 1e-5);
+  EXPECT_NEAR(hip[0], front[0] + (g.double_support_fraction - 0.5) * g.step_length_m, 1e-12);
+  EXPECT_NEAR(hip[1], g.hip_height_m, 1e-12);
+  // The planned end speed: 0.6 m/s, or as near as an acceleration of 1 m/s^2 over the travel allows.
+  const Vec2 p0 = m.position(Point::Hip, s.theta), v0 = m.jacobian(Point::Hip, s.theta) * dq;
+  const double D = hip[0] - p0[0];
+  const double v1 = std::sqrt(std::clamp(0.36, std::max(v0[0] * v0[0] - 2.0 * D, 0.01), v0[0] * v0[0] + 2.0 * D));
+  EXPECT_NEAR(vhip[0], v1, 1e-9);
+  EXPECT_NEAR(T, 2.0 * D / (v0[0] + v1), 1e-12);
+  EXPECT_NEAR(vhip[1], 0.0, 1e-9);
+}
+
+// The gait with a double-support fraction: its single support starts at tau = f
+// with the swing foot on the ground at -S at rest, and it lands at tau = 1 at rest;
+// f = 0 is the gait without it, bit for bit.
+TEST(DoubleSupportControl, GaitWithAFractionLiftsAndLandsTheFootAtRest) {
+  const ModelParams mp = ModelParams::paper();
+  PhaseGaitParams g;
+  g.hip_height_m = 0.58;
+  g.clearance_m = 0.08;
+  const PhaseGait plain(g, mp);
+  PhaseGaitParams g0 = g;
+  g0.double_support_fraction = 0.0;
+  const PhaseGait zero(g0, mp);
+  for (double tau : {-0.1, 0.0, 0.3, 0.77, 1.0, 1.1}) {
+    EXPECT_EQ(plain.at(tau).q, zero.at(tau).q);
+    EXPECT_EQ(plain.at(tau).ddq_dtau2, zero.at(tau).ddq_dtau2);
+  }
+  PhaseGaitParams gf = g;
+  gf.double_support_fraction = 0.2;
+  const PhaseGait ds(gf, mp);
+  const Model m(mp);
+  for (double tau : {0.2, 1.0}) {
+    const PhaseSample s = ds.at(tau);
+    const Vec2 foot = m.position(Point::SwingFoot, s.theta);
+    const Vec2 vfoot = m.jacobian(Point::SwingFoot, s.theta) * to_absolute(s.dq_dtau);
+    EXPECT_NEAR(foot[0], tau == 1.0 ? g.step_length_m : -g.step_length_m, 1e-12) << tau;
+    EXPECT_NEAR(foot[1], 0.0, 1e-12) << tau;
+    EXPECT_LT(vfoot.norm(), 1e-12) << tau;
+  }
+}
+
+WalkScenario ds_walk(int steps) {
+  WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk.yaml");
+  sc.phase_gait.double_support_fraction = 0.1;
+  sc.phase_gait.double_support_hip_speed_mps = 0.6;
+  sc.walk.post_impact_blend_tau = 0.4;
+  sc.walk.double_support_pull_tol_Ns = 0.05;
+  sc.walk.max_steps = steps;
+  return sc;
+}
+
+// Every step of a nominal walk: the touchdown keeps the rear foot down (front
+// impulse pushing inside the cone, the rear one within the tolerance), the angular
+// momentum about the rear foot changes by the front impulse's moment, the front
+// foot stays put through the phase, both feet push inside the friction cone, and
+// the rear foot lifts without pulling and accelerates up.
+TEST(DoubleSupportWalk, EveryStepPassesThroughDoubleSupportWithValidTransitions) {
+  const WalkScenario sc = ds_walk(8);
+  const WalkRun run = run_walk(sc);
+  const WalkResult& r = run.result;
+  ASSERT_EQ(r.status, WalkStatus::Completed) << r.reason;
+  ASSERT_EQ(r.steps.size(), 8u);
+  double momentum = 0.0, drift = 0.0;
+  for (const StepStats& s : r.steps) {
+    EXPECT_TRUE(s.double_support) << s.index << ": " << s.touchdown_problem;
+    EXPECT_TRUE(s.impact_valid) << s.index;
+    EXPECT_GT(s.impulse[1], 0.0);
+    EXPECT_LE(std::abs(s.impulse[0]), sc.walk.mu * s.impulse[1]);
+    EXPECT_LE(s.rear_impulse.norm(), sc.walk.double_support_pull_tol_Ns);
+    EXPECT_LE(s.ke_after_J, s.ke_before_J);
+    momentum = std::max(momentum, s.momentum_error);
+    EXPECT_GT(s.ds_duration_s, 0.0);
+    EXPECT_GE(s.ds_rear.min_normal_force_N, 0.0) << s.index;
+    EXPECT_GT(s.ds_front.min_normal_force_N, 0.0) << s.index;
+    EXPECT_LE(s.ds_rear.max_friction_ratio, sc.walk.mu) << s.index;
+    EXPECT_LE(s.ds_front.max_friction_ratio, sc.walk.mu) << s.index;
+    EXPECT_TRUE(s.liftoff_valid) << s.index;
+    EXPECT_GE(s.liftoff_rear_force_N, 0.0);
+    EXPECT_GT(s.liftoff_foot_accel_mps2, 0.0);
+    EXPECT_FALSE(s.liftoff_cause.empty());
+  }
+  // The front foot (world) does not move while both feet are down.
+  const WalkRow* first = nullptr;
+  for (const WalkRow& w : r.rows) {
+    if (!w.double_support) {
+      first = nullptr;
+      continue;
+    }
+    if (!first) first = &w;
+    drift = std::max(drift, (w.swing_foot - first->swing_foot).norm());
+    EXPECT_GE(w.grf[1], 0.0);
+    EXPECT_GT(w.front_grf[1], 0.0);
+  }
+  report("touchdown_momentum_error", momentum);
+  report("front_foot_drift_m", drift);
+  EXPECT_LT(momentum, 1e-12);
+  EXPECT_LT(drift, 1e-7);  // RK4 on the acceleration-level constraint, no stabilisation: ~3e-8 m per phase
+  const WalkDoubleSupport d = r.double_support();
+  EXPECT_EQ(d.steps, 8);
+  EXPECT_EQ(d.swap_touchdowns, 0);
+  EXPECT_TRUE(d.transitions_valid);
+  double ds = 0.0, total = 0.0;
+  for (const StepStats& s : r.steps) ds += s.ds_duration_s, total += s.duration_s;
+  EXPECT_NEAR(d.time_fraction, ds / total, 1e-15);
+  EXPECT_GT(d.time_fraction, 0.02);
+  const auto j = walk_summary_json(sc, r);
+  ASSERT_TRUE(j.contains("double_support"));
+  EXPECT_DOUBLE_EQ(j["double_support"]["time_fraction"].get<double>(), d.time_fraction);
+  EXPECT_DOUBLE_EQ(j["double_support"]["front_foot"]["min_normal_force_N"].get<double>(), d.front.min_normal_force_N);
+  EXPECT_NE(walk_steps_csv(r, true).find("ds_rear_min_normal_force"), std::string::npos);
+  EXPECT_NE(walk_rows_csv(r, true).find("front_grf_y"), std::string::npos);
+}
+
+// Strict complementarity (no tolerance): keeping the rear foot down at a touchdown
+// needs it to pull, by a little, at every landing of this robot, so every
+// touchdown is the swap impact with the rear foot lifting, and the reason says so.
+TEST(DoubleSupportWalk, StrictComplementarityLiftsTheRearFootAtEveryTouchdown) {
+  WalkScenario sc = ds_walk(3);
+  sc.walk.double_support_pull_tol_Ns = 0.0;
+  const WalkRun run = run_walk(sc);
+  ASSERT_FALSE(run.result.steps.empty());
+  for (const StepStats& s : run.result.steps) {
+    EXPECT_FALSE(s.double_support);
+    EXPECT_NE(s.touchdown_problem.find("rear-foot impulse F_y"), std::string::npos) << s.touchdown_problem;
+  }
+  EXPECT_EQ(run.result.double_support().steps, 0);
+}
+
+// Without a fraction nothing changes: the walk and its tables are today's.
+TEST(DoubleSupportWalk, ZeroFractionIsTheWalkWithoutIt) {
+  WalkScenario a = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk.yaml");
+  a.walk.max_steps = 2;
+  WalkScenario b = a;
+  b.walk.double_support_pull_tol_Ns = 0.05;  // only read with a fraction
+  const WalkRun ra = run_walk(a), rb = run_walk(b);
+  EXPECT_EQ(walk_rows_csv(ra.result), walk_rows_csv(rb.result));
+  EXPECT_EQ(walk_steps_csv(ra.result), walk_steps_csv(rb.result));
+  EXPECT_FALSE(walk_summary_json(a, ra.result).contains("double_support"));
+}
+
+TEST(DoubleSupportWalk, LoaderChecksTheKeys) {
+  auto load = [](const std::string& text) { return walk_scenario_from_yaml(YAML::Load(text), "t.yaml"); };
+  EXPECT_NO_THROW(load("gait: {kind: phase, double_support_fraction: 0.1, double_support_hip_speed_mps: 0.6}\n"
+                       "walk: {double_support_pull_tol_Ns: 0.05}"));
+  for (const char* bad : {"gait: {kind: phase, double_support_fraction: 0.5}", "gait: {kind: phase, double_support_fraction: -0.1}",
+                          "gait: {kind: phase, double_support_hip_speed_mps: -1}", "walk: {double_support_pull_tol_Ns: -1}"}) {
+    try {
+      load(bad);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string key = std::string(bad).find("fraction") != std::string::npos ? "gait.double_support_fraction"
+                              : std::string(bad).find("speed") != std::string::npos
+                                  ? "gait.double_support_hip_speed_mps"
+                                  : "walk.double_support_pull_tol_Ns";
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace biped
