@@ -72,7 +72,7 @@ TEST(DoubleSupportControl, TorqueRealisesTheNearestConstrainedAccelerationWithEq
 }
 
 // The phase's reference starts at the post-touchdown state, keeps both feet where
-// they are, ends with the hip at the next step's tau = f at the planned speed, and
+// they are, ends with the hip at the next step's tau = f/2 at the planned speed, and
 // its rates are the derivatives of its positions.
 TEST(DoubleSupportControl, ReferenceStartsAtTheStateAndKeepsBothFeetDown) {
   const Model m(ModelParams::paper());
@@ -82,7 +82,7 @@ TEST(DoubleSupportControl, ReferenceStartsAtTheStateAndKeepsBothFeetDown) {
   g.double_support_fraction = 0.1;
   g.double_support_hip_speed_mps = 0.6;
   const PhaseGait gait(g, m.params());
-  const PhaseSample s = gait.at(1.0);  // the touchdown posture
+  const PhaseSample s = gait.at(1.0 - 0.5 * g.double_support_fraction);  // the touchdown posture
   const Vec5 dq = double_support_velocity(m, s.theta, to_absolute(s.dq_dtau * 2.5));
   DoubleSupportReference ref;
   std::string why;
@@ -112,7 +112,7 @@ TEST(DoubleSupportControl, ReferenceStartsAtTheStateAndKeepsBothFeetDown) {
   report("reference_rates_vs_differences", fd);
   EXPECT_LT(foot, 1e-12);
   EXPECT_LT(fd, 1e-5);
-  EXPECT_NEAR(hip[0], front[0] + (g.double_support_fraction - 0.5) * g.step_length_m, 1e-12);
+  EXPECT_NEAR(hip[0], front[0] + (0.5 * g.double_support_fraction - 0.5) * g.step_length_m, 1e-12);
   EXPECT_NEAR(hip[1], g.hip_height_m, 1e-12);
   // The planned end speed: 0.6 m/s, or as near as an acceleration of 1 m/s^2 over the travel allows.
   const Vec2 p0 = m.position(Point::Hip, s.theta), v0 = m.jacobian(Point::Hip, s.theta) * dq;
@@ -123,8 +123,9 @@ TEST(DoubleSupportControl, ReferenceStartsAtTheStateAndKeepsBothFeetDown) {
   EXPECT_NEAR(vhip[1], 0.0, 1e-9);
 }
 
-// The gait with a double-support fraction: its single support starts at tau = f
-// with the swing foot on the ground at -S at rest, and it lands at tau = 1 at rest;
+// The gait with a double-support fraction: its single support starts at tau = f/2
+// with the swing foot on the ground at -S at rest, and it lands at +S at tau = 1 - f/2
+// at rest, the hip at -(1 - f) S/2 and (1 - f) S/2 (symmetric about the stance foot);
 // f = 0 is the gait without it, bit for bit.
 TEST(DoubleSupportControl, GaitWithAFractionLiftsAndLandsTheFootAtRest) {
   const ModelParams mp = ModelParams::paper();
@@ -143,11 +144,12 @@ TEST(DoubleSupportControl, GaitWithAFractionLiftsAndLandsTheFootAtRest) {
   gf.double_support_fraction = 0.2;
   const PhaseGait ds(gf, mp);
   const Model m(mp);
-  for (double tau : {0.2, 1.0}) {
+  for (double tau : {0.1, 0.9}) {
     const PhaseSample s = ds.at(tau);
     const Vec2 foot = m.position(Point::SwingFoot, s.theta);
     const Vec2 vfoot = m.jacobian(Point::SwingFoot, s.theta) * to_absolute(s.dq_dtau);
-    EXPECT_NEAR(foot[0], tau == 1.0 ? g.step_length_m : -g.step_length_m, 1e-12) << tau;
+    EXPECT_NEAR(ds.hip(tau)[0], (tau > 0.5 ? 0.4 : -0.4) * g.step_length_m, 1e-12) << tau;
+    EXPECT_NEAR(foot[0], tau > 0.5 ? g.step_length_m : -g.step_length_m, 1e-12) << tau;
     EXPECT_NEAR(foot[1], 0.0, 1e-12) << tau;
     EXPECT_LT(vfoot.norm(), 1e-12) << tau;
   }

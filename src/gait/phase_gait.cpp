@@ -19,13 +19,19 @@ Pts points(const PhaseGaitParams& p, double tau) {
   const Jet t = Jet::variable(tau);
   const double w = 2.0 * std::numbers::pi, f = p.double_support_fraction;
   if (f > 0.0) {
-    // The swing foot leaves the ground at rest at tau = f (s = 0), accelerating up, and
-    // lands at rest at s = 1: 16 h s^2 (1 - s)^2 (peak h at s = 1/2). A two-foot
-    // touchdown that keeps the rear foot down needs a landing at (nearly) zero velocity
-    // (docs/WALKING.md, "Double support"). Past s = 1 the curve continues below the
-    // ground, -16 h (s - 1)^2 (C1 at s = 1), so a foot running late still lands.
-    const Jet s = (t - f) / (1.0 - f);
-    const Jet y = s.v <= 1.0 ? 16.0 * h * s * s * (1.0 - s) * (1.0 - s) : -16.0 * h * (s - 1.0) * (s - 1.0);
+    // The swing foot leaves the ground at rest at tau = f/2 (s = 0), accelerating up, and
+    // lands at s = 1 (tau = 1 - f/2) at rest and without acceleration:
+    // y_e = c h s^2 (1 - s)^3, c = 3125/108 (peak h at s = 2/5). The single support is then
+    // symmetric about the stance foot, the hip from -(1 - f) S/2 to (1 - f) S/2, so gravity
+    // gives back over its second half what it took over the first (docs/WALKING.md,
+    // "Double support"). A two-foot touchdown that keeps the rear foot down needs a landing
+    // at (nearly) zero velocity; the triple root keeps the commanded acceleration
+    // continuous there (a double root's continuation below the ground flips it: a jump in
+    // the torques just before the touchdown), and past s = 1 the same polynomial goes
+    // below the ground, so a foot running late still lands.
+    const Jet s = (t - 0.5 * f) / (1.0 - f);
+    const Jet u = 1.0 - s;
+    const Jet y = (3125.0 / 108.0 * h) * s * s * u * u * u;
     return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t),
             -S + 2.0 * S * (s - sin(w * s) / w), y};
   }
@@ -66,8 +72,10 @@ PhaseGait::PhaseGait(const PhaseGaitParams& p, const ModelParams& model) : p_(p)
     throw std::invalid_argument(msg);
   }
   for (int i = 0; i < 5; ++i) l_[i] = model.link[i].length_m;
+  // A late foot's margin past the touchdown: 0.1 of the phase (the touchdown at tau = 1 - f/2).
+  const double tau_hi = 1.1 - 0.5 * p_.double_support_fraction;
   for (int k = 0; k <= 240; ++k) {
-    const double tau = -0.1 + 1.2 * k / 240.0;
+    const double tau = -0.1 + (tau_hi + 0.1) * k / 240.0;
     const Pts j = points(p_, tau);
     const Vec2 legs[2] = {{j.xh.v, j.yh.v}, {j.xh.v - j.xe.v, j.yh.v - j.ye.v}};
     const double sh[2] = {l_[0], l_[4]}, th[2] = {l_[1], l_[3]};

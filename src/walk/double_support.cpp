@@ -40,7 +40,7 @@ bool DoubleSupportReference::start(const Model& nominal, const PhaseGaitParams& 
   const Vec2 vhip = nominal.jacobian(Point::Hip, th) * dth;
   const double S = g.step_length_m, f = g.double_support_fraction;
   x0_ = hip[0];
-  x1_ = front_[0] + (f - 0.5) * S;
+  x1_ = front_[0] + (0.5 * f - 0.5) * S;
   vx_ = std::max(vhip[0], kMinHipSpeed);
   vx1_ = vx_;
   if (g.double_support_hip_speed_mps > 0.0) {
@@ -59,7 +59,7 @@ bool DoubleSupportReference::start(const Model& nominal, const PhaseGaitParams& 
   T_ = 2.0 * (x1_ - x0_) / (vx_ + vx1_);
   y_[0] = hip[1];
   y_[1] = vhip[1];
-  y_[2] = g.hip_height_m + g.hip_bob_m * std::sin(std::numbers::pi * f);
+  y_[2] = g.hip_height_m + g.hip_bob_m * std::sin(std::numbers::pi * 0.5 * f);
   th_[0] = th[2];
   th_[1] = dth[2];
   th_[2] = g.torso_angle_rad;

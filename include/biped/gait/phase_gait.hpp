@@ -15,12 +15,13 @@
 //                 makes the impact remove angular momentum: docs/WALKING.md)
 //     swing foot: x_e = -S + 2S (tau - sin(2 pi tau) / (2 pi))   (cycloid: lands without sliding)
 //                 y_e = 4 h tau (1 - tau)                          (parabola: lands moving down)
-//                 with a double-support fraction f > 0 (the hip's last f S of each step
-//                 are walked with both feet down, walk/double_support.hpp) the swing
-//                 foot's curves run on s = (tau - f) / (1 - f) instead of tau, and its
-//                 height is y_e = 27/4 h s^2 (1 - s) (leaves the ground at rest,
-//                 accelerating up): the single-support phase starts at tau = f, where
-//                 the swing foot is still on the ground at -S (f = 0: the gait above, bit for bit)
+//                 with a double-support fraction f > 0 (the hip's middle f S around each
+//                 touchdown is walked with both feet down, walk/double_support.hpp) the
+//                 swing foot's curves run on s = (tau - f/2) / (1 - f) instead of tau, and
+//                 its height is y_e = 3125/108 h s^2 (1 - s)^3 (leaves the ground at rest,
+//                 accelerating up, and lands at rest without acceleration): the single-support phase runs from
+//                 tau = f/2 to 1 - f/2, the hip from -(1 - f) S/2 to (1 - f) S/2, symmetric
+//                 about the stance foot (f = 0: the gait above, bit for bit)
 //     torso:      theta3 = torso angle (default -0.07 rad, a slight backward lean)
 //     legs:       the same two-link inverse kinematics as ClockGait.
 // q_d(tau), dq_d/dtau and d2q_d/dtau2 are exact (Jet).
@@ -57,7 +58,7 @@ struct PhaseSample {
 
 class PhaseGait {
  public:
-  // Checks both legs can reach for tau in [-0.1, 1.1]; throws std::invalid_argument.
+  // Checks both legs can reach for tau in [-0.1, 1.1 - f/2]; throws std::invalid_argument.
   PhaseGait(const PhaseGaitParams& p, const ModelParams& model);
   const PhaseGaitParams& params() const { return p_; }
   PhaseSample at(double tau) const;

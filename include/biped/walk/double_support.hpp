@@ -15,8 +15,8 @@ namespace biped {
 // The reference from the touchdown (t = 0) to the scheduled lift-off (t = T),
 // on the controller's (nominal) kinematics, the rear foot at the origin and the
 // front foot where the nominal model puts it at the touchdown:
-//   hip x:  constant acceleration from (x0, v0) to (x1, v1), x1 = x_front + (f - 1/2) S
-//           (the hip at the phase tau = f of the next step, where its single support
+//   hip x:  constant acceleration from (x0, v0) to (x1, v1), x1 = x_front + (f/2 - 1/2) S
+//           (the hip at the phase tau = f/2 of the next step, where its single support
 //           starts, gait/phase_gait.hpp), v1 = gait.double_support_hip_speed_mps (0:
 //           v1 = v0, the straight line x0 + v0 t), T = 2 (x1 - x0) / (v0 + v1) with
 //           v0 floored at 0.1 m/s. The robot is fully actuated here, so this is where
