@@ -157,10 +157,10 @@ TEST(DoubleSupportControl, GaitWithAFractionLiftsAndLandsTheFootAtRest) {
 
 WalkScenario ds_walk(int steps) {
   WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk.yaml");
-  sc.phase_gait.double_support_fraction = 0.1;
+  sc.phase_gait.double_support_fraction = 0.15;
   sc.phase_gait.double_support_hip_speed_mps = 0.6;
   sc.walk.post_impact_blend_tau = 0.4;
-  sc.walk.double_support_pull_tol_Ns = 0.05;
+  sc.walk.double_support_pull_tol_Ns = 0.001;  // nominal landings leave <= 6e-5 N s
   sc.walk.max_steps = steps;
   return sc;
 }
@@ -225,6 +225,53 @@ TEST(DoubleSupportWalk, EveryStepPassesThroughDoubleSupportWithValidTransitions)
   EXPECT_DOUBLE_EQ(j["double_support"]["front_foot"]["min_normal_force_N"].get<double>(), d.front.min_normal_force_N);
   EXPECT_NE(walk_steps_csv(r, true).find("ds_rear_min_normal_force"), std::string::npos);
   EXPECT_NE(walk_rows_csv(r, true).find("front_grf_y"), std::string::npos);
+}
+
+// The done-when: the shipped double-support walk, under the paper's
+// uncertainty, walks 50 steps through double support at every step with every
+// transition valid and both feet's contact valid throughout (normal force >= 0 and
+// inside the friction cone in single and double support), and the summary has the
+// double-support time fraction and both feet's extremes.
+TEST(DoubleSupportWalk, ShippedScenarioWalks50StepsWithBothFeetsContactValid) {
+  const WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk_double_support.yaml");
+  ASSERT_GT(sc.phase_gait.double_support_fraction, 0.0);
+  const WalkRun run = run_walk(sc);
+  const WalkResult& r = run.result;
+  ASSERT_EQ(r.status, WalkStatus::Completed) << r.reason;
+  ASSERT_EQ(r.steps.size(), 50u);
+  const auto j = walk_summary_json(sc, r);
+  EXPECT_TRUE(j["contact"]["contact_valid"].get<bool>()) << j["contact"].dump();
+  EXPECT_EQ(j["contact"]["steps_with_violation_count"].get<int>(), 0);
+  EXPECT_GT(j["contact"]["min_normal_force_N"].get<double>(), 0.0);
+  EXPECT_LE(j["contact"]["max_friction_ratio"].get<double>(), sc.walk.mu);
+  const WalkDoubleSupport d = r.double_support();
+  EXPECT_EQ(d.steps, 50);
+  EXPECT_EQ(d.swap_touchdowns, 0);
+  EXPECT_TRUE(d.transitions_valid);
+  EXPECT_GT(d.rear.min_normal_force_N, 0.0);
+  EXPECT_GT(d.front.min_normal_force_N, 0.0);
+  EXPECT_LE(d.rear.max_friction_ratio, sc.walk.mu);
+  EXPECT_LE(d.front.max_friction_ratio, sc.walk.mu);
+  EXPECT_GT(d.time_fraction, 0.05);
+  EXPECT_DOUBLE_EQ(j["double_support"]["time_fraction"].get<double>(), d.time_fraction);
+  double rear_impulse = 0.0;
+  for (const StepStats& s : r.steps) {
+    EXPECT_TRUE(s.impact_valid) << s.index;
+    EXPECT_TRUE(s.liftoff_valid) << s.index;
+    EXPECT_TRUE(s.contact_valid) << s.index;
+    rear_impulse = std::max(rear_impulse, s.rear_impulse.norm());
+  }
+  report("shipped_ds_rear_impulse_Ns", rear_impulse);
+  report("shipped_ds_time_fraction", d.time_fraction);
+  EXPECT_LE(rear_impulse, sc.walk.double_support_pull_tol_Ns);
+  // Both feet at every double-support sample (the recorded rows): pushing, inside the cone.
+  for (const WalkRow& w : r.rows) {
+    if (!w.double_support) continue;
+    for (const Vec2& f : {w.grf, w.front_grf}) {
+      EXPECT_GE(f[1], 0.0) << w.t;
+      EXPECT_LE(std::abs(f[0]), sc.walk.mu * f[1]) << w.t;
+    }
+  }
 }
 
 // Strict complementarity (no tolerance): keeping the rear foot down at a touchdown

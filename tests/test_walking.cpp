@@ -255,7 +255,8 @@ walk: {steps: 10, speed: 3}
 
 TEST(WalkScenario, ShippedScenariosLoad) {
   for (const char* f : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml", "/scenarios/walk_uncertain_blend.yaml",
-                        "/scenarios/walk_learning.yaml", "/scenarios/rabbit_walk.yaml"}) {
+                        "/scenarios/walk_learning.yaml", "/scenarios/rabbit_walk.yaml",
+                        "/scenarios/walk_double_support.yaml"}) {
     const WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + f);
     EXPECT_GE(sc.walk.max_steps, 50);
     const std::string text = walk_scenario_to_yaml_text(sc);
