@@ -207,6 +207,14 @@ TEST(DoubleSupportWalk, EveryStepPassesThroughDoubleSupportWithValidTransitions)
     EXPECT_GE(w.grf[1], 0.0);
     EXPECT_GT(w.front_grf[1], 0.0);
   }
+  // The speed holds: no impact takes energy out, and the symmetric single support plus the
+  // double support's braking to the target make every step after the first the same
+  // (0.4016 m/s; with the single support over tau in [f, 1] the walk sped up every step).
+  double spread = 0.0;
+  for (std::size_t k = 2; k < r.steps.size(); ++k)
+    spread = std::max(spread, std::abs(r.steps[k].speed_mps - r.steps[1].speed_mps));
+  report("step_speed_spread_mps", spread);
+  EXPECT_LT(spread, 1e-4);  // measured 7e-6
   report("touchdown_momentum_error", momentum);
   report("front_foot_drift_m", drift);
   EXPECT_LT(momentum, 1e-12);
