@@ -17,7 +17,24 @@ struct Pts {
 Pts points(const PhaseGaitParams& p, double tau) {
   const double S = p.step_length_m, h = p.clearance_m;
   const Jet t = Jet::variable(tau);
-  const double w = 2.0 * std::numbers::pi;
+  const double w = 2.0 * std::numbers::pi, f = p.double_support_fraction;
+  if (f > 0.0) {
+    // The swing foot leaves the ground at rest at tau = f/2 (s = 0), accelerating up, and
+    // lands at s = 1 (tau = 1 - f/2) at rest and without acceleration:
+    // y_e = c h s^2 (1 - s)^3, c = 3125/108 (peak h at s = 2/5). The single support is then
+    // symmetric about the stance foot, the hip from -(1 - f) S/2 to (1 - f) S/2, so gravity
+    // gives back over its second half what it took over the first (docs/WALKING.md,
+    // "Double support"). A two-foot touchdown that keeps the rear foot down needs a landing
+    // at (nearly) zero velocity; the triple root keeps the commanded acceleration
+    // continuous there (a double root's continuation below the ground flips it: a jump in
+    // the torques just before the touchdown), and past s = 1 the same polynomial goes
+    // below the ground, so a foot running late still lands.
+    const Jet s = (t - 0.5 * f) / (1.0 - f);
+    const Jet u = 1.0 - s;
+    const Jet y = (3125.0 / 108.0 * h) * s * s * u * u * u;
+    return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t),
+            -S + 2.0 * S * (s - sin(w * s) / w), y};
+  }
   return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t), -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
 }
 
@@ -35,6 +52,13 @@ std::vector<std::string> PhaseGaitParams::problems(const std::string& prefix) co
   if (!std::isfinite(hip_bob_m) || std::abs(hip_bob_m) >= 0.5 * hip_height_m)
     out.push_back(fmt::format("{}hip_bob_m: must be finite with |hip_bob_m| < hip_height_m / 2, got {}", prefix,
                               hip_bob_m));
+  if (!std::isfinite(double_support_fraction) || double_support_fraction < 0.0 || !(double_support_fraction < 0.5))
+    out.push_back(fmt::format("{}double_support_fraction: must lie in [0, 0.5), got {}", prefix,
+                              double_support_fraction));
+  if (!std::isfinite(double_support_hip_speed_mps) || double_support_hip_speed_mps < 0.0 ||
+      double_support_hip_speed_mps > 10.0)
+    out.push_back(fmt::format("{}double_support_hip_speed_mps: must lie in [0, 10], got {}", prefix,
+                              double_support_hip_speed_mps));
   if (!std::isfinite(torso_angle_rad) || std::abs(torso_angle_rad) >= 1.2)
     out.push_back(fmt::format("{}torso_angle_rad: must lie in (-1.2, 1.2), got {}", prefix, torso_angle_rad));
   return out;
@@ -48,8 +72,10 @@ PhaseGait::PhaseGait(const PhaseGaitParams& p, const ModelParams& model) : p_(p)
     throw std::invalid_argument(msg);
   }
   for (int i = 0; i < 5; ++i) l_[i] = model.link[i].length_m;
+  // A late foot's margin past the touchdown: 0.1 of the phase (the touchdown at tau = 1 - f/2).
+  const double tau_hi = 1.1 - 0.5 * p_.double_support_fraction;
   for (int k = 0; k <= 240; ++k) {
-    const double tau = -0.1 + 1.2 * k / 240.0;
+    const double tau = -0.1 + (tau_hi + 0.1) * k / 240.0;
     const Pts j = points(p_, tau);
     const Vec2 legs[2] = {{j.xh.v, j.yh.v}, {j.xh.v - j.xe.v, j.yh.v - j.ye.v}};
     const double sh[2] = {l_[0], l_[4]}, th[2] = {l_[1], l_[3]};

@@ -15,6 +15,13 @@
 //                 makes the impact remove angular momentum: docs/WALKING.md)
 //     swing foot: x_e = -S + 2S (tau - sin(2 pi tau) / (2 pi))   (cycloid: lands without sliding)
 //                 y_e = 4 h tau (1 - tau)                          (parabola: lands moving down)
+//                 with a double-support fraction f > 0 (the hip's middle f S around each
+//                 touchdown is walked with both feet down, walk/double_support.hpp) the
+//                 swing foot's curves run on s = (tau - f/2) / (1 - f) instead of tau, and
+//                 its height is y_e = 3125/108 h s^2 (1 - s)^3 (leaves the ground at rest,
+//                 accelerating up, and lands at rest without acceleration): the single-support phase runs from
+//                 tau = f/2 to 1 - f/2, the hip from -(1 - f) S/2 to (1 - f) S/2, symmetric
+//                 about the stance foot (f = 0: the gait above, bit for bit)
 //     torso:      theta3 = torso angle (default -0.07 rad, a slight backward lean)
 //     legs:       the same two-link inverse kinematics as ClockGait.
 // q_d(tau), dq_d/dtau and d2q_d/dtau2 are exact (Jet).
@@ -35,6 +42,10 @@ struct PhaseGaitParams {
   double clearance_m = 0.04;     // h: peak of the swing-foot parabola
   double torso_angle_rad = -0.07;
   double hip_bob_m = 0.0;        // b: hip rises by b at mid-step (y_h + b sin(pi tau))
+  double double_support_fraction = 0.0;  // f in [0, 0.5): share of the step's hip travel in double support
+  // The hip's horizontal speed at the end of double support (m/s, walk/double_support.hpp);
+  // 0: the touchdown's (no speed regulation).
+  double double_support_hip_speed_mps = 0.0;
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 
@@ -47,7 +58,7 @@ struct PhaseSample {
 
 class PhaseGait {
  public:
-  // Checks both legs can reach for tau in [-0.1, 1.1]; throws std::invalid_argument.
+  // Checks both legs can reach for tau in [-0.1, 1.1 - f/2]; throws std::invalid_argument.
   PhaseGait(const PhaseGaitParams& p, const ModelParams& model);
   const PhaseGaitParams& params() const { return p_; }
   PhaseSample at(double tau) const;
