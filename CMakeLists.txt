@@ -27,6 +27,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation.
   add_compile_options(-Wno-restrict)
+  # GCC notes that the 32-byte lane vectors (numerics/lanes.hpp, in headers
+  # many files include) change the ABI without AVX; they are always inlined
+  # and never cross a function boundary.
+  add_compile_options(-Wno-psabi)
 endif()
 if(BIPED_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -7,6 +7,7 @@
 #include <vector>
 #include <string>
 
+#include "biped/sim/batch.hpp"
 #include "biped/sim/scenario.hpp"
 #include "biped/sim/stepper.hpp"
 
@@ -69,6 +70,30 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   state.SetLabel(ctrl->name() + std::string(opt.mode == SimMode::Continuous ? "/continuous" : "/sampled"));
 }
 BENCHMARK(BM_ClosedLoopStep)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", fastest);
+
+// Four robots per step (sim/batch.hpp): simulate_batch() of the paper's plant
+// in every lane, the reference table shared, 600 steps. Items = robot-steps,
+// so the time per item compares with BM_ClosedLoopStep's per step (which
+// keeps no metrics; a batch accumulates a campaign row's).
+void BM_BatchStep(benchmark::State& state) {
+  const Plant p;
+  const auto ctrl = p.sc.controllers[static_cast<std::size_t>(state.range(0))].build();
+  const SimOptions opt = p.sc.sim;
+  const auto steps = static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s));
+  const ReferenceTable table(p.gait, opt.dt_s, steps, true);
+  const TruePlant* plants[4] = {&p.plant, &p.plant, &p.plant, &p.plant};
+  BatchRunResult out[4];
+  std::size_t done = 0;
+  for (auto _ : state) {
+    simulate_batch(p.nominal, table, *ctrl, plants, p.x0, opt, out);
+    if (out[0].status != RunStatus::Completed) state.SkipWithError(out[0].reason.c_str());
+    done += 4 * steps;
+    benchmark::DoNotOptimize(out);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(done));
+  state.SetLabel(ctrl->name() + "/continuous/4 lanes");
+}
+BENCHMARK(BM_BatchStep)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", fastest);
 
 // The paper's experiment as `biped reproduce` runs it: three controllers, 0.6 s each, metrics included.
 void BM_PaperExperiment(benchmark::State& state) {

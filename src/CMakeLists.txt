@@ -67,11 +67,13 @@ target_link_libraries(biped_lib INTERFACE ${BIPED_MODULE_TARGETS})
 # commit recompiles one file, not the whole project.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/scenario/results.cpp PROPERTIES COMPILE_DEFINITIONS
   "BIPED_VERSION=\"${PROJECT_VERSION}\";BIPED_GIT_REVISION=\"${BIPED_GIT_REVISION}\"")
-# The vectorised exp and sin/cos (and the WNN bank's loop over them) need
+# The vectorised exp and sin/cos (and the WNN bank's loop over them, and the
+# batch of robots in lanes, sim/batch.cpp) need
 # their selects to be blends, not branches, and no fused multiply-add in their
 # x86-64-v3 build, so that it rounds exactly as the baseline build
 # (numerics/fast_math.hpp, VectorPath).
-set(BIPED_VECTOR_KERNELS ${CMAKE_CURRENT_SOURCE_DIR}/numerics/fast_math.cpp ${CMAKE_CURRENT_SOURCE_DIR}/control/wavelet_bank.cpp)
+set(BIPED_VECTOR_KERNELS ${CMAKE_CURRENT_SOURCE_DIR}/numerics/fast_math.cpp ${CMAKE_CURRENT_SOURCE_DIR}/control/wavelet_bank.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/sim/batch.cpp)
 # -Wno-psabi: GCC notes that 32-byte vector arguments change the ABI without
 # AVX; the kernels' vector helpers are inline and never cross a library boundary.
 set_source_files_properties(${BIPED_VECTOR_KERNELS} PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off;-Wno-psabi")

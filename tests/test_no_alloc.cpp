@@ -13,6 +13,7 @@
 #include <new>
 #include <string>
 
+#include "biped/sim/batch.hpp"
 #include "biped/sim/scenario.hpp"
 #include "biped/sim/stepper.hpp"
 #include "biped/scenario/walk_scenario.hpp"
@@ -140,6 +141,28 @@ TEST(NoAlloc, ClosedLoopStepBothModes) {
 }
 
 // The stepper is what simulate() runs: the same trajectory step by step.
+// A batch (sim/batch.hpp) allocates its lanes' state once per run: the count
+// does not grow with the steps.
+TEST(NoAlloc, BatchAllocatesPerRunNotPerStep) {
+  const Paper p;
+  const TruePlant* plants[4] = {&p.plant, &p.plant, &p.plant, &p.plant};
+  BatchRunResult out[4];
+  for (const auto& spec : p.sc.controllers) {
+    const auto c = spec.build();
+    long count[2];
+    for (int k = 0; k < 2; ++k) {
+      SimOptions opt = p.sc.sim;
+      opt.duration_s = k == 0 ? 0.05 : 0.2;
+      const ReferenceTable table(p.gait, opt.dt_s, static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s)), true);
+      const long before = allocations();
+      simulate_batch(p.nominal, table, *c, plants, initial_state_on_reference(p.gait), opt, out);
+      count[k] = allocations() - before;
+      ASSERT_EQ(out[3].status, RunStatus::Completed) << out[3].reason;
+    }
+    EXPECT_EQ(count[0], count[1]) << spec.name;
+  }
+}
+
 TEST(NoAlloc, StepperMatchesSimulate) {
   const Paper p;
   const auto c = p.sc.controllers[2].build();

@@ -2,6 +2,7 @@
 
 #include "biped/scenario/describe.hpp"
 #include "biped/scenario/set.hpp"
+#include "biped/sim/batch.hpp"
 
 #include <fmt/format.h>
 
@@ -316,12 +317,32 @@ void run_walk_sample(const Campaign& c, std::uint64_t index, std::vector<Sampled
 }
 }  // namespace
 
-SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache) {
+namespace {
+// A row's part of one controller's run (the same for both paths).
+void controller_row(const BatchRunResult& r, ControllerRow& cr) {
+  cr.status = to_string(r.status);
+  cr.reason = one_line(r.reason);
+  for (int j = 0; j < 4; ++j) {
+    cr.metrics[j] = r.max_abs_error[j];
+    cr.metrics[4 + j] = r.rms_error[j];
+    cr.metrics[8 + j] = r.max_abs_torque[j];
+  }
+  cr.metrics[12] = r.ankle_drift;
+  cr.contact_valid = r.contact_valid;
+}
+
+SampleRow empty_row(const Campaign& c, std::uint64_t index) {
   SampleRow row;
   row.index = index;
   row.controllers.resize(c.controllers.size());
+  for (auto& cr : row.controllers) cr.metrics.assign(c.metrics().size(), 0.0);
+  return row;
+}
+}  // namespace
+
+SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache) {
+  SampleRow row = empty_row(c, index);
   const std::size_t nm = c.metrics().size();
-  for (auto& cr : row.controllers) cr.metrics.assign(nm, 0.0);
   auto fail_all = [&](const std::string& status, const std::string& why) {
     for (auto& cr : row.controllers) {
       cr = ControllerRow{};
@@ -341,20 +362,8 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
     sc.sim.record = false;  // a sample keeps its metrics (streamed), not its trajectory
     for (const auto& v : values) row.values.push_back(v.value);
     ScenarioResult res = run_scenario(sc, cache);
-    for (std::size_t k = 0; k < row.controllers.size() && k < res.runs.size(); ++k) {
-      const ControllerRun& run = res.runs[k];
-      ControllerRow& cr = row.controllers[k];
-      cr.status = to_string(run.result.status);
-      cr.reason = one_line(run.result.reason);
-      const RunMetrics& m = run.metrics;
-      for (int j = 0; j < 4; ++j) {
-        cr.metrics[j] = m.max_abs_error[j];
-        cr.metrics[4 + j] = m.rms_error[j];
-        cr.metrics[8 + j] = m.max_abs_torque[j];
-      }
-      cr.metrics[12] = m.ankle_drift;
-      cr.contact_valid = m.contact_valid;
-    }
+    for (std::size_t k = 0; k < row.controllers.size() && k < res.runs.size(); ++k)
+      controller_row(batch_result_of(res.runs[k].result), row.controllers[k]);
     // res (and its trajectories) is freed here: memory stays flat.
   } catch (const std::invalid_argument& e) {
     if (row.values.empty())
@@ -365,6 +374,74 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
   }
   if (row.values.size() != c.dists.size()) row.values.resize(c.dists.size(), std::nan(""));
   return row;
+}
+
+bool runs_in_lanes(const Campaign& c) {
+  if (c.walking || !batch_enabled()) return false;
+  // The samples of a batch share everything but the true robot: only the uncertainty may be drawn.
+  for (const auto& d : c.dists)
+    if (d.path.rfind("uncertainty.", 0) != 0) return false;
+  const Scenario& b = c.base;
+  if (b.trials != 1) return false;
+  for (const auto& spec : b.controllers)
+    if (!batch_supports(*spec.build(), b.sim)) return false;
+  return true;
+}
+
+void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                          std::span<SampleRow> rows) {
+  constexpr std::size_t kLanes = 4;
+  if (index.size() > kLanes || rows.size() < index.size())
+    throw std::invalid_argument("run_samples_in_lanes: at most 4 samples, a row for each");
+  // The samples that are valid scenarios run in lanes; any other is run_sample's (its row says why).
+  std::vector<Scenario> sc;
+  std::vector<std::size_t> at;  // rows[at[i]] is lane i's
+  sc.reserve(kLanes);
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    bool in_lanes = false;
+    try {
+      std::vector<SampledValue> values;
+      Scenario s = sample_scenario(c, index[i], &values);
+      // Scenario::problems() of a sample differs from another's only in what
+      // depends on the uncertainty (runs_in_lanes): once one sample passed it,
+      // the others need their law's problems and a true plant that builds.
+      const bool valid = sc.empty() ? s.problems().empty()
+                                    : s.uncertainty.problems().empty() && (TruePlant(s.model, s.uncertainty), true);
+      if (valid) {
+        rows[i] = empty_row(c, index[i]);
+        for (const auto& v : values) rows[i].values.push_back(v.value);
+        sc.push_back(std::move(s));
+        at.push_back(i);
+        in_lanes = true;
+      }
+    } catch (const std::exception&) {
+    }
+    if (!in_lanes) rows[i] = run_sample(c, index[i], &cache);
+  }
+  if (sc.empty()) return;
+  try {
+    const Scenario& s0 = sc.front();
+    const Model nominal(s0.model);
+    const ClockGait gait(s0.gait, s0.model);
+    InitialState x0 = initial_state_on_reference(gait);
+    x0.q += s0.initial_q_offset;
+    x0.dq += s0.initial_dq_offset;
+    const ReferenceTable& table = cache.table_for(s0, gait);
+    std::vector<TruePlant> plants;
+    plants.reserve(sc.size());
+    for (const auto& s : sc) plants.emplace_back(s.model, s.uncertainty);
+    std::vector<const TruePlant*> pp;
+    for (const auto& p : plants) pp.push_back(&p);
+    BatchRunResult res[kLanes];
+    for (std::size_t k = 0; k < s0.controllers.size(); ++k) {
+      const auto ctrl = s0.controllers[k].build();
+      simulate_batch(nominal, table, *ctrl, pp, x0, s0.sim, std::span<BatchRunResult>(res, pp.size()));
+      for (std::size_t i = 0; i < pp.size(); ++i) controller_row(res[i], rows[at[i]].controllers[k]);
+    }
+  } catch (const std::exception&) {
+    // What the one-robot path makes of them (its status and reason).
+    for (const std::size_t i : at) rows[i] = run_sample(c, index[i], &cache);
+  }
 }
 
 bool parse_shard(const std::string& text, Shard& out) {
@@ -424,14 +501,26 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
     }
     delivered_count = delivered;
   };
+  // Four consecutive positions at a time when the samples run in lanes
+  // (run_samples_in_lanes); each row is the one run_sample gives.
+  out.in_lanes = runs_in_lanes(c);
+  const std::uint64_t group = out.in_lanes ? 4 : 1;
   const auto worker = [&] {
     ReferenceCache cache;
+    std::uint64_t index[4];
+    SampleRow rows[4];
     while (!stopping()) {
-      const std::uint64_t p = next.fetch_add(1);
+      const std::uint64_t p = next.fetch_add(group);
       if (p >= out.total) break;
-      SampleRow row = run_sample(c, opt.shard.index(p), &cache);
+      const auto n = static_cast<std::size_t>(std::min(group, out.total - p));
+      if (out.in_lanes) {
+        for (std::size_t i = 0; i < n; ++i) index[i] = opt.shard.index(p + i);
+        run_samples_in_lanes(c, std::span<const std::uint64_t>(index, n), cache, std::span<SampleRow>(rows, n));
+      } else {
+        rows[0] = run_sample(c, opt.shard.index(p), &cache);
+      }
       std::unique_lock<std::mutex> lock(m);
-      pending.emplace(p, std::move(row));
+      for (std::size_t i = 0; i < n; ++i) pending.emplace(p + i, std::move(rows[i]));
       deliver_ready();
       window_open.notify_all();
       // The row at `delivered` is being computed by a worker that is not waiting
@@ -924,6 +1013,7 @@ nlohmann::ordered_json campaign_summary_json(const CampaignMeta& meta, std::size
   c["samples_done"] = meta.samples_done;
   c["samples_total"] = meta.samples_total;
   c["threads"] = meta.threads;
+  c["engine"] = meta.engine;
   c["wall_time_s"] = meta.wall_time_s;
   const double t = meta.wall_time_s > 0 ? meta.wall_time_s : std::nan("");
   c["runs_per_s"] = static_cast<double>(meta.samples_done) / t;
@@ -1156,6 +1246,7 @@ DirSession run_campaign_into_dir(const Campaign& c, CampaignMeta& meta, RunOptio
   meta.status = s.run.interrupted() ? "interrupted" : "complete";
   meta.samples_done = s.run.done;
   meta.threads = s.run.threads;
+  meta.engine = s.run.in_lanes ? "lanes4" : "one_robot";
   meta.wall_time_s += s.run.wall_time_s;
   s.summary = finish_campaign_dir(dir, meta, c.controllers.size());
   return s;

@@ -1,4 +1,5 @@
 #include "biped/model/model.hpp"
+#include "biped/model/dynamics_kernel.hpp"
 #include "biped/numerics/fast_math.hpp"
 #include "biped/numerics/spd_solve.hpp"
 
@@ -6,19 +7,7 @@
 #include <fmt/format.h>
 
 namespace biped {
-namespace {
-
-// Pairs (i, j), i < j, with a non-zero inertial coupling, and their sigma:
-// -1 for stance-swing pairs (the swing angles are measured from the downward
-// vertical), +1 otherwise. Torso and swing leg (2,3), (2,4) do not couple.
-struct Pair {
-  int i, j;
-  double sigma;
-};
-constexpr Pair kPairs[8] = {{0, 1, 1.0},  {0, 2, 1.0},  {0, 3, -1.0}, {0, 4, -1.0},
-                            {1, 2, 1.0},  {1, 3, -1.0}, {1, 4, -1.0}, {3, 4, 1.0}};
-
-}  // namespace
+using dynamics_kernel::kPairs;
 
 Trig Trig::of(const Vec5& theta) {
   Trig t;
@@ -81,67 +70,16 @@ void Model::dynamics(const Trig& t, const Vec5& dth, Dynamics& out) const {
   dynamics_with(k_, p_.gravity_mps2, t, dth, out);
 }
 
-namespace {
-
-// What H, B, G take from the state alone: cos / sin of (theta_i - sigma theta_j)
-// for the coupled pairs, sin theta_i for G, dtheta_i^2 for B. Shared by every
-// model evaluated at the same state (the nominal and the true robot).
-struct StateProducts {
-  double cij[8], sij[8], w2[5], s[5];
-  StateProducts(const Trig& t, const Vec5& dth) {
-#pragma GCC unroll 8
-    for (int c = 0; c < 8; ++c) {
-      const int i = kPairs[c].i, j = kPairs[c].j;
-      const double sg = kPairs[c].sigma;
-      cij[c] = t.c[i] * t.c[j] + sg * t.s[i] * t.s[j];
-      sij[c] = t.s[i] * t.c[j] - sg * t.c[i] * t.s[j];
-    }
-#pragma GCC unroll 5
-    for (int i = 0; i < 5; ++i) {
-      w2[i] = dth[i] * dth[i];
-      s[i] = t.s[i];
-    }
-  }
-};
-
-// H, B, G of one set of inertial constants from the shared products. Loops
-// unrolled (`#pragma GCC unroll`) so the pair indices are constants and B
-// accumulates in registers: GCC otherwise keeps the table loop.
-inline void fill_dynamics(const Model::Inertial& k, double g, const StateProducts& sp, Dynamics& out) {
-  double b[5];
-#pragma GCC unroll 5
-  for (int i = 0; i < 5; ++i) {
-    b[i] = 0.0;
-    out.H(i, i) = k.h_diag[i];
-    out.G[i] = -g * k.mu[i] * kLinkUp[i] * sp.s[i];
-  }
-  out.H(2, 3) = out.H(3, 2) = 0.0;
-  out.H(2, 4) = out.H(4, 2) = 0.0;
-#pragma GCC unroll 8
-  for (int c = 0; c < 8; ++c) {
-    const int i = kPairs[c].i, j = kPairs[c].j;
-    const double hij = k.coupling[c] * sp.cij[c];
-    out.H(i, j) = hij;
-    out.H(j, i) = hij;
-    // B_i = sum_j dH_ij/dtheta_j * dtheta_j^2 (docs/MODEL.md §2)
-    b[i] += k.coupling[c] * kPairs[c].sigma * sp.sij[c] * sp.w2[j];
-    b[j] -= k.coupling[c] * sp.sij[c] * sp.w2[i];
-  }
-#pragma GCC unroll 5
-  for (int i = 0; i < 5; ++i) out.B[i] = b[i];
-}
-
-}  // namespace
 
 void Model::dynamics_with(const Inertial& k, double g, const Trig& t, const Vec5& dth, Dynamics& out) {
-  fill_dynamics(k, g, StateProducts(t, dth), out);
+  dynamics_kernel::fill_dynamics(k, g, dynamics_kernel::state_products<double>(t.s, t.c, dth), out);
 }
 
 void Model::dynamics_with(const Inertial& ka, double ga, Dynamics& a, const Inertial& kb, double gb, Dynamics& b,
                           const Trig& t, const Vec5& dth) {
-  const StateProducts sp(t, dth);
-  fill_dynamics(ka, ga, sp, a);
-  fill_dynamics(kb, gb, sp, b);
+  const auto sp = dynamics_kernel::state_products<double>(t.s, t.c, dth);
+  dynamics_kernel::fill_dynamics(ka, ga, sp, a);
+  dynamics_kernel::fill_dynamics(kb, gb, sp, b);
 }
 
 Dynamics Model::dynamics(const Vec5& theta, const Vec5& dtheta) const {

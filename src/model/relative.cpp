@@ -44,22 +44,6 @@ const Mat54& E_matrix() {
   return E;
 }
 
-namespace {
-// S^T v for theta = S q, using S's structure (entries 0, +-1; each column of S
-// is the next one minus a unit vector): 8 additions instead of a 5x5 product.
-//   (S^T v)_4 = -v4, _3 = v3 + v4, _2 = _3 - v2, _1 = _2 - v1, _0 = v0 - _1.
-template <typename In, typename Out>
-inline void st_times(const In& v, Out&& r) {
-  const double r3 = v[3] + v[4];
-  const double r2 = r3 - v[2];
-  const double r1 = r2 - v[1];
-  r[4] = -v[4];
-  r[3] = r3;
-  r[2] = r2;
-  r[1] = r1;
-  r[0] = v[0] - r1;
-}
-}  // namespace
 
 void to_relative(const Dynamics& abs, RelativeDynamics& out) {
   // A = S^T H (rows), then H_q = A S = (S^T A^T)^T; H_q is symmetric, so

@@ -333,20 +333,25 @@ Sample ClosedLoopStepper::sample() const {
 
 RunStatus ClosedLoopStepper::check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
                                    std::string& why) const {
+  return check_state(opt_, hip_coef_, t, q, dq, x, trig, why);
+}
+
+RunStatus ClosedLoopStepper::check_state(const SimOptions& opt, const Vec5& hip_coef, double t, const Vec5& q,
+                                         const Vec5& dq, std::span<const double> x, Trig& trig, std::string& why) {
   if (!(q.allFinite() && dq.allFinite() && all_finite(x))) {
     why = fmt::format("non-finite state at t = {:.6f} s", t);
     return RunStatus::NonFinite;
   }
   for (int i = 0; i < 5; ++i)
-    if (q[i] < opt_.limits.lower[i] || q[i] > opt_.limits.upper[i]) {
+    if (q[i] < opt.limits.lower[i] || q[i] > opt.limits.upper[i]) {
       why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.6f} s", i, q[i],
-                        opt_.limits.lower[i], opt_.limits.upper[i], t);
+                        opt.limits.lower[i], opt.limits.upper[i], t);
       return RunStatus::JointLimit;
     }
   trig = Trig::of(absolute_of(q));  // also the next step's stage-1 trig
-  const Vec2 hip = Model::position_from(hip_coef_, trig);
-  if (hip[1] <= opt_.min_hip_height_m) {
-    why = fmt::format("hip height {:.4f} m reached the limit {} m at t = {:.6f} s", hip[1], opt_.min_hip_height_m, t);
+  const Vec2 hip = Model::position_from(hip_coef, trig);
+  if (hip[1] <= opt.min_hip_height_m) {
+    why = fmt::format("hip height {:.4f} m reached the limit {} m at t = {:.6f} s", hip[1], opt.min_hip_height_m, t);
     return RunStatus::HipOnGround;
   }
   return RunStatus::Completed;

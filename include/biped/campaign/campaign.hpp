@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <span>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -76,6 +77,15 @@ struct SampleRow {
 // `cache` (one per thread) reuses the reference table between samples that do
 // not change the gait, the nominal model or the step; results do not depend on it.
 SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache = nullptr);
+// Whether run_campaign takes this campaign's samples four at a time, one per
+// lane (sim/batch.hpp): a single-support campaign whose samples draw only
+// uncertainty.* values (they share gait, nominal model, options and
+// controllers), one trial, every controller one a batch runs, batch_enabled().
+bool runs_in_lanes(const Campaign& c);
+// Up to four samples of such a campaign at once: rows[i] is exactly
+// run_sample(c, index[i]) (a sample that is not a valid scenario is run_sample's).
+void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                          std::span<SampleRow> rows);
 
 struct Shard {
   std::uint64_t i = 0, n = 1;  // samples with index % n == i
@@ -127,6 +137,7 @@ struct CampaignRun {
   std::uint64_t total = 0;  // samples in this shard
   bool interrupted() const { return done < total; }
   unsigned threads = 0;      // worker threads that ran
+  bool in_lanes = false;     // the samples ran four at a time (runs_in_lanes)
   std::string thread_error;  // why fewer threads than asked could be started (empty when all started)
   double wall_time_s = 0.0;
 };
@@ -224,6 +235,9 @@ struct CampaignMeta {
   std::string status = "complete";  // "complete" or "interrupted"
   std::uint64_t samples_done = 0, samples_total = 0;
   unsigned threads = 1;
+  // How the samples ran: "lanes4" (four robots per step, runs_in_lanes) or
+  // "one_robot"; the rows are the same either way.
+  std::string engine = "one_robot";
   double wall_time_s = 0.0;  // over every session of a resumed campaign
   std::vector<std::string> value_paths, value_distributions;  // path and describe(), in order
 };

@@ -92,6 +92,7 @@ class SlidingModeController final : public Controller {
 
   const SmcParams& params() const { return p_; }
   const WaveletNetwork& network(int joint) const { return bank_.network(joint); }
+  const WaveletBank& bank() const { return bank_; }
   // Offsets into x.
   int weights_offset(int joint) const { return 4 + joint * nodes_; }
   int e_hat_offset() const { return 4 + 4 * nodes_; }

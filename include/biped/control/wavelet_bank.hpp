@@ -66,6 +66,16 @@ class WaveletBank {
   // gamma must hold networks() * node_stride() values. Never allocates.
   void outputs(const double* x, double* gamma) const;
 
+  // The tables behind outputs(), for a batch that evaluates the bank of
+  // several robots at once (sim/batch.hpp): entry (p, l * node_stride() + j)
+  // of the row-major inputs() x table_stride() tables is input p of node j of
+  // network l.
+  const double* centre_table() const { return centre_.data(); }
+  const double* inverse_dilation_table() const { return inv_dilation_.data(); }
+  int table_stride() const { return stride_; }
+  const std::vector<WnnInput>& input_kinds() const { return in_; }
+  const std::vector<double>& inverse_scales() const { return inv_scale_; }
+
  private:
   std::vector<WaveletNetwork> nets_;
   int nodes_ = 0, inputs_ = 0, npad_ = 0, stride_ = 0;

@@ -12,6 +12,7 @@
 // (the paper's "tau_q = E tau_theta" is written backwards). In q:
 //   H_q = S^T H S, B_q = S^T B, G_q = S^T G, H_q q_dd + B_q + G_q = [0, u].
 #include "biped/model/model.hpp"
+#include "biped/numerics/fast_math_kernels.hpp"
 
 namespace biped {
 
@@ -43,6 +44,22 @@ inline Vec5 torque_to_absolute(const Vec5& tau_q) {
   t[3] = tau_q[3] + tau_q[4];
   t[4] = -tau_q[4];
   return t;
+}
+
+// S^T v for theta = S q, using S's structure (entries 0, +-1; each column of S
+// is the next one minus a unit vector): 8 additions instead of a 5x5 product.
+//   (S^T v)_4 = -v4, _3 = v3 + v4, _2 = _3 - v2, _1 = _2 - v1, _0 = v0 - _1.
+// v and r: anything indexed by [0..4] (Eigen vectors and rows, arrays of lanes).
+template <typename In, typename Out>
+BIPED_KERNEL void st_times(const In& v, Out&& r) {
+  const auto r3 = v[3] + v[4];
+  const auto r2 = r3 - v[2];
+  const auto r1 = r2 - v[1];
+  r[4] = -v[4];
+  r[3] = r3;
+  r[2] = r2;
+  r[1] = r1;
+  r[0] = v[0] - r1;
 }
 
 // H_q q_dd + B_q + G_q = tau_q

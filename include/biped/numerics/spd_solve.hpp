@@ -11,36 +11,45 @@
 // of continuing with a wrong acceleration.
 #include <cmath>
 #include <limits>
+#include <type_traits>
+
+#include "biped/numerics/lanes.hpp"
 
 #include "biped/numerics/types.hpp"
 
 namespace biped {
 
 // The factorisation alone, so a caller can start it before independent work
-// (the closed loop factors the true H before the controller runs).
-class SpdFactor {
+// (the closed loop factors the true H before the controller runs). A template
+// over the value type D (numerics/lanes.hpp): double, or lanes::Lane4 for four
+// robots of a batch, each lane with exactly the double operations; a lane
+// whose matrix is not positive definite solves to NaN.
+template <typename D>
+class BasicSpdFactor {
  public:
-  explicit SpdFactor(const Mat5& H) {
+  // H(i, j) for i >= j: a Mat5, or a 5x5 of lanes.
+  template <typename M>
+  BIPED_KERNEL explicit BasicSpdFactor(const M& H) {
     // `#pragma GCC unroll`: without it GCC keeps the j loop and its
     // data-dependent inner trip counts.
-    double d[n];
-    bool ok = true;
+    D d[n];
+    lanes::Mask<D> ok = lanes::Mask<D>{} == lanes::Mask<D>{};  // true in every lane
 #pragma GCC unroll 5
     for (int j = 0; j < n; ++j) {
-      double v[n];  // L_jk d_k
-      double dj = H(j, j);
+      D v[n];  // L_jk d_k
+      D dj = H(j, j);
 #pragma GCC unroll 5
       for (int k = 0; k < j; ++k) {
         v[k] = L_[j][k] * d[k];
         dj -= L_[j][k] * v[k];
       }
-      ok = ok && dj > 0.0 && dj < std::numeric_limits<double>::infinity();
+      ok = ok & (dj > 0.0) & (dj < std::numeric_limits<double>::infinity());
       d[j] = dj;
-      const double inv = 1.0 / dj;
+      const D inv = 1.0 / dj;
       inv_d_[j] = inv;
 #pragma GCC unroll 5
       for (int i = j + 1; i < n; ++i) {
-        double lij = H(i, j);
+        D lij = H(i, j);
 #pragma GCC unroll 5
         for (int k = 0; k < j; ++k) lij -= L_[i][k] * v[k];
         L_[i][j] = lij * inv;
@@ -48,25 +57,33 @@ class SpdFactor {
     }
     ok_ = ok;
   }
-  bool ok() const { return ok_; }
-  Vec5 solve(const Vec5& b) const {
-    if (!ok_) return Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
-    double y[n];
+  lanes::Mask<D> ok() const { return ok_; }
+  // x = H^-1 b, b and x of n values each (x may not be b); NaN where not ok().
+  BIPED_KERNEL void solve(const D* b, D* x) const {
+    D y[n];
 #pragma GCC unroll 5
     for (int i = 0; i < n; ++i) {  // L y = b
-      double t = b[i];
+      D t = b[i];
 #pragma GCC unroll 5
       for (int k = 0; k < i; ++k) t -= L_[i][k] * y[k];
       y[i] = t;
     }
-    Vec5 x;
 #pragma GCC unroll 5
     for (int i = n - 1; i >= 0; --i) {  // D L^T x = y
-      double t = y[i] * inv_d_[i];
+      D t = y[i] * inv_d_[i];
 #pragma GCC unroll 5
       for (int k = i + 1; k < n; ++k) t -= L_[k][i] * x[k];
       x[i] = t;
     }
+    if constexpr (!std::is_same_v<D, double>)
+      for (int i = 0; i < n; ++i) x[i] = lanes::select(ok_, x[i], lanes::splat<D>(std::numeric_limits<double>::quiet_NaN()));
+  }
+  Vec5 solve(const Vec5& b) const
+    requires std::is_same_v<D, double>
+  {
+    if (!ok_) return Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
+    Vec5 x;
+    solve(b.data(), x.data());
     return x;
   }
 
@@ -75,10 +92,12 @@ class SpdFactor {
   // Only the strict lower triangle of L_ is written and read; left
   // uninitialised on purpose (zeroing it would put a `rep stos` in every
   // factorisation).
-  double L_[n][n];
-  double inv_d_[n];
-  bool ok_ = false;
+  D L_[n][n];
+  D inv_d_[n];
+  lanes::Mask<D> ok_{};
 };
+
+using SpdFactor = BasicSpdFactor<double>;
 
 inline Vec5 solve_spd(const Mat5& H, const Vec5& b) { return SpdFactor(H).solve(b); }
 

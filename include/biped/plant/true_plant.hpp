@@ -23,6 +23,10 @@ class TruePlant {
   // Its inertial constants at time t without building a Model (no allocation):
   // they are affine in the torso mass, so this is a blend of two precomputed sets.
   Model::Inertial inertial_at(double t) const;
+  // What inertial_at blends: at t the torso mass is m3(t) = torso_mass_base() (1 + a sin(2 pi t / P))
+  // (a, P of law()) and the constants are inertial_at(0) + (m3(t) - torso_mass_base()) torso_mass_slope().
+  double torso_mass_base() const { return torso_mass_base_; }
+  const Model::Inertial& torso_mass_slope() const { return d_inertial_dm3_; }
   double gravity() const { return constant_model_.params().gravity_mps2; }
   // The true robot at t = 0 (kinematics; lengths do not vary in time).
   const Model& model_at_zero() const { return constant_model_; }

@@ -103,6 +103,13 @@ class ClosedLoopStepper {
   // True (with the reason) when the contact force f violates the contact rule (sim/contact.hpp).
   bool contact_violated(const Vec2& f, std::string& why) const;
 
+  // Whether (q, dq, x) at plant time t is a state a run may continue from
+  // (finite, joints in their ranges, hip above its limit; why says what is
+  // wrong), with the sines and cosines of its absolute angles into trig. The
+  // check of every accepted step, here and in a batch (sim/batch.hpp).
+  static RunStatus check_state(const SimOptions& opt, const Vec5& hip_coef, double t, const Vec5& q, const Vec5& dq,
+                               std::span<const double> x, Trig& trig, std::string& why);
+
  private:
   struct PlantTerms {
     Vec5 disturbance;

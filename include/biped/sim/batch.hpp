@@ -1,0 +1,56 @@
+#pragma once
+// Several robots per step: one controller run on up to four robots at once,
+// one robot per lane of a 4-wide vector (numerics/lanes.hpp), the robots
+// differing only in their true plant (a Monte Carlo campaign whose samples
+// randomise the uncertainty alone: campaign/campaign.cpp). Each lane computes
+// exactly what simulate() computes for its robot, operation for operation
+// (tests/test_batch.cpp compares every lane with simulate(), bit for bit), and
+// ends when its robot fails, with simulate()'s status and reason, while the
+// other lanes go on.
+//
+// What a batch runs: continuous mode on the clock reference's table, CTC (with
+// or without integral action), the classical and the hybrid SMC (every option
+// of SmcParams); the metrics a campaign row keeps. Anything else (sampled
+// mode, walking, a reference source, other controller kinds, a warm start,
+// stop_on_contact_violation) is simulate()'s: batch_supports() says which.
+#include <span>
+#include <string>
+
+#include "biped/sim/closed_loop.hpp"
+
+namespace biped {
+
+// What a campaign row keeps of a run (campaign/campaign.cpp): simulate()'s
+// status and reason and these metrics, equal to its RunMetrics' members.
+struct BatchRunResult {
+  RunStatus status = RunStatus::Completed;
+  std::string reason;
+  Vec4 max_abs_error = Vec4::Zero(), rms_error = Vec4::Zero(), max_abs_torque = Vec4::Zero();
+  double ankle_drift = 0.0;
+  bool contact_valid = false;
+};
+
+// The same members of a simulate() result (what the scalar path reports).
+BatchRunResult batch_result_of(const RunResult& r);
+
+// True when simulate_batch() runs this controller under these options.
+bool batch_supports(const Controller& controller, const SimOptions& opt);
+
+// Whether campaigns take their samples four at a time: on unless the
+// environment says BIPED_BATCH=off (the one-robot path, for comparisons), and
+// on GCC x86-64 builds only when the CPU has the x86-64-v3 (AVX2) build of the
+// lane kernels (the SSE2 lowering of 4-wide vectors is slower than one robot at
+// a time). "lanes4" or "off", for summary.json.
+bool batch_enabled();
+const char* batch_path();
+
+// Runs the controller on plants.size() (1..4) robots: the same nominal model,
+// reference table (of `gait` at opt.dt_s, with midpoints), initial state and
+// options, robot i on *plants[i], its result into out[i]. Throws
+// std::invalid_argument when !batch_supports(controller, opt), for a table
+// that does not serve the run, or for 0 or more than 4 plants.
+void simulate_batch(const Model& nominal, const ReferenceTable& table, const Controller& controller,
+                    std::span<const TruePlant* const> plants, const InitialState& x0, const SimOptions& opt,
+                    std::span<BatchRunResult> out);
+
+}  // namespace biped

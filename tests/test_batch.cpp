@@ -1,0 +1,189 @@
+// Several robots per step (sim/batch.hpp): every lane of simulate_batch() is
+// simulate() of its robot bit for bit (status, reason, the metrics a campaign
+// keeps), whatever the other lanes do, and a campaign's rows are the same
+// whether its samples ran in lanes or one at a time.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+
+#include "biped/campaign/campaign.hpp"
+#include "biped/control/ctc.hpp"
+#include "biped/control/hybrid_smc.hpp"
+#include "biped/sim/batch.hpp"
+#include "biped/sim/scenario.hpp"
+
+namespace biped {
+namespace {
+
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+void expect_same(const BatchRunResult& scalar, const BatchRunResult& lane, const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_EQ(scalar.status, lane.status);
+  EXPECT_EQ(scalar.reason, lane.reason);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(bits(scalar.max_abs_error[j]), bits(lane.max_abs_error[j])) << j;
+    EXPECT_EQ(bits(scalar.rms_error[j]), bits(lane.rms_error[j])) << j;
+    EXPECT_EQ(bits(scalar.max_abs_torque[j]), bits(lane.max_abs_torque[j])) << j;
+  }
+  EXPECT_EQ(bits(scalar.ankle_drift), bits(lane.ankle_drift));
+  EXPECT_EQ(scalar.contact_valid, lane.contact_valid);
+}
+
+// The paper's uncertainty with robot i's own factors and disturbance.
+UncertaintyLaw robot_law(int i, double period) {
+  UncertaintyLaw u = UncertaintyLaw::paper(period);
+  for (int k = 0; k < 5; ++k) {
+    u.mass_factor[k] = 1.5 + 0.17 * ((i * 3 + k) % 6);
+    u.length_factor[k] = 1.05 + 0.021 * ((i + 2 * k) % 5);
+    u.disturbance[k].amplitude *= 1.0 + 0.3 * i;
+    u.disturbance[k].omega_radps = 5.0 + 2.5 * i + k;
+  }
+  u.torso_mass_amplitude = 0.1 * i;
+  return u;
+}
+
+struct Fixture {
+  Scenario sc = Scenario::paper();
+  Model nominal{sc.model};
+  ClockGait gait{sc.gait, sc.model};
+  InitialState x0 = initial_state_on_reference(gait);
+  std::vector<TruePlant> plants;
+  explicit Fixture(double duration, std::vector<UncertaintyLaw> laws) {
+    sc.sim.duration_s = duration;
+    sc.sim.record = false;
+    for (const auto& u : laws) plants.emplace_back(sc.model, u);
+  }
+  // simulate() and simulate_batch() of every plant, compared.
+  std::vector<BatchRunResult> compare(const Controller& ctrl, const std::string& what) const {
+    const auto steps = static_cast<std::size_t>(std::llround(sc.sim.duration_s / sc.sim.dt_s));
+    const ReferenceTable table(gait, sc.sim.dt_s, steps, true);
+    std::vector<const TruePlant*> pp;
+    for (const auto& p : plants) pp.push_back(&p);
+    EXPECT_TRUE(batch_supports(ctrl, sc.sim));
+    std::vector<BatchRunResult> lanes(pp.size());
+    simulate_batch(nominal, table, ctrl, pp, x0, sc.sim, lanes);
+    for (std::size_t i = 0; i < pp.size(); ++i) {
+      const ClosedLoopSetup setup{&nominal, pp[i], &gait, &ctrl, {}, &table};
+      expect_same(batch_result_of(simulate(setup, x0, sc.sim)), lanes[i], what + " robot " + std::to_string(i));
+    }
+    return lanes;
+  }
+};
+
+std::vector<UncertaintyLaw> laws(int n) {
+  std::vector<UncertaintyLaw> v;
+  for (int i = 0; i < n; ++i) v.push_back(robot_law(i, 0.6));
+  return v;
+}
+
+TEST(Batch, EveryLaneIsSimulateOfItsRobot) {
+  const Fixture f(0.12, laws(4));
+  f.compare(ComputedTorqueController(CtcParams{}), "ctc");
+  CtcParams pid;
+  pid.ki = Vec4::Constant(3000.0);
+  f.compare(ComputedTorqueController(pid), "ctc with integral");
+  f.compare(SlidingModeController(SmcParams::classical(), "smc"), "smc");
+  f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc");
+  SmcParams robust = SmcParams::paper_hybrid();
+  robust.sigma = Vec4::Constant(0.5);
+  robust.dead_zone = Vec4::Constant(0.01);
+  robust.wnn.nodes = 6;
+  robust.wnn.inputs = {WnnInput::Error, WnnInput::Phase, WnnInput::AnkleVelocity};
+  robust.wnn.input_scale = {0.01, 1.0, 0.5};
+  f.compare(SlidingModeController(robust, "robust"), "hybrid_smc, sigma, dead zone, 6 nodes, phase input");
+}
+
+TEST(Batch, FewerRobotsThanLanes) {
+  for (int n = 1; n <= 3; ++n) {
+    const Fixture f(0.05, laws(n));
+    f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), std::to_string(n) + " robots");
+  }
+}
+
+TEST(Batch, TorqueLimits) {
+  Fixture f(0.1, laws(4));
+  f.sc.sim.torque_limit = Vec4(30.0, 8.0, 20.0, 5.0);
+  f.compare(ComputedTorqueController(CtcParams{}), "ctc, limits");
+  f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc, limits");
+}
+
+// Robots that fail at different times (joint limits, non-finite state, the
+// hip at t = 0) end with simulate()'s status and reason; the others run on.
+TEST(Batch, LanesFailAtTheirOwnTimes) {
+  std::vector<UncertaintyLaw> v = laws(4);
+  v[1].disturbance[2].amplitude = 3000.0;   // pushes the torso over its range
+  v[2].disturbance[0].amplitude = 30000.0;  // and the ankle earlier
+  v[3].disturbance[1].amplitude = 1e300;    // an infinite acceleration at once
+  Fixture f(0.3, v);
+  f.sc.sim.limits.lower[2] = -0.6;
+  f.sc.sim.limits.upper[2] = 0.6;
+  for (const auto& r : {f.compare(ComputedTorqueController(CtcParams{}), "ctc"),
+                       f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc")}) {
+    // Robot 0 completes; 1 and 2 leave a joint range at different times, 3 diverges.
+    EXPECT_EQ(r[0].status, RunStatus::Completed);
+    EXPECT_EQ(r[1].status, RunStatus::JointLimit);
+    EXPECT_EQ(r[2].status, RunStatus::JointLimit);
+    EXPECT_NE(r[1].reason, r[2].reason);
+    EXPECT_EQ(r[3].status, RunStatus::NonFinite);
+  }
+
+  // The hip limit between the robots' initial hip heights: the short ones fail at t = 0.
+  std::vector<double> hip;
+  for (const auto& p : f.plants) hip.push_back(p.model_at_zero().position(Point::Hip, to_absolute(f.x0.q))[1]);
+  const auto [lo, hi] = std::minmax_element(hip.begin(), hip.end());
+  ASSERT_LT(*lo, *hi);
+  f.sc.sim.min_hip_height_m = 0.5 * (*lo + *hi);
+  const auto r = f.compare(SlidingModeController(SmcParams::classical(), "smc"), "smc, hip limit");
+  int at_start = 0;
+  for (const auto& x : r) at_start += x.reason.rfind("initial state: ", 0) == 0;
+  EXPECT_GT(at_start, 0);
+  EXPECT_LT(at_start, 4);
+}
+
+TEST(Batch, WhatItDoesNotRun) {
+  SimOptions sampled;
+  sampled.mode = SimMode::Sampled;
+  EXPECT_FALSE(batch_supports(ComputedTorqueController(CtcParams{}), sampled));
+  SimOptions stop;
+  stop.stop_on_contact_violation = true;
+  EXPECT_FALSE(batch_supports(ComputedTorqueController(CtcParams{}), stop));
+  EXPECT_TRUE(batch_supports(ComputedTorqueController(CtcParams{}), SimOptions{}));
+}
+
+// paper_mc, shortened: rows of run_campaign (in lanes when enabled) equal
+// run_sample's, for a run count that is not a multiple of 4, 1 and 2 threads
+// and a shard.
+TEST(Batch, CampaignRowsEqualTheOneRobotPath) {
+  YAML::Node root = YAML::LoadFile((std::filesystem::path(BIPED_SOURCE_DIR) / "scenarios/paper_mc.yaml").string());
+  root["sim"]["duration_s"] = 0.05;
+  const campaign::Campaign c = campaign::campaign_from_yaml(root, "paper_mc (short)");
+  EXPECT_EQ(campaign::runs_in_lanes(c), batch_enabled());
+  for (const unsigned threads : {1u, 2u})
+    for (const campaign::Shard shard : {campaign::Shard{0, 1}, campaign::Shard{1, 3}}) {
+      campaign::RunOptions ro;
+      ro.runs = 11;
+      ro.threads = threads;
+      ro.shard = shard;
+      std::string lanes_csv;
+      ro.on_row = [&](const campaign::SampleRow& r) { lanes_csv += campaign::samples_csv_row(r); };
+      const campaign::CampaignRun run = campaign::run_campaign(c, ro);
+      EXPECT_EQ(run.in_lanes, batch_enabled());
+      std::string one_csv;
+      for (std::uint64_t p = 0; p < shard.size(ro.runs); ++p)
+        one_csv += campaign::samples_csv_row(campaign::run_sample(c, shard.index(p)));
+      EXPECT_EQ(lanes_csv, one_csv) << threads << " threads, shard " << shard.text();
+    }
+}
+
+TEST(Batch, CampaignsThatDrawMoreThanTheUncertaintyRunOneRobotAtATime) {
+  YAML::Node root = YAML::LoadFile((std::filesystem::path(BIPED_SOURCE_DIR) / "scenarios/paper_mc.yaml").string());
+  root["gait"]["period_s"] = YAML::Load("{uniform: [0.55, 0.65]}");
+  EXPECT_FALSE(campaign::runs_in_lanes(campaign::campaign_from_yaml(root, "gait drawn")));
+}
+
+}  // namespace
+}  // namespace biped
