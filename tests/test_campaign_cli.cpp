@@ -68,11 +68,12 @@ uncertainty:
   torso_mass_amplitude: {uniform: [0, 0.4]}
 sim: {duration_s: 0.3}
 )";
-// 3 samples of ~0.3 s each (h = 10 us): a signal sent as a sample starts
-// arrives long before that sample can end.
+// 8 samples of ~0.3 s each (h = 10 us), two groups of four where the samples
+// run in lanes (sim/batch.hpp): a signal sent as a sample (or a group) starts
+// arrives long before it can end.
 const char* kSlow = R"(
 name: slow
-campaign: {runs: 3, seed: 5}
+campaign: {runs: 8, seed: 5}
 uncertainty:
   mass_factor: [{uniform: [1.5, 2.5]}, 2, 1, 2, 2]
 sim: {dt_s: 0.00001, record_every: 100, duration_s: )" BIPED_SLOW_DURATION R"(}
@@ -277,10 +278,12 @@ TEST_F(CampaignCli, SigtermExits143AndResumes) {
 TEST_F(CampaignCli, SecondSigintExitsAtOnceAndResumeDropsACutLine) {
   const fs::path out = dir("hard");
   const fs::path partial = out / "samples.partial.csv";
+  std::size_t rows_at_signal = 0;
   {
     Cli p({"mc", file("slow"), "--threads", "1", "--no-plots", "--out", out.string()}, root_ / "hard");
-    // The first row is on disk: sample 1 has just started and needs ~0.3 s.
+    // The first row (or group of rows) is on disk: the next sample (or group) has just started and needs ~0.3 s.
     ASSERT_TRUE(wait_for([&] { return lines_of(partial) >= 2; }));
+    rows_at_signal = lines_of(partial);
     p.signal(SIGINT);
     ASSERT_TRUE(wait_for([&] { return p.err().find("stopping:") != std::string::npos; })) << p.err();
     p.signal(SIGINT);
@@ -290,7 +293,8 @@ TEST_F(CampaignCli, SecondSigintExitsAtOnceAndResumeDropsACutLine) {
   // samples.csv and summary.json), and left only complete files under final
   // names: the rows stay in the in-progress file.
   EXPECT_EQ(names_in(out), (std::vector<std::string>{"resume.json", "samples.partial.csv"}));
-  EXPECT_EQ(lines_of(partial), 2u);
+  EXPECT_EQ(lines_of(partial), rows_at_signal);
+  EXPECT_LT(rows_at_signal, 9u);
   // A process killed while writing leaves half a line: resume drops it and redoes that sample.
   const std::string ref = slurp(reference("slow") / "samples.csv");
   const std::size_t second_row = ref.find('\n', ref.find('\n') + 1) + 1;
