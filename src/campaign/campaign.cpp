@@ -388,8 +388,19 @@ bool runs_in_lanes(const Campaign& c) {
   return true;
 }
 
-void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
-                          std::span<SampleRow> rows) {
+namespace {
+// What the groups of a lane campaign share, as they differ only in the true
+// robot: the nominal model, the gait, the initial state and the controllers,
+// built from the first valid sample (one per worker, like the ReferenceCache).
+struct LaneShared {
+  std::unique_ptr<Model> nominal;
+  std::unique_ptr<ClockGait> gait;
+  InitialState x0;
+  std::vector<std::unique_ptr<Controller>> controllers;
+};
+
+void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                      LaneShared& shared, std::span<SampleRow> rows) {
   constexpr std::size_t kLanes = 4;
   if (index.size() > kLanes || rows.size() < index.size())
     throw std::invalid_argument("run_samples_in_lanes: at most 4 samples, a row for each");
@@ -421,27 +432,39 @@ void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> inde
   if (sc.empty()) return;
   try {
     const Scenario& s0 = sc.front();
-    const Model nominal(s0.model);
-    const ClockGait gait(s0.gait, s0.model);
-    InitialState x0 = initial_state_on_reference(gait);
-    x0.q += s0.initial_q_offset;
-    x0.dq += s0.initial_dq_offset;
-    const ReferenceTable& table = cache.table_for(s0, gait);
+    if (!shared.nominal) {  // all built, or none
+      LaneShared built;
+      built.nominal = std::make_unique<Model>(s0.model);
+      built.gait = std::make_unique<ClockGait>(s0.gait, s0.model);
+      built.x0 = initial_state_on_reference(*built.gait);
+      built.x0.q += s0.initial_q_offset;
+      built.x0.dq += s0.initial_dq_offset;
+      for (const auto& spec : s0.controllers) built.controllers.push_back(spec.build());
+      shared = std::move(built);
+    }
+    const ReferenceTable& table = cache.table_for(s0, *shared.gait);
     std::vector<TruePlant> plants;
     plants.reserve(sc.size());
     for (const auto& s : sc) plants.emplace_back(s.model, s.uncertainty);
     std::vector<const TruePlant*> pp;
     for (const auto& p : plants) pp.push_back(&p);
     BatchRunResult res[kLanes];
-    for (std::size_t k = 0; k < s0.controllers.size(); ++k) {
-      const auto ctrl = s0.controllers[k].build();
-      simulate_batch(nominal, table, *ctrl, pp, x0, s0.sim, std::span<BatchRunResult>(res, pp.size()));
+    for (std::size_t k = 0; k < shared.controllers.size(); ++k) {
+      simulate_batch(*shared.nominal, table, *shared.controllers[k], pp, shared.x0, s0.sim,
+                     std::span<BatchRunResult>(res, pp.size()));
       for (std::size_t i = 0; i < pp.size(); ++i) controller_row(res[i], rows[at[i]].controllers[k]);
     }
   } catch (const std::exception&) {
     // What the one-robot path makes of them (its status and reason).
     for (const std::size_t i : at) rows[i] = run_sample(c, index[i], &cache);
   }
+}
+}  // namespace
+
+void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                          std::span<SampleRow> rows) {
+  LaneShared shared;
+  samples_in_lanes(c, index, cache, shared, rows);
 }
 
 bool parse_shard(const std::string& text, Shard& out) {
@@ -507,6 +530,7 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
   const std::uint64_t group = out.in_lanes ? 4 : 1;
   const auto worker = [&] {
     ReferenceCache cache;
+    LaneShared shared;
     std::uint64_t index[4];
     SampleRow rows[4];
     while (!stopping()) {
@@ -515,7 +539,7 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
       const auto n = static_cast<std::size_t>(std::min(group, out.total - p));
       if (out.in_lanes) {
         for (std::size_t i = 0; i < n; ++i) index[i] = opt.shard.index(p + i);
-        run_samples_in_lanes(c, std::span<const std::uint64_t>(index, n), cache, std::span<SampleRow>(rows, n));
+        samples_in_lanes(c, std::span<const std::uint64_t>(index, n), cache, shared, std::span<SampleRow>(rows, n));
       } else {
         rows[0] = run_sample(c, opt.shard.index(p), &cache);
       }
