@@ -9,6 +9,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 #include <limits>
 #include <map>
@@ -79,10 +80,28 @@ void check_clock_gait(Problems& p, const GaitParams& g, const ModelParams& m, co
                       path, g.period_s, m.gravity_mps2, kMaxHipProfileExponent, g.pendulum_length_m));
     return;
   }
-  try {
-    ClockGait gait(g, m);
-  } catch (const std::exception& e) {
-    std::string what = e.what();
+  // Whether ClockGait builds, and why not, depends on (g, m) alone: a campaign
+  // checks every sample, and its samples mostly share them, so the last answer
+  // of this thread is kept (building the gait was 6% of a paper_mc sample).
+  struct Last {
+    GaitParams g;
+    ModelParams m;
+    std::optional<std::string> error;  // the exception's text, nullopt when it builds
+  };
+  // Compared bit for bit (a message may print -0 where 0 == -0): the structs are doubles only, no padding.
+  static_assert(sizeof(GaitParams) == 6 * sizeof(double) && sizeof(ModelParams) == 21 * sizeof(double));
+  thread_local std::optional<Last> last;
+  if (!last || std::memcmp(&last->g, &g, sizeof g) != 0 || std::memcmp(&last->m, &m, sizeof m) != 0) {
+    std::optional<std::string> error;
+    try {
+      ClockGait gait(g, m);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    last = Last{g, m, std::move(error)};
+  }
+  if (last->error) {
+    std::string what = *last->error;
     // ClockGait names its keys "gait.": here they are under `path`.
     for (std::size_t at = 0; path != "gait" && (at = what.find("gait.", at)) != std::string::npos; at += path.size())
       what.replace(at, 4, path);
