@@ -246,8 +246,45 @@ BIPED_KERNEL void ctc_compute(const LaneController& c, const GaitSample& r, cons
 // sat (control/controller.hpp)
 BIPED_KERNEL D sat(D v) { return v > 1.0 ? lanes::splat<D>(1.0) : (v < -1.0 ? lanes::splat<D>(-1.0) : v); }
 
-// SlidingModeController::compute, the WaveletBank's outputs with a robot per
-// lane instead of a node per lane (each node's operations are the same).
+// The WNN part of SlidingModeController::compute: each joint's estimate
+// ups_hat = sum_j w_j psi_j(x) (psi_j the product of the normalised inputs
+// times exp(-|z_j|^2 / 2), WaveletBank::outputs) and the weights' law
+// dw_j = lambda_c s psi_j (- lambda_c sigma w_j), with a robot per lane
+// instead of a node per lane (each node's operations are the same). kInputs:
+// the network's input count when known at compile time (0: bank.inputs()).
+constexpr int kDefaultWnnInputs = 5;  // WnnParams' default inputs
+template <int kInputs>
+BIPED_KERNEL void wnn_outputs(const SlidingModeController& ctl, const SmcParams& p,
+                              const D (&xin)[WnnParams::kMaxInputs][4], const D* s, const D* x, D* dx, D* ups_hat) {
+  const WaveletBank& bank = ctl.bank();
+  const int inputs = kInputs > 0 ? kInputs : bank.inputs(), npad = bank.node_stride(), stride = bank.table_stride();
+  const int n_nodes = ctl.nodes();
+  const double* centre = bank.centre_table();
+  const double* inv_d = bank.inverse_dilation_table();
+  for (int l = 0; l < 4; ++l) {
+    const int w0 = ctl.weights_offset(l);
+    const D gain = lanes::select(lanes::abs(s[l]) > p.dead_zone[l], p.lambda_c[l] * s[l], lanes::splat<D>(0.0));
+    const double leak = p.lambda_c[l] * p.sigma[l];  // sigma-modification (option; 0 by default)
+    D y = lanes::splat<D>(0.0);
+    for (int nd = 0; nd < n_nodes; ++nd) {
+      const int col = l * npad + nd;
+      D prod = lanes::splat<D>(1.0), sq = lanes::splat<D>(0.0);
+#pragma GCC unroll 8
+      for (int pi = 0; pi < inputs; ++pi) {
+        const D nz = (centre[pi * stride + col] - xin[pi][l]) * inv_d[pi * stride + col];
+        prod *= nz;
+        sq += nz * nz;
+      }
+      const D g = prod * fast_math::exp_nonpositive_kernel<D, fast_math::Block4Bits>(-0.5 * sq);
+      const D w = x[w0 + nd];
+      y += w * g;
+      dx[w0 + nd] = leak > 0.0 ? gain * g - leak * w : gain * g;
+    }
+    ups_hat[l] = y;
+  }
+}
+
+// SlidingModeController::compute (its network: wnn_outputs).
 BIPED_KERNEL void smc_compute(const LaneController& c, const GaitSample& r, const D* q, const D* dq,
                               const LaneDynamics& n, const D* x, D* tau, D* dx) {
   const SlidingModeController& ctl = *c.smc;
@@ -264,8 +301,7 @@ BIPED_KERNEL void smc_compute(const LaneController& c, const GaitSample& r, cons
   D ups_hat[4] = {};
   if (p.observer) {
     const WaveletBank& bank = ctl.bank();
-    const int inputs = bank.inputs(), npad = bank.node_stride(), stride = bank.table_stride();
-    const int n_nodes = ctl.nodes();
+    const int inputs = bank.inputs();
     // Each network's inputs (WaveletBank::inputs_from): signal / scale, the phase mapped to [-1, 1].
     D xin[WnnParams::kMaxInputs][4];
     for (int pi = 0; pi < inputs; ++pi) {
@@ -290,28 +326,9 @@ BIPED_KERNEL void smc_compute(const LaneController& c, const GaitSample& r, cons
         xin[pi][l] = v * bank.inverse_scales()[static_cast<std::size_t>(pi)];
       }
     }
-    const double* centre = bank.centre_table();
-    const double* inv_d = bank.inverse_dilation_table();
-    for (int l = 0; l < 4; ++l) {
-      const int w0 = ctl.weights_offset(l);
-      const D gain = lanes::select(lanes::abs(s[l]) > p.dead_zone[l], p.lambda_c[l] * s[l], lanes::splat<D>(0.0));
-      const double leak = p.lambda_c[l] * p.sigma[l];  // sigma-modification (option; 0 by default)
-      D y = lanes::splat<D>(0.0);
-      for (int nd = 0; nd < n_nodes; ++nd) {
-        const int col = l * npad + nd;
-        D prod = lanes::splat<D>(1.0), sq = lanes::splat<D>(0.0);
-        for (int pi = 0; pi < inputs; ++pi) {
-          const D nz = (centre[pi * stride + col] - xin[pi][l]) * inv_d[pi * stride + col];
-          prod *= nz;
-          sq += nz * nz;
-        }
-        const D g = prod * fast_math::exp_nonpositive_kernel<D, fast_math::Block4Bits>(-0.5 * sq);
-        const D w = x[w0 + nd];
-        y += w * g;
-        dx[w0 + nd] = leak > 0.0 ? gain * g - leak * w : gain * g;
-      }
-      ups_hat[l] = y;
-    }
+    // The paper's default network (five inputs) with its input loop unrolled; any other count at run time.
+    if (inputs == kDefaultWnnInputs) wnn_outputs<kDefaultWnnInputs>(ctl, p, xin, s, x, dx, ups_hat);
+    else wnn_outputs<0>(ctl, p, xin, s, x, dx, ups_hat);
   }
   D Ua[4];
   for (int l = 0; l < 4; ++l) {
@@ -353,7 +370,7 @@ BIPED_KERNEL void evaluate_at(const Batch& b, const PlantLanes& pt, const GaitSa
   for (int l = 0; l < 4; ++l) {
     const double lim = b.opt->torque_limit[l];
     D& u = tau[l + 1];
-    u = (u > lim) | (u < -lim) ? (u > lim ? lanes::splat<D>(lim) : lanes::splat<D>(-lim)) : u;
+    u = ((u > lim) | (u < -lim)) ? (u > lim ? lanes::splat<D>(lim) : lanes::splat<D>(-lim)) : u;
   }
   // true_acceleration (closed_loop.cpp): H theta_dd = T^T (tau_q - d) - B - G, q_dd = T theta_dd.
   D a[5], t[5], rhs[5], thdd[5];
