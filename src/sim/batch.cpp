@@ -17,6 +17,7 @@
 #include <numbers>
 #include <new>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "biped/control/ctc.hpp"
@@ -544,8 +545,11 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
   for (int l = 0; l < kL; ++l)
     if (done[l]) why[l] = "initial state: " + why[l];
   LaneMetrics m;
-  PlantLanes pt_now, pt_mid, pt_end;
-  plant_terms(b.robots, 0.0, pt_now);
+  // The terms at the step's start and end swap places as the step is accepted.
+  PlantLanes terms[2], pt_mid;
+  PlantLanes* pt_now = &terms[0];
+  PlantLanes* pt_end = &terms[1];
+  plant_terms(b.robots, 0.0, *pt_now);
   D a1[5], tau[5], ddq_stage[5];
   for (std::size_t n = 0; n <= n_steps; ++n) {
     const auto live = ~done;
@@ -553,19 +557,19 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
     const double t = static_cast<double>(n) * h;
     const GaitSample& ref1 = table.start(n);
     // Stage 1, also the sample at t.
-    evaluate_at(b, pt_now, ref1, trig, q, dq, x, k1, a1, tau);
+    evaluate_at(b, *pt_now, ref1, trig, q, dq, x, k1, a1, tau);
     {
       D dth[5], ddth[5], fx, fy;
       absolute_of(dq, dth);
       absolute_of(a1, ddth);
-      ground_reaction(pt_now.k, b.robots.gravity, trig, dth, ddth, fx, fy);
+      ground_reaction(pt_now->k, b.robots.gravity, trig, dth, ddth, fx, fy);
       add_sample(m, live, ref1, q, tau, fx, fy, opt.contact.mu);
     }
     if (n == n_steps) break;
     // rk4_step (sim/integrator.hpp) with the closed loop as its right-hand side (continuous_step).
     const double t_mid = t + 0.5 * h, t_end = static_cast<double>(n + 1) * h;
     plant_terms(b.robots, t_mid, pt_mid);
-    plant_terms(b.robots, t_end, pt_end);
+    plant_terms(b.robots, t_end, *pt_end);
     const GaitSample& ref_mid = table.midpoint(n);
     const GaitSample& ref_end = table.start(n + 1);
     D q2[5], v2[5], q3[5], v3[5], q4[5], v4[5], a2[5], a3[5], a4[5], th[5];
@@ -589,7 +593,7 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
     evaluate_at(b, pt_mid, ref_mid, trig3, q3, v3, xt, k3, a3, ddq_stage);
     for (std::size_t i = 0; i < nxs; ++i) xt[i] = x[i] + h * k3[i];
     for (int i = 0; i < 5; ++i) v4[i] = dq[i] + h * a3[i];
-    evaluate_at(b, pt_end, ref_end, trig4, q4, v4, xt, k4, a4, ddq_stage);
+    evaluate_at(b, *pt_end, ref_end, trig4, q4, v4, xt, k4, a4, ddq_stage);
     D q_try[5], dq_try[5];
     for (int i = 0; i < 5; ++i) {
       q_try[i] = q[i] + (h / 6.0) * (dq[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
@@ -623,7 +627,7 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
       trig.s[i] = lanes::select(done, lanes::splat<D>(trig_new.s[i][donor]), trig_new.s[i]);
       trig.c[i] = lanes::select(done, lanes::splat<D>(trig_new.c[i][donor]), trig_new.c[i]);
     }
-    pt_now = pt_end;
+    std::swap(pt_now, pt_end);
   }
   for (int l = 0; l < b.robots.n; ++l) {
     BatchRunResult& r = out[l];
