@@ -145,6 +145,7 @@ int run_merge(const MergeOpts& o) {
   check_out_is_not_an_input(o);
   campaign::CampaignMeta meta;
   meta.threads = 0;
+  meta.engine = "merged";  // each shard's summary.json says how its samples ran
   std::vector<ShardInput> in = open_shards(o, meta);
   const fs::path dir(o.out);
   io::prepare_output_dir(dir);

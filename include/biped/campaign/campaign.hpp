@@ -235,8 +235,8 @@ struct CampaignMeta {
   std::string status = "complete";  // "complete" or "interrupted"
   std::uint64_t samples_done = 0, samples_total = 0;
   unsigned threads = 1;
-  // How the samples ran: "lanes4" (four robots per step, runs_in_lanes) or
-  // "one_robot"; the rows are the same either way.
+  // How the samples ran: "lanes4" (four robots per step, runs_in_lanes),
+  // "one_robot", or "merged" (mc-merge); the rows are the same either way.
   std::string engine = "one_robot";
   double wall_time_s = 0.0;  // over every session of a resumed campaign
   std::vector<std::string> value_paths, value_distributions;  // path and describe(), in order
