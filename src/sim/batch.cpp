@@ -62,8 +62,6 @@ bool batch_enabled() {
   return on;
 }
 
-const char* batch_path() { return batch_enabled() ? "lanes4" : "off"; }
-
 namespace {
 
 using lanes::Lane4;

@@ -40,9 +40,8 @@ bool batch_supports(const Controller& controller, const SimOptions& opt);
 // environment says BIPED_BATCH=off (the one-robot path, for comparisons), and
 // on GCC x86-64 builds only when the CPU has the x86-64-v3 (AVX2) build of the
 // lane kernels (the SSE2 lowering of 4-wide vectors is slower than one robot at
-// a time). "lanes4" or "off", for summary.json.
+// a time). A campaign's summary.json records the path that ran ("engine").
 bool batch_enabled();
-const char* batch_path();
 
 // Runs the controller on plants.size() (1..4) robots: the same nominal model,
 // reference table (of `gait` at opt.dt_s, with midpoints), initial state and
