@@ -245,10 +245,11 @@ BIPED_KERNEL void ctc_compute(const LaneController& c, const GaitSample& r, cons
 // sat (control/controller.hpp)
 BIPED_KERNEL D sat(D v) { return v > 1.0 ? lanes::splat<D>(1.0) : (v < -1.0 ? lanes::splat<D>(-1.0) : v); }
 
-// The WNN part of SlidingModeController::compute: each joint's estimate
-// ups_hat = sum_j w_j psi_j(x) (psi_j the product of the normalised inputs
-// times exp(-|z_j|^2 / 2), WaveletBank::outputs) and the weights' law
-// dw_j = lambda_c s psi_j (- lambda_c sigma w_j), with a robot per lane
+// The WNN part of SlidingModeController::compute (control/hybrid_smc.hpp):
+// joint l's estimate Upsilon_hat_l = w_l^T Gamma_l in (14), node j's Gamma_lj
+// the product of its normalised inputs times exp(-|z_j|^2 / 2)
+// (WaveletBank::outputs), and law (15), dw_l/dt = lambda_C s_l Gamma_l (with
+// the options' dead zone and sigma-modification), with a robot per lane
 // instead of a node per lane (each node's operations are the same). kInputs:
 // the network's input count when known at compile time (0: bank.inputs()).
 constexpr int kDefaultWnnInputs = 5;  // WnnParams' default inputs
