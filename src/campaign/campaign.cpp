@@ -93,6 +93,22 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
+std::string g17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+double percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return std::nan("");
+  const double h = (static_cast<double>(sorted.size()) - 1.0) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
 // Splits a CSV line into out, reusing its strings (a campaign file is read row
 // by row, millions of times: no allocation per field once the first row is read).
 void split_csv_line(const std::string& line, std::vector<std::string>& out) {
@@ -127,22 +143,6 @@ void split_csv_line(const std::string& line, std::vector<std::string>& out) {
     }
   }
   out.resize(n);
-}
-
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-}  // namespace
-
-double percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return std::nan("");
-  const double h = (static_cast<double>(sorted.size()) - 1.0) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
 const std::vector<std::string>& metric_names() { return metric_set(MetricSetKind::SingleStep).names; }
@@ -403,7 +403,7 @@ void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, R
                       LaneShared& shared, std::span<SampleRow> rows) {
   constexpr std::size_t kLanes = 4;
   if (index.size() > kLanes || rows.size() < index.size())
-    throw std::invalid_argument("run_samples_in_lanes: at most 4 samples, a row for each");
+    throw std::invalid_argument("samples_in_lanes: at most 4 samples, a row for each");
   // The samples that are valid scenarios run in lanes; any other is run_sample's (its row says why).
   std::vector<Scenario> sc;
   std::vector<std::size_t> at;  // rows[at[i]] is lane i's
@@ -460,12 +460,6 @@ void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, R
   }
 }
 }  // namespace
-
-void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
-                          std::span<SampleRow> rows) {
-  LaneShared shared;
-  samples_in_lanes(c, index, cache, shared, rows);
-}
 
 bool parse_shard(const std::string& text, Shard& out) {
   const auto slash = text.find('/');
@@ -525,7 +519,7 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
     delivered_count = delivered;
   };
   // Four consecutive positions at a time when the samples run in lanes
-  // (run_samples_in_lanes); each row is the one run_sample gives.
+  // (samples_in_lanes); each row is the one run_sample gives.
   out.in_lanes = runs_in_lanes(c);
   const std::uint64_t group = out.in_lanes ? 4 : 1;
   const auto worker = [&] {

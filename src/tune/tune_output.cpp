@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "biped/campaign/campaign.hpp"
 #include "biped/io/gnuplot.hpp"
 #include "biped/io/json_util.hpp"
 #include "biped/io/output.hpp"
@@ -26,14 +27,6 @@ std::string field(std::string s) {
   for (auto& ch : s)
     if (ch == ',' || ch == '"' || ch == '\n' || ch == '\r') ch = ch == ',' ? ';' : ' ';
   return s;
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (const char ch : line)
-    if (ch == ',') out.emplace_back();
-    else out.back() += ch;
-  return out;
 }
 
 nlohmann::ordered_json point_json(const TuneSpec& s, const Evaluation& e) {
@@ -82,10 +75,11 @@ std::vector<Evaluation> read_history(const std::filesystem::path& path, const Tu
   std::vector<Evaluation> rows;
   std::size_t pos = header.size();
   const std::size_t np = s.parameters.size(), no = s.objectives.size();
+  std::vector<std::string> f;  // a row's fields (field() keeps quotes and commas out of them)
   for (std::size_t line = 2; pos < text.size(); ++line) {
     const std::size_t end = text.find('\n', pos);
     if (end == std::string::npos) break;  // a row cut by a hard stop: not a row
-    const auto f = split(text.substr(pos, end - pos));
+    campaign::split_csv_line(text.substr(pos, end - pos), f);
     pos = end + 1;
     const auto bad = [&](const std::string& what) {
       return std::invalid_argument(fmt::format("{}:{}: {}", file, line, what));

@@ -82,10 +82,6 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
 // uncertainty.* values (they share gait, nominal model, options and
 // controllers), one trial, every controller one a batch runs, batch_enabled().
 bool runs_in_lanes(const Campaign& c);
-// Up to four samples of such a campaign at once: rows[i] is exactly
-// run_sample(c, index[i]) (a sample that is not a valid scenario is run_sample's).
-void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
-                          std::span<SampleRow> rows);
 
 struct Shard {
   std::uint64_t i = 0, n = 1;  // samples with index % n == i
@@ -160,6 +156,9 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt);
 nlohmann::ordered_json summary_statistics(const std::vector<std::string>& controllers,
                                           const std::vector<SampleRow>& rows,
                                           const MetricSet& metrics = metric_set(MetricSetKind::SingleStep));
+// Splits one CSV line (RFC 4180 quoting) into out, reusing its strings: no
+// allocation per field once the first row is read.
+void split_csv_line(const std::string& line, std::vector<std::string>& out);
 // Type-7 (linear interpolation) percentile, p in [0, 1], of values sorted
 // ascending (NaN for none): the p5/p50/p95 of every summary.
 double percentile(const std::vector<double>& sorted, double p);
