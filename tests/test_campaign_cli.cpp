@@ -54,12 +54,13 @@ namespace {
 constexpr unsigned kShortRuns = 120;
 #define BIPED_SLOW_DURATION "0.2"
 #else
-#define BIPED_SHORT_RUNS "400"
-constexpr unsigned kShortRuns = 400;
+#define BIPED_SHORT_RUNS "2000"
+constexpr unsigned kShortRuns = 2000;
 #define BIPED_SLOW_DURATION "0.6"
 #endif
 
-// 400 samples of ~2 ms (120 under ASan): long enough to be interrupted, short for CI.
+// 2000 samples (120 under ASan): ~0.3 s on 2 threads in lanes, long enough for a
+// signal sent up to 0.1 s after the first row to find the campaign running, short for CI.
 const char* kShort = R"(
 name: short
 campaign: {runs: )" BIPED_SHORT_RUNS R"(, seed: 3}
@@ -283,7 +284,15 @@ TEST_F(CampaignCli, SecondSigintExitsAtOnceAndResumeDropsACutLine) {
     Cli p({"mc", file("slow"), "--threads", "1", "--no-plots", "--out", out.string()}, root_ / "hard");
     // The first row (or group of rows) is on disk: the next sample (or group) has just started and needs ~0.3 s.
     ASSERT_TRUE(wait_for([&] { return lines_of(partial) >= 2; }));
+    // A group's rows reach the file one write each: the count is taken once no
+    // row has come for 0.1 s (the next group needs at least ~0.3 s).
     rows_at_signal = lines_of(partial);
+    for (int i = 0; i < 100; ++i) {
+      std::this_thread::sleep_for(100ms);
+      const std::size_t now = lines_of(partial);
+      if (now == rows_at_signal) break;
+      rows_at_signal = now;
+    }
     p.signal(SIGINT);
     ASSERT_TRUE(wait_for([&] { return p.err().find("stopping:") != std::string::npos; })) << p.err();
     p.signal(SIGINT);
