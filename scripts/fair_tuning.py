@@ -1,13 +1,15 @@
 """Tables and figure of docs/TUNING.md's fair comparison from scripts/fair_tuning.sh's folder.
 
-python3 scripts/fair_tuning.py OUT CONTROLLER...   (standard library only)
+python3 scripts/fair_tuning.py OUT [--campaign-only] CONTROLLER...   (standard library only)
 
 Writes OUT/tuned_mc.yaml (the seed-1 gains of every controller on 1000 new robots,
-campaign seed 2), OUT/tables.md, and OUT/pareto_fair.png (gnuplot) when the
-NSGA-II fronts are there. Run it again after `biped mc OUT/tuned_mc.yaml --out
-OUT/validation` for the out-of-sample table.
+campaign seed 2; with --campaign-only nothing else), OUT/tables.md, and
+OUT/pareto_fair.png (gnuplot) when the NSGA-II fronts are there. The
+out-of-sample table needs `biped mc OUT/tuned_mc.yaml --out OUT/validation` to
+have finished on the current tuned_mc.yaml; without it the exit code is 1.
 """
 import csv
+import hashlib
 import json
 import math
 import os
@@ -81,10 +83,27 @@ def percentile(sorted_v, p):
     return sorted_v[lo] + (h - lo) * (sorted_v[hi] - sorted_v[lo])
 
 
+def validation_rows_path(out):
+    """OUT/validation/samples.csv when it is the finished campaign of the current OUT/tuned_mc.yaml, else None.
+
+    A stopped validation, or one of earlier tuned gains, must not be reported as this one's."""
+    folder = os.path.join(out, "validation")
+    try:
+        with open(os.path.join(folder, "summary.json")) as f:
+            c = json.load(f)["campaign"]
+        with open(os.path.join(out, "tuned_mc.yaml"), "rb") as f:
+            sha = hashlib.sha256(f.read()).hexdigest()
+    except (OSError, KeyError, ValueError):
+        return None
+    if c.get("status") != "complete" or c.get("file_sha256") != sha:
+        return None
+    return os.path.join(folder, "samples.csv")
+
+
 def validation_table(out, controllers):
-    path = os.path.join(out, "validation", "samples.csv")
-    if not os.path.exists(path):
-        return "(run `biped mc OUT/tuned_mc.yaml --out OUT/validation` first)"
+    path = validation_rows_path(out)
+    if path is None:
+        return None
     with open(path) as f:
         rows = list(csv.DictReader(f))
     table = ["| controller | completed, contact valid (95 % CI) | within 150 N m | max error p50 | p95 | worst | peak torque p95 | worst |",
@@ -148,9 +167,23 @@ def pareto_figure(out, controllers):
 
 def main():
     out, controllers = sys.argv[1], sys.argv[2:]
+    if controllers and controllers[0] == "--campaign-only":  # the first step: tuned_mc.yaml, before the validation
+        tuned_campaign(out, controllers[1:])
+        return 0
     tuned_campaign(out, controllers)
-    parts = ["## PSO, budget 200 (192 evaluations), p95 of max error over the 32 robots", seeds_table(out, controllers),
-             "## The seed-1 gains on 1000 new robots (campaign seed 2)", validation_table(out, controllers)]
+    s = summary(os.path.join(out, f"pso_{controllers[0]}_seed1"))
+    validation = validation_table(out, controllers)
+    if validation is None:
+        print(f"fair_tuning.py: {out}/validation holds no finished campaign of {out}/tuned_mc.yaml: "
+              f"run `biped mc {out}/tuned_mc.yaml --out {out}/validation` (scripts/fair_tuning.sh does)", file=sys.stderr)
+    runs = "?"
+    if validation is not None:
+        with open(os.path.join(out, "validation", "summary.json")) as f:
+            runs = json.load(f)["campaign"]["samples_done"]
+    parts = [f"## PSO, budget {s['budget']} ({s['evaluations']} evaluations), p95 of max error over the {s['robots']} robots",
+             seeds_table(out, controllers)]
+    if validation is not None:
+        parts += [f"## The seed-1 gains on {runs} new robots (campaign seed 2)", validation]
     if all(os.path.exists(os.path.join(out, f"nsga2_{c}", "pareto.csv")) for c in controllers):
         parts += ["## NSGA-II fronts: the lowest p95 max error within a p95 chattering budget", pareto_table(out, controllers)]
         pareto_figure(out, controllers)
@@ -158,7 +191,8 @@ def main():
     with open(os.path.join(out, "tables.md"), "w") as f:
         f.write(text)
     print(text)
+    return 0 if validation is not None else 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -218,7 +218,7 @@ class CampaignCli : public ::testing::Test {
 
   // After a graceful stop: samples.csv is a prefix of the reference, the summary says so.
   static void expect_interrupted_prefix(const fs::path& out) {
-    EXPECT_EQ(names_in(out), (std::vector<std::string>{"resume.json", "samples.csv", "summary.json"}));
+    EXPECT_EQ(names_in(out), (std::vector<std::string>{".biped-outputs.json", "resume.json", "samples.csv", "summary.json"}));
     const auto s = summary_of(out);
     EXPECT_EQ(s["campaign"]["status"], "interrupted");
     const std::uint64_t done = s["campaign"]["samples_done"];
@@ -254,7 +254,7 @@ TEST_F(CampaignCli, SigintThenResumeEqualsAnUninterruptedRun) {
   // A new campaign into this folder would lose the work: refused, with the way on.
   const Result again = run({"mc", file("short"), "--no-plots", "--out", out}, root_ / "again");
   EXPECT_EQ(again.code, 2);
-  EXPECT_NE(again.err.find("holds an unfinished campaign (status interrupted): continue it with `biped mc --resume " + out),
+  EXPECT_NE(again.err.find("holds an unfinished Monte Carlo campaign (status interrupted) written by biped mc: continue it with `biped mc --resume " + out),
             std::string::npos)
       << again.err;
   // Resumed on another thread count: the same bytes and the same statistics.
@@ -301,7 +301,7 @@ TEST_F(CampaignCli, SecondSigintExitsAtOnceAndResumeDropsACutLine) {
   // It did not wait for sample 1 to end (a graceful stop would have written
   // samples.csv and summary.json), and left only complete files under final
   // names: the rows stay in the in-progress file.
-  EXPECT_EQ(names_in(out), (std::vector<std::string>{"resume.json", "samples.partial.csv"}));
+  EXPECT_EQ(names_in(out), (std::vector<std::string>{".biped-outputs.json", "resume.json", "samples.partial.csv"}));
   EXPECT_EQ(lines_of(partial), rows_at_signal);
   EXPECT_LT(rows_at_signal, 9u);
   // A process killed while writing leaves half a line: resume drops it and redoes that sample.
@@ -379,12 +379,14 @@ TEST_F(CampaignCli, OutputFolderIsCheckedFirstAndOldOutputsCleared) {
   EXPECT_FALSE(fs::exists(out / "figures" / "max_abs_error_0.png"));
   EXPECT_EQ(slurp(out / "notes.txt"), "mine");
   EXPECT_EQ(lines_of(out / "samples.csv"), 3u);
-  // Another command's summary.json (no resume.json) is just replaced.
+  // Another command's folder (a run's summary.json) is refused, and nothing in it is touched.
   const fs::path runlike = root_ / "runlike";
   fs::create_directories(runlike);
   write(runlike / "summary.json", "{\"scenario\": \"paper\"}\n");
-  ASSERT_EQ(run({"mc", file("tiny"), "--runs", "2", "--no-plots", "--out", runlike.string()}, root_ / "runlike").code, 0);
-  EXPECT_EQ(summary_of(runlike)["campaign"]["status"], "complete");
+  const Result refused = run({"mc", file("tiny"), "--runs", "2", "--no-plots", "--out", runlike.string()}, root_ / "runlike");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("holds a run's outputs; biped mc writes a Monte Carlo campaign"), std::string::npos) << refused.err;
+  EXPECT_EQ(slurp(runlike / "summary.json"), "{\"scenario\": \"paper\"}\n");
 }
 
 TEST_F(CampaignCli, OneCompletedRunHasNoSpread) {

@@ -160,3 +160,29 @@ TEST(CliCompare, BadCombinationsAreNamed) {
   EXPECT_FALSE(fs::exists(dir / "bad"));
   fs::remove_all(dir);
 }
+
+// A controller whose run goes non-finite in its first step has no metrics to
+// compare: its row says when it ended and why, with "—" (null) where a completed
+// run has numbers, and it is no point of the error-vs-chattering figure (it once
+// showed max error 0, chattering 0, contact valid and swing foot clear).
+TEST(CliCompare, ARunThatFailedHasNoMetricsInTheTable) {
+  const fs::path dir = fresh_test_dir("compare_failed");
+  std::ofstream(dir / "blowup.yaml") << "name: blowup\nsim: {duration_s: 0.05}\ncontrollers:\n"
+                                        "  - {name: ctc, kind: ctc}\n"
+                                        "  - {name: st, kind: super_twisting, super_twisting: {k1: 1e300}}\n";
+  const auto r = run_cli({"compare", (dir / "blowup.yaml").string(), "--out", (dir / "cmp").string(), "--no-plots"});
+  EXPECT_EQ(r.code, 1) << r.err << r.out;  // a run failed
+  const std::string md = slurp(dir / "cmp" / "benchmark.md");
+  EXPECT_NE(md.find("| blowup | st | continuous | non_finite at t = "), std::string::npos) << md;
+  EXPECT_NE(md.find("| — | — | — | — | — | — | — | — | — | — |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| blowup | ctc | continuous | completed | "), std::string::npos) << md;
+  const auto j = nlohmann::json::parse(slurp(dir / "cmp" / "benchmark.json"));
+  ASSERT_EQ(j["rows"].size(), 2u);
+  const auto& st = j["rows"][1];
+  EXPECT_EQ(st["status"], "non_finite");
+  EXPECT_FALSE(st["reason"].get<std::string>().empty());
+  for (const char* k : {"max_abs_error_rad", "chattering_Nm", "peak_torque_Nm", "energy_J", "contact_valid", "swing_foot_clear"})
+    EXPECT_TRUE(st[k].is_null()) << k << " = " << st[k];
+  EXPECT_TRUE(j["rows"][0]["max_abs_error_rad"].is_number());
+  fs::remove_all(dir);
+}

@@ -92,16 +92,18 @@ TEST_F(OutputOwnership, AnotherCommandInTheSameFolderReplacesTheRun) {
   EXPECT_TRUE(exists("dir/after/mine.txt"));
 }
 
-TEST_F(OutputOwnership, ACampaignsFiguresGoWhenARunReplacesIt) {
+TEST_F(OutputOwnership, ARunDoesNotReplaceACampaign) {
   std::ofstream(root_ / "mc.yaml") << "name: mc\ncampaign: {runs: 2, seed: 1}\n"
                                       "uncertainty:\n  torso_mass_amplitude: {uniform: [0.0, 0.4]}\n"
                                       "sim: {duration_s: 0.05}\ncontrollers:\n  - {name: ctc, kind: ctc}\n";
   ASSERT_EQ(cli({"mc", "mc.yaml", "--runs", "2", "--threads", "1", "--out", "dir"}).code, 0);
   ASSERT_TRUE(exists("dir/figures/max_abs_error_0.png"));
-  ASSERT_EQ(cli({"run", "one.yaml", "--out", "dir"}).code, 0);
-  EXPECT_FALSE(exists("dir/figures/max_abs_error_0.png"));
-  EXPECT_FALSE(exists("dir/figures/max_abs_error_0.gp"));
-  EXPECT_TRUE(exists("dir/figures/fig5_tracking.png"));
+  const auto r = cli({"run", "one.yaml", "--out", "dir"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--out dir: holds a Monte Carlo campaign written by biped mc"), std::string::npos) << r.err;
+  EXPECT_TRUE(exists("dir/figures/max_abs_error_0.png"));
+  EXPECT_TRUE(exists("dir/samples.csv"));
+  EXPECT_FALSE(exists("dir/ctc.csv"));
 }
 
 TEST_F(OutputOwnership, OnlyFilesInsideTheFolderAreEverRemoved) {

@@ -275,18 +275,58 @@ TEST(TuneOutput, HistoryReadsBackExactly) {
   const tune::TuneResult r = tune::run_tune(tune::Evaluator(p, 2), {});
   const fs::path dir = fs::temp_directory_path() / ("biped-tune-history-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::string text = tune::history_header(p.spec);
-  for (std::size_t i = 0; i < r.history.size(); ++i) text += tune::history_row(i, r.history[i], 0.0);
+  std::string text = tune::history_header(p.spec), chain = tune::history_chain_start(p.spec);
+  double best = std::nan("");
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    if (r.history[i].feasible && !(best <= r.history[i].cost())) best = r.history[i].cost();
+    text += tune::history_row(i, r.history[i], best, chain);
+  }
   std::ofstream(dir / "h.csv") << text << "31,1,2";  // a row cut by a hard stop: dropped
-  std::uint64_t bytes = 0;
-  EXPECT_TRUE(bitwise_equal(tune::read_history(dir / "h.csv", p.spec, &bytes), r.history));
-  EXPECT_EQ(bytes, text.size());
-  std::ofstream(dir / "bad.csv") << tune::history_header(p.spec) << "0,1,x,3,1,0,0,\n";
-  try {
-    tune::read_history(dir / "bad.csv", p.spec);
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv:2: not a finite number: 'x'"), std::string::npos) << e.what();
+  const tune::History h = tune::read_history(dir / "h.csv", p.spec, 32);
+  EXPECT_TRUE(bitwise_equal(h.rows, r.history));
+  EXPECT_EQ(h.complete_bytes, text.size());
+  EXPECT_EQ(h.chain, chain);
+  const auto refused = [&](const std::string& content, std::uint64_t max_rows = 32) -> std::string {
+    std::ofstream(dir / "bad.csv", std::ios::trunc) << content;
+    try {
+      tune::read_history(dir / "bad.csv", p.spec, max_rows);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_NE(refused(text, 31).find("bad.csv:33: more rows than the 31 evaluations"), std::string::npos);
+  // Any edit breaks the check chain at the edited row: the cost of the last row, an early row's gains.
+  const std::size_t last = text.rfind('\n', text.size() - 2) + 1;
+  std::string edited = text;
+  edited.replace(edited.find(',', edited.find(',', last) + 1) + 1, 1, "9");
+  EXPECT_NE(refused(edited).find("bad.csv:33: the row is not what biped tune wrote"), std::string::npos) << refused(edited);
+  edited = text;
+  const std::size_t row3 = edited.find("\n2,") + 1;
+  edited.replace(edited.find(',', row3) + 1, 1, "7");
+  EXPECT_NE(refused(edited).find("bad.csv:4: the row is not what biped tune wrote"), std::string::npos) << refused(edited);
+  // Rows whose check is right (the documented chain) but whose fields are not biped's: each named.
+  const auto one_row = [&](const std::string& fields) {
+    const std::string check = campaign::sha256_hex(tune::history_chain_start(p.spec) + "\n" + fields).substr(0, 16);
+    return tune::history_header(p.spec) + fields + "," + check + "\n";
+  };
+  const std::string good = text.substr(tune::history_header(p.spec).size(), text.find('\n', tune::history_header(p.spec).size()) -
+                                                                            tune::history_header(p.spec).size());
+  EXPECT_EQ(refused(one_row(good.substr(0, good.rfind(',')))), "accepted");
+  EXPECT_NE(refused(one_row("0,1,x,3,1,0,nan,")).find("bad.csv:2: not a finite number: 'x'"), std::string::npos);
+  EXPECT_NE(refused(one_row("0,1000,500,0.5,0,-1,nan,")).find("violating_robots must be an integer in 0..4, got '-1'"),
+            std::string::npos)
+      << refused(one_row("0,1000,500,0.5,0,-1,nan,"));
+  EXPECT_NE(refused(one_row("0,1000,500,0.5,1,0,0.25,")).find("best_cost is not the lowest"), std::string::npos);
+  EXPECT_NE(refused(one_row("0,1000,500,0.5,1,2,0.5,")).find("feasible and violating_robots disagree"), std::string::npos);
+  fs::create_directories(dir / "folder");
+  for (const fs::path& not_a_file : {dir / "folder", fs::path("/dev/zero")}) {
+    try {
+      tune::read_history(not_a_file, p.spec, 32);
+      ADD_FAILURE() << not_a_file;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
+    }
   }
   fs::remove_all(dir);
 }
@@ -343,7 +383,7 @@ TEST(TuneCli, BestYamlReproducesTheBestCostAndResumeContinues) {
   EXPECT_NE(asrun.err.find("a tune file (it has tune:): run it with biped tune"), std::string::npos) << asrun.err;
   const auto missing = run_cli({"tune", "--resume", (dir / "nowhere").string()});
   EXPECT_EQ(missing.code, 2);
-  EXPECT_NE(missing.err.find("no resume.json there"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("nowhere: no such folder"), std::string::npos) << missing.err;
   const auto small = run_cli({"tune", (dir / "t.yaml").string(), "--budget", "5", "--out", (dir / "s").string()});
   EXPECT_EQ(small.code, 2);
   EXPECT_NE(small.err.find("--budget: must be at least 2 x population = 16"), std::string::npos) << small.err;

@@ -523,6 +523,9 @@ TEST(Walking, InvalidImpactEndsTheWalkWithoutAnUnfinishedStep) {
   ASSERT_EQ(r.status, WalkStatus::InvalidImpact) << r.reason;
   ASSERT_EQ(r.steps.size(), 1u);
   EXPECT_FALSE(r.steps[0].impact_valid);
+  // The reason says why (it was once empty: the step was cleared before it was formatted).
+  EXPECT_NE(r.reason.find("(step 0): landing foot would slip: |F_x| / F_y = "), std::string::npos) << r.reason;
+  EXPECT_EQ(r.reason.substr(r.reason.find("(step 0): ") + 10), r.steps[0].impact_problem);
   EXPECT_FALSE(r.unfinished.has_value());
   const WalkContact c = r.contact();
   for (std::size_t k = 1; k < c.steps_with_violation.size(); ++k)

@@ -19,6 +19,7 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/scenario/walk_scenario.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -43,6 +44,10 @@ std::vector<Input> load_inputs(const CompareOpts& o, std::uint64_t& runs_of_camp
   std::vector<Input> in;
   for (const auto& f : o.files) {
     const YAML::Node root = io::load_yaml_file(f);
+    if (root.IsMap() && root["tune"])
+      throw std::invalid_argument(fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}`, then compare "
+                                              "its best.yaml (docs/TUNING.md)",
+                                              io::display_path(f), io::display_path(f)));
     Input i{f, "", Scenario{}};
     if (root.IsMap() && root["campaign"]) {
       campaign::Campaign c = campaign::load_campaign_file(f);
@@ -99,7 +104,7 @@ int run_compare(const CompareOpts& o) {
   std::uint64_t runs = 0;
   const std::vector<Input> inputs = load_inputs(o, runs);
   const fs::path dir = o.out;
-  io::prepare_output_dir(dir);
+  io::claim_output_dir(dir, io::FolderKind::Compare, "biped compare");
   std::vector<std::string> planned{"benchmark.md", "benchmark.json"};
   bool any_campaign = false, any_figure_point = false;
   for (const auto& i : inputs) {
@@ -117,11 +122,13 @@ int run_compare(const CompareOpts& o) {
     if (any_campaign)
       for (const char* f : {"campaign_success.dat", "campaign_success.gp", "campaign_success.png"}) planned.emplace_back(f);
   }
+  // Every campaign's folder is claimed before any is cleared: an unfinished campaign of biped mc, or another
+  // command's outputs, under one of their names stops the comparison with nothing removed.
   for (const auto& i : inputs)
-    if (std::holds_alternative<campaign::Campaign>(i.what)) {
-      io::prepare_output_dir(dir / (i.name + "_mc"));
-      campaign::clear_campaign_outputs(dir / (i.name + "_mc"));
-    }
+    if (std::holds_alternative<campaign::Campaign>(i.what))
+      io::claim_output_dir(dir / (i.name + "_mc"), io::FolderKind::Campaign, "biped compare");
+  for (const auto& i : inputs)
+    if (std::holds_alternative<campaign::Campaign>(i.what)) campaign::clear_campaign_outputs(dir / (i.name + "_mc"));
   io::start_outputs(dir, planned);
 
   std::vector<BenchmarkRow> single;

@@ -25,6 +25,7 @@
 #include "biped/io/output.hpp"
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 #include "stop_signals.hpp"
 
@@ -68,11 +69,11 @@ int run_one_walk_sample(const campaign::Campaign& c, const McOpts& o, std::uint6
   std::vector<campaign::SampledValue> values;
   WalkScenario sc = campaign::sample_walk_scenario(c, k, &values);
   const fs::path dir = o.out.empty() ? fs::path("out") / fmt::format("{}_sample_{}", sc.name, k) : fs::path(o.out);
-  io::prepare_output_dir(dir);
+  io::claim_output_dir(dir, io::FolderKind::Run, "biped mc --sample");
   sc.walk.record = true;
   std::cout << fmt::format("sample {} of {} (seed {}):\n", k, io::display_path(o.file), c.seed);
   for (const auto& v : values) std::cout << fmt::format("  {} = {}\n", v.path, v.value);
-  return walk_each_controller(sc, dir, true, true) ? kExitOk : kExitRunFailed;
+  return walk_each_controller(sc, dir, true, true, o.plots) ? kExitOk : kExitRunFailed;
 }
 
 int run_one_sample(const campaign::Campaign& c, const McOpts& o, std::uint64_t k) {
@@ -80,7 +81,7 @@ int run_one_sample(const campaign::Campaign& c, const McOpts& o, std::uint64_t k
   std::vector<campaign::SampledValue> values;
   const Scenario sc = campaign::sample_scenario(c, k, &values);
   const fs::path dir = o.out.empty() ? fs::path("out") / fmt::format("{}_sample_{}", sc.name, k) : fs::path(o.out);
-  io::prepare_output_dir(dir);
+  io::claim_output_dir(dir, io::FolderKind::Run, "biped mc --sample");
   const ScenarioResult result = run_scenario(sc);
   nlohmann::ordered_json extra;
   extra["campaign_file"] = o.file;
@@ -102,17 +103,6 @@ int run_one_sample(const campaign::Campaign& c, const McOpts& o, std::uint64_t k
   }
   std::cout << "wrote " << files.size() + 1 << " files to " << io::display_path(dir) << "/\n";
   return result.all_completed() ? kExitOk : kExitRunFailed;
-}
-
-// A new campaign never mixes its files with another's: an unfinished campaign
-// in the folder is kept (continue it with --resume), anything else of ours is
-// removed before the first sample (other files are left alone).
-void claim_campaign_dir(const fs::path& dir) {
-  if (const std::string status = campaign::unfinished_campaign(dir); !status.empty())
-    throw std::invalid_argument(fmt::format(
-        "{}: holds an unfinished campaign ({}): continue it with `biped mc --resume {}`, or choose another --out folder",
-        io::display_path(dir), status, io::display_path(dir)));
-  campaign::clear_campaign_outputs(dir);
 }
 
 void print_failures(const nlohmann::ordered_json& statistics) {
@@ -196,8 +186,11 @@ int run_mc(const McOpts& o) {
   ro.threads = thread_count(o.threads);
   const std::string name = campaign::campaign_name(c);
   const fs::path dir = o.out.empty() ? fs::path("out") / (name + "_mc") : fs::path(o.out);
-  io::prepare_output_dir(dir);  // before any sample: a bad folder fails now, not after the campaign
-  claim_campaign_dir(dir);
+  // Before any sample: a bad folder fails now, not after the campaign. A new campaign never mixes its files
+  // with another's: an unfinished campaign or another command's folder is refused (io/output_folder.hpp),
+  // an earlier campaign's files are removed (other files are left alone).
+  io::claim_output_dir(dir, io::FolderKind::Campaign, "biped mc");
+  campaign::clear_campaign_outputs(dir);
 
   campaign::CampaignMeta meta = campaign::campaign_meta(c, o.file, name, runs, ro.shard);
   meta.file_path = fs::canonical(o.file).string();
@@ -228,6 +221,7 @@ int resume_mc(const McOpts& o) {
                                 io::display_path(fs::path(o.resume) / campaign::kResumeFile));
   const fs::path dir(o.resume);
   const std::string rfile = io::display_path(dir / campaign::kResumeFile);
+  io::require_resumable(dir, io::FolderKind::Campaign, "biped mc");
   if (!fs::exists(dir / campaign::kResumeFile))
     throw std::invalid_argument(fmt::format("--resume {}: no {} there: not a folder written by biped mc", io::display_path(dir),
                                             campaign::kResumeFile));
@@ -253,6 +247,12 @@ int resume_mc(const McOpts& o) {
   meta.file_sha256 = sha;
 
   const fs::path partial = dir / campaign::kPartialSamplesFile, samples = dir / campaign::kSamplesFile;
+  for (const fs::path& f : {partial, samples}) {  // a device or pipe under their names is no campaign's rows
+    std::error_code ec;
+    const auto st = fs::symlink_status(f, ec);
+    if (fs::exists(st) && !fs::is_regular_file(st))
+      throw std::invalid_argument(io::display_path(f) + ": is not a regular file (a link, device or pipe cannot be a campaign's rows)");
+  }
   const std::string status = campaign::campaign_status(dir);
   if (!fs::exists(partial)) {
     if (status == "complete") {

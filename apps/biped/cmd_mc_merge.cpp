@@ -16,6 +16,7 @@
 #include "biped/campaign/campaign_figures.hpp"
 #include "biped/campaign/shard_summary.hpp"
 #include "biped/io/output.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -148,10 +149,7 @@ int run_merge(const MergeOpts& o) {
   meta.engine = "merged";  // each shard's summary.json says how its samples ran
   std::vector<ShardInput> in = open_shards(o, meta);
   const fs::path dir(o.out);
-  io::prepare_output_dir(dir);
-  if (const std::string status = campaign::unfinished_campaign(dir); !status.empty())
-    throw std::invalid_argument(fmt::format("--out {}: holds an unfinished campaign ({}; biped mc --resume {}): choose another folder",
-                                            o.out, status, o.out));
+  io::claim_output_dir(dir, io::FolderKind::Campaign, "biped mc-merge");
   campaign::clear_campaign_outputs(dir);
   std::uint64_t rows = 0;
   {

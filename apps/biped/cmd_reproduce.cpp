@@ -7,6 +7,7 @@
 #include "biped/control/registry.hpp"
 #include "biped/scenario/results.hpp"
 #include "biped/sim/scenario.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -46,7 +47,8 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
   if (!sim_mode_from_string(mode, sc.sim.mode))
     throw std::invalid_argument("--mode: must be continuous or sampled, got '" + mode + "'");
   const std::filesystem::path dir = out_dir.empty() ? "out/reproduce-" + mode : out_dir;
-  io::prepare_output_dir(dir);  // before the computing: an unwritable folder fails at once (exit 3)
+  // Before the computing: an unwritable folder fails at once (exit 3), another command's folder is refused (exit 2).
+  io::claim_output_dir(dir, io::FolderKind::Run, "biped reproduce");
   const ScenarioResult result = run_scenario(sc);
   io::start_outputs(dir, io::result_files(result));
   const auto files = io::write_results(dir, result);

@@ -12,6 +12,7 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/scenario/walk_scenario.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -48,6 +49,7 @@ int run_walking_file(const RunOpts& o) {
   a.out = o.out;
   a.out_by_name = true;
   a.overrides = o.overrides;
+  a.plots = o.plots;
   return walk_file(a);
 }
 
@@ -69,7 +71,8 @@ int run_file(const RunOpts& o) {
   // Loading throws io::ScenarioError (an std::invalid_argument): exit 2, nothing written.
   const Scenario sc = io::load_scenario_file(o.file, o.overrides);
   const std::filesystem::path dir = o.out.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(o.out);
-  io::prepare_output_dir(dir);  // before the computing: an unwritable folder fails at once (exit 3)
+  // Before the computing: an unwritable folder fails at once (exit 3), another command's folder is refused (exit 2).
+  io::claim_output_dir(dir, io::FolderKind::Run, "biped run");
   const ScenarioResult result = run_scenario(sc);
 
   nlohmann::ordered_json extra;

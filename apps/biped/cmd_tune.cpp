@@ -16,6 +16,7 @@
 #include "biped/campaign/campaign.hpp"
 #include "biped/io/output.hpp"
 #include "biped/tune/tune_output.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 #include "stop_signals.hpp"
 
@@ -74,9 +75,9 @@ void print_result(const tune::TuneProblem& p, const tune::TuneResult& r, const f
                            io::display_path(dir / tune::kBestFile));
 }
 
-// replay: the rows of history.csv's first keep_bytes bytes (a resumed run appends after them).
-int run_tune_into(const tune::TuneProblem& p, const TuneOpts& o, const fs::path& dir, std::vector<tune::Evaluation> replay,
-                  std::uint64_t keep_bytes, const std::string& sha, std::uint64_t budget, std::uint64_t seed) {
+// replay: the rows of history.csv (a resumed run appends after them); `file` is the tune file as first given.
+int run_tune_into(const tune::TuneProblem& p, const std::string& file, const TuneOpts& o, const fs::path& dir,
+                  tune::History replay, const std::string& sha, std::uint64_t budget, std::uint64_t seed) {
   const unsigned threads = thread_count(o.threads);
   const tune::Evaluator ev(p, threads);
   const tune::TuneSpec& s = p.spec;
@@ -84,11 +85,12 @@ int run_tune_into(const tune::TuneProblem& p, const TuneOpts& o, const fs::path&
   opt.budget = budget;
   opt.seed = seed;
   opt.seed_given = true;
-  opt.replay = std::move(replay);
+  opt.replay = std::move(replay.rows);
 
   const std::uint64_t done_before = opt.replay.size();
-  campaign::FileAppender history(dir / tune::kHistoryFile, keep_bytes);
-  if (keep_bytes == 0) history.append(tune::history_header(s));
+  campaign::FileAppender history(dir / tune::kHistoryFile, replay.complete_bytes);
+  if (replay.complete_bytes == 0) history.append(tune::history_header(s));
+  std::string chain = done_before ? replay.chain : tune::history_chain_start(s);
   double best = std::nan("");
   const bool tty = ::isatty(2) != 0;
   int last_decile = -1;
@@ -97,18 +99,18 @@ int run_tune_into(const tune::TuneProblem& p, const TuneOpts& o, const fs::path&
   opt.on_evaluation = [&](std::uint64_t i, const tune::Evaluation& e, bool replayed) {
     if (e.feasible && !(best <= e.cost())) best = e.cost();
     if (!replayed) {
-      history.append(tune::history_row(i, e, best));
+      history.append(tune::history_row(i, e, best, chain));
       history.flush();
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double rate = el > 0 ? static_cast<double>(i + 1 - std::min(i + 1, done_before)) / el : 0.0;
+    const double rate = el > 0 && i + 1 > done_before ? static_cast<double>(i + 1 - done_before) / el : 0.0;
     if (!StopOnSignals::stopping()) progress(i + 1, total, best, rate, tty, last_decile);
   };
   const StopOnSignals signals("\nbiped tune: stopping after the evaluation in progress (again to exit at once)\n");
   opt.stop = &StopOnSignals::token();
   std::cerr << fmt::format("biped tune: {} ({} parameters) by {} on {} robots of {}, {} evaluations, {} threads{}\n",
                            s.controller, s.parameters.size(), tune::to_string(s.algorithm), s.robots,
-                           io::display_path(o.file.empty() ? p.source : o.file), total, threads,
+                           io::display_path(file), total, threads,
                            done_before ? fmt::format(", replaying {} evaluations", done_before) : "");
   const tune::TuneResult r = tune::run_tune(ev, opt);
   if (tty) std::fprintf(stderr, "\n");
@@ -116,7 +118,7 @@ int run_tune_into(const tune::TuneProblem& p, const TuneOpts& o, const fs::path&
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   tune::TuneMeta meta;
-  meta.file = o.file.empty() ? p.source : o.file;
+  meta.file = file;
   meta.file_sha256 = sha;
   meta.threads = threads;
   meta.wall_time_s = wall;
@@ -147,7 +149,8 @@ int run_tune_into(const tune::TuneProblem& p, const TuneOpts& o, const fs::path&
   std::cout << fmt::format("wrote {}/: history.csv, summary.json{}{} ({:.1f} s, {:.1f} evaluations/s)\n",
                            io::display_path(dir), r.history[r.best].feasible ? ", best.yaml" : "",
                            s.objectives.size() > 1 ? ", pareto.csv" : "", wall,
-                           wall > 0 ? static_cast<double>(r.history.size() - done_before) / wall : 0.0);
+                           wall > 0 && r.history.size() > done_before ? static_cast<double>(r.history.size() - done_before) / wall
+                                                                      : 0.0);
   return r.history[r.best].feasible && figures_ok ? kExitOk : kExitRunFailed;
 }
 
@@ -165,13 +168,14 @@ std::string unhex(const std::string& text, const std::string& where) {
   return out;
 }
 
-void write_resume(const fs::path& dir, const std::string& file, const std::string& sha, std::uint64_t budget,
-                  std::uint64_t seed, const tune::TuneOverrides& ov) {
+// `file` as the user gave it, `path` the file it names (what --resume opens).
+void write_resume(const fs::path& dir, const std::string& file, const std::string& path, const std::string& sha,
+                  std::uint64_t budget, std::uint64_t seed, const tune::TuneOverrides& ov) {
   nlohmann::ordered_json j;
   j["format"] = "biped tune resume 1";
   j["file"] = file;
-  j["path"] = fs::canonical(file).string();  // for a reader (bytes that are not UTF-8 shown as U+FFFD)
-  j["path_hex"] = hex(fs::canonical(file).string());  // what --resume opens
+  j["path"] = fs::canonical(path).string();  // for a reader (bytes that are not UTF-8 shown as U+FFFD)
+  j["path_hex"] = hex(fs::canonical(path).string());  // what --resume opens
   j["sha256"] = sha;
   j["budget"] = budget;
   j["seed"] = seed;
@@ -190,17 +194,29 @@ void clear_tune_outputs(const fs::path& dir) {
   }
 }
 
+// The budget of this session: --budget, else `recorded` (the file's, or resume.json's), checked against the search.
+std::uint64_t session_budget(const tune::TuneProblem& p, const std::string& option, std::uint64_t recorded) {
+  const std::uint64_t budget = option.empty() ? recorded : parse_count("--budget", option, 1, 10000000);
+  if (const std::string why = tune::budget_problem(p.spec, budget, option.empty() ? "the recorded budget" : "--budget");
+      !why.empty())
+    throw std::invalid_argument(why);
+  return budget;
+}
+
+// Everything is checked (the file, the search's preconditions, every robot, the
+// budget, the folder's owner) before the folder is touched.
 int tune_file(const TuneOpts& o) {
   if (o.file.empty()) throw std::invalid_argument("tune: a tune FILE is required (or --resume DIR)");
   const std::string sha = campaign::file_sha256(o.file);
   const tune::TuneProblem p = tune::load_tune_file(o.file, o.overrides);  // ScenarioError: exit 2
-  const std::uint64_t budget = o.budget.empty() ? p.spec.budget : parse_count("--budget", o.budget, 1, 10000000);
+  const std::uint64_t budget = session_budget(p, o.budget, p.spec.budget);
   const std::uint64_t seed = o.seed.empty() ? p.spec.seed : parse_count("--seed", o.seed, 0, UINT64_MAX);
+  (void)thread_count(o.threads);  // a bad value fails now
   const fs::path dir = o.out.empty() ? fs::path("out") / (p.campaign.base.name + "_tune") : fs::path(o.out);
-  io::prepare_output_dir(dir);
+  io::claim_output_dir(dir, io::FolderKind::Tune, "biped tune");  // an unfinished tuning or another command's folder: exit 2
   clear_tune_outputs(dir);
-  write_resume(dir, o.file, sha, budget, seed, o.overrides);
-  return run_tune_into(p, o, dir, {}, 0, sha, budget, seed);
+  write_resume(dir, o.file, o.file, sha, budget, seed, o.overrides);
+  return run_tune_into(p, o.file, o, dir, {}, sha, budget, seed);
 }
 
 int resume_tune(const TuneOpts& o) {
@@ -210,6 +226,7 @@ int resume_tune(const TuneOpts& o) {
                                               io::display_path(fs::path(o.resume) / tune::kResumeFile)));
   const fs::path dir(o.resume);
   const std::string rfile = io::display_path(dir / tune::kResumeFile);
+  io::require_resumable(dir, io::FolderKind::Tune, "biped tune");
   if (!fs::exists(dir / tune::kResumeFile))
     throw std::invalid_argument(fmt::format("--resume {}: no {} there: not a folder written by biped tune",
                                             io::display_path(dir), tune::kResumeFile));
@@ -229,16 +246,28 @@ int resume_tune(const TuneOpts& o) {
     if (!obj.is_string()) throw std::invalid_argument(rfile + ": objectives: not a list of strings");
     run.overrides.objectives.push_back(obj.get<std::string>());
   }
-  const tune::TuneProblem p = tune::load_tune_file(run.file, run.overrides);
+  tune::TuneProblem p = tune::load_tune_file(run.file, run.overrides);
+  const std::string file = campaign::json_string(rec, "file", rfile);  // as first given: best.yaml and summary.json name it
+  p.source = io::display_path(file);
   const std::uint64_t seed = campaign::json_u64(rec, "seed", rfile);
-  const std::uint64_t budget =
-      o.budget.empty() ? campaign::json_u64(rec, "budget", rfile) : parse_count("--budget", o.budget, 1, 10000000);
-  std::vector<tune::Evaluation> replay;
-  std::uint64_t keep = 0;
-  if (fs::exists(dir / tune::kHistoryFile)) replay = tune::read_history(dir / tune::kHistoryFile, p.spec, &keep);
+  const std::uint64_t recorded = campaign::json_u64(rec, "budget", rfile);
+  const std::uint64_t budget = session_budget(p, o.budget, recorded);
+  (void)thread_count(o.threads);
+  const std::uint64_t population = tune::population_of(p.spec);
+  // The history may hold the evaluations of an earlier, larger --budget: every one of them is read.
+  const std::uint64_t most = std::max(tune::planned_evaluations(budget, population),
+                                      tune::planned_evaluations(std::max(budget, recorded), population));
+  tune::History replay;
+  if (fs::exists(fs::symlink_status(dir / tune::kHistoryFile))) replay = tune::read_history(dir / tune::kHistoryFile, p.spec, most);
+  if (replay.rows.size() > tune::planned_evaluations(budget, population))
+    throw std::invalid_argument(fmt::format(
+        "--budget {}: {} holds {} evaluations already, more than this budget buys ({}): give a budget of at least {}, or "
+        "none to go on to the recorded {}",
+        budget, io::display_path(dir / tune::kHistoryFile), replay.rows.size(), tune::planned_evaluations(budget, population),
+        replay.rows.size(), recorded));
   io::prepare_output_dir(dir);
-  write_resume(dir, run.file, sha, budget, seed, run.overrides);
-  return run_tune_into(p, run, dir, std::move(replay), keep, sha, budget, seed);
+  write_resume(dir, file, run.file, sha, budget, seed, run.overrides);
+  return run_tune_into(p, file, run, dir, std::move(replay), sha, budget, seed);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "biped/io/gnuplot.hpp"
 #include "biped/scenario/walk_output.hpp"
 #include "biped/scenario/walk_steps_figure.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -68,7 +69,7 @@ void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
 }
 }  // namespace
 
-bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d, bool write, bool quiet) {
+bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d, bool write, bool quiet, bool plots) {
   // One controller: its files in DIR. Several: DIR/<name>/ each, every one walked
   // on the same robot from the same state, and their per-step comparison in DIR.
   const std::size_t n = sc.controllers.size();
@@ -76,7 +77,8 @@ bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d
   if (comparing) {
     std::vector<std::string> planned;
     for (const auto& c : sc.controllers) planned.push_back(c.name + "/");
-    for (const auto& f : walk_steps_figure_files()) planned.push_back(f);
+    if (plots)
+      for (const auto& f : walk_steps_figure_files()) planned.push_back(f);
     io::start_outputs(d, planned);
     for (const auto& c : sc.controllers) io::prepare_output_dir(d / c.name);
   }
@@ -95,7 +97,7 @@ bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d
       results.push_back(std::move(run.result));
     }
   }
-  if (comparing) {
+  if (comparing && plots) {
     std::vector<WalkCurve> curves;
     for (std::size_t i = 0; i < n; ++i)
       curves.push_back({sc.controllers[i].name, sc.controllers[i].observer_seed().has_value(), &results[i]});
@@ -141,25 +143,27 @@ int walk_file(const WalkArgs& a) {
                                             io::display_path(a.file), sc.controllers.size()));
   const std::string out = a.out_by_name && a.out.empty() ? (std::filesystem::path("out") / sc.name).string() : a.out;
   sc.walk.record = !out.empty();
-  // Before the computing: an unwritable folder fails at once (exit 3).
+  WalkScenario before = sc, after = sc;  // --compare-blend: without the blend (the paper's approach) and with it
+  if (comparing) {
+    before.walk.post_impact_blend_tau = 0.0;
+    after.walk.post_impact_blend_tau = *a.compare;
+    if (const auto p = after.problems(); !p.empty()) throw std::invalid_argument("--compare-blend: " + p.front());
+  }
+  // Before the computing: an unwritable folder fails at once (exit 3), another command's is refused (exit 2).
   const std::filesystem::path d(out);
-  if (!out.empty()) io::prepare_output_dir(d);
+  if (!out.empty()) io::claim_output_dir(d, io::FolderKind::Run, "biped walk");
   if (comparing) {
     io::prepare_output_dir(d / "before");
     io::prepare_output_dir(d / "after");
   }
   auto report = [&](const WalkScenario& c, const WalkResult& r) { report_walk(c, r, a.quiet); };
   if (comparing) {
-    // Before: the scenario without the blend (the paper's approach); after: with it.
-    WalkScenario before = sc, after = sc;
-    before.walk.post_impact_blend_tau = 0.0;
-    after.walk.post_impact_blend_tau = *a.compare;
-    if (const auto p = after.problems(); !p.empty()) throw std::invalid_argument("--compare-blend: " + p.front());
     const WalkRun rb = run_walk(before), ra = run_walk(after);
     report(before, rb.result);
     report(after, ra.result);
-    auto planned = walk_contact_figure_files();
-    planned.insert(planned.begin(), {"before/", "after/"});
+    std::vector<std::string> planned{"before/", "after/"};
+    if (a.plots)
+      for (const auto& f : walk_contact_figure_files()) planned.push_back(f);
     io::start_outputs(d, planned);
     for (const auto& p : write_walk_results(d / "before", before, rb.result)) print_wrote(p);
     for (const auto& p : write_walk_results(d / "after", after, ra.result)) print_wrote(p);
@@ -168,10 +172,10 @@ int walk_file(const WalkArgs& a) {
         fmt::format("{}, {} uncertainty, {} steps: stance contact without / with the post-impact blend", law,
                     sc.uncertainty_preset, sc.walk.max_steps),
         "paper approach (no blend)", fmt::format("post-impact blend over {} of the phase", *a.compare)};
-    print_wrote(write_walk_contact_figure(d, rb.result, ra.result, text, sc.walk.mu));
+    if (a.plots) print_wrote(write_walk_contact_figure(d, rb.result, ra.result, text, sc.walk.mu));
     return rb.result.ok() && ra.result.ok() ? kExitOk : kExitRunFailed;
   }
-  return walk_each_controller(sc, d, !out.empty(), a.quiet) ? kExitOk : kExitRunFailed;
+  return walk_each_controller(sc, d, !out.empty(), a.quiet, a.plots) ? kExitOk : kExitRunFailed;
 }
 
 Command register_walk(CLI::App& root) {
@@ -189,6 +193,8 @@ Command register_walk(CLI::App& root) {
   auto* steps_opt = app->add_option("--steps", *steps, "number of steps, >= 1 (overrides walk.steps)");
   app->add_option("--controller", *kind, "walk only this controller kind: ctc, smc, hybrid_smc, ... (the listed one of that kind, else the first made that kind)");
   app->add_flag("--quiet", *quiet, "summary only, no per-step table");
+  auto plots = std::make_shared<bool>(true);
+  app->add_flag("!--no-plots", *plots, "skip the figures (the per-step comparison of several controllers)");
   app->add_option("--set", *overrides, "override path=value, as for `biped run` (e.g. walk.steps=10, "
                                        "controllers[0].smc.phi=0.05; repeatable)");
   auto* blend_opt = app->add_option("--post-impact-blend", *blend,
@@ -204,6 +210,7 @@ Command register_walk(CLI::App& root) {
             a.kind = *kind;
             a.quiet = *quiet;
             a.overrides = *overrides;
+            a.plots = *plots;
             if (steps_opt->count() > 0) a.steps = *steps;
             if (blend_opt->count() > 0) a.blend = *blend;
             if (compare_opt->count() > 0) a.compare = *compare;

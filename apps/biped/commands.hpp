@@ -67,7 +67,7 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
 struct WalkArgs {
   std::string file, out, kind;
   std::vector<std::string> overrides;  // --set path=value
-  bool out_by_name = false, quiet = false;
+  bool out_by_name = false, quiet = false, plots = true;
   std::optional<int> steps;
   std::optional<double> blend, compare;
 };
@@ -75,7 +75,8 @@ int walk_file(const WalkArgs& a);
 // Walks every controller of sc (one after the other, each on the same robot),
 // prints each walk's table and summary line and, with `write`, its files into
 // dir (several controllers: dir/<name>/ each). True when every walk completed.
-bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& dir, bool write, bool quiet);
+bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& dir, bool write, bool quiet,
+                          bool plots = true);
 
 // `biped mc FILE --out OUT` with the file's runs and seed (and `biped run` on a
 // campaign file); out empty: out/<name>_mc.

@@ -208,6 +208,9 @@ Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source) {
 
 Campaign load_campaign_file(const std::filesystem::path& path) {
   YAML::Node root = io::load_yaml_file(path);
+  if (root.IsMap() && root["tune"])
+    throw std::invalid_argument(fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}` (docs/TUNING.md)",
+                                            io::display_path(path), io::display_path(path)));
   if (root.IsMap() && !root["name"]) root["name"] = io::name_from_file(path);
   return campaign_from_yaml(root, path.string());
 }
@@ -1207,18 +1210,6 @@ std::string campaign_status(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return "";
   return json_string(read_json_file(path), "campaign.status", io::display_path(path));
-}
-
-std::string unfinished_campaign(const std::filesystem::path& dir) {
-  std::error_code ec;
-  if (!std::filesystem::exists(dir / kResumeFile, ec)) return "";  // not written by biped mc
-  try {
-    const std::string status = campaign_status(dir);
-    if (status.empty()) return "no summary.json";
-    return status == "complete" ? "" : "status " + status;
-  } catch (const std::invalid_argument&) {
-    return "summary.json unreadable";
-  }
 }
 
 nlohmann::ordered_json finish_campaign_dir(const std::filesystem::path& dir, const CampaignMeta& meta,

@@ -136,26 +136,39 @@ bool inside_folder(const std::string& rel) {
   return true;
 }
 
-std::vector<std::string> read_manifest(const fs::path& dir) {
-  std::ifstream in(dir / kManifestName, std::ios::binary);
-  if (!in) return {};
-  std::vector<std::string> files;
+}  // namespace
+
+Manifest read_manifest(const fs::path& dir) {
+  Manifest m;
+  const fs::path path = dir / kManifestName;
+  std::error_code ec;
+  // A manifest is small; anything else under its name is not biped's.
+  if (!fs::is_regular_file(fs::symlink_status(path, ec)) || fs::file_size(path, ec) > (16u << 20)) return m;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return m;
   try {
     const auto j = nlohmann::json::parse(in);
     for (const auto& f : j.at("files"))
-      if (f.is_string() && inside_folder(f.get<std::string>())) files.push_back(f.get<std::string>());
+      if (f.is_string() && inside_folder(f.get<std::string>())) m.files.push_back(f.get<std::string>());
+    if (j.contains("kind") && j["kind"].is_string()) m.kind = j["kind"].get<std::string>();
+    if (j.contains("command") && j["command"].is_string()) m.command = j["command"].get<std::string>();
+    m.present = true;
   } catch (const nlohmann::json::exception&) {
-    return {};  // not biped's manifest: nothing is known to be biped's
+    return Manifest{};  // not biped's manifest: nothing is known to be biped's
   }
-  return files;
+  return m;
 }
 
-void write_manifest(const fs::path& dir, const std::vector<std::string>& files) {
+void write_manifest(const fs::path& dir, const Manifest& m) {
   nlohmann::ordered_json j;
   j["about"] = "the files biped wrote into this folder; a new run here removes those it does not rewrite";
-  j["files"] = files;
+  if (!m.kind.empty()) j["kind"] = m.kind;
+  if (!m.command.empty()) j["command"] = m.command;
+  j["files"] = m.files;
   write_file_atomic(dir / kManifestName, json_text(j) + "\n");
 }
+
+namespace {
 
 void append_new(std::vector<std::string>& to, const std::string& f) {
   if (std::find(to.begin(), to.end(), f) == to.end()) to.push_back(f);
@@ -168,7 +181,7 @@ void remove_output(const fs::path& dir, const std::string& rel);
 void remove_subfolder(const fs::path& sub) {
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(sub, ec))) return;
-  for (const auto& f : read_manifest(sub)) remove_output(sub, f);
+  for (const auto& f : read_manifest(sub).files) remove_output(sub, f);
   fs::remove(sub / kManifestName, ec);
   ::rmdir(sub.c_str());  // fails, as it should, when anything else is in it
 }
@@ -189,17 +202,19 @@ void remove_output(const fs::path& dir, const std::string& rel) {
 
 void start_outputs(const fs::path& dir, const std::vector<std::string>& will_write) {
   const std::set<std::string> keep(will_write.begin(), will_write.end());
-  for (const auto& f : read_manifest(dir))
+  Manifest m = read_manifest(dir);
+  for (const auto& f : m.files)
     if (!keep.count(f) || f == "summary.json") remove_output(dir, f);
-  std::vector<std::string> files;
-  for (const auto& f : will_write) append_new(files, f);
-  write_manifest(dir, files);
+  m.files.clear();
+  for (const auto& f : will_write) append_new(m.files, f);
+  write_manifest(dir, m);
 }
 
 void record_outputs(const fs::path& dir, const std::vector<std::string>& files, const std::string& scope) {
   const std::set<std::string> adding(files.begin(), files.end());
+  Manifest m = read_manifest(dir);
   std::vector<std::string> next;
-  for (const auto& f : read_manifest(dir)) {
+  for (const auto& f : m.files) {
     if (!scope.empty() && f.starts_with(scope) && !adding.count(f)) {
       remove_output(dir, f);
       continue;
@@ -207,7 +222,8 @@ void record_outputs(const fs::path& dir, const std::vector<std::string>& files, 
     append_new(next, f);
   }
   for (const auto& f : files) append_new(next, f);
-  write_manifest(dir, next);
+  m.files = std::move(next);
+  write_manifest(dir, m);
 }
 
 std::string json_text(const nlohmann::ordered_json& j, int indent) {

@@ -53,7 +53,7 @@ class Setter final : public Visitor {
  public:
   Setter(const std::vector<std::string>& tokens, std::size_t at, std::string path, double value)
       : t_(tokens), at_(at), path_(std::move(path)), value_(value) {}
-  bool found = false;
+  bool found = false, integer_key = false;
   std::string problem;
 
   void number(const Key& k, double& v, const Range& r) override {
@@ -73,6 +73,7 @@ class Setter final : public Visitor {
   void integer(const Key& k, int& v, long long lo, long long hi) override {
     if (!is(k) || !last()) return;
     found = true;
+    integer_key = true;
     if (value_ != std::floor(value_) || !std::isfinite(value_))
       problem = fmt::format("{}: must be an integer, got '{}'", sub(k), number_text(value_));
     else if (value_ < static_cast<double>(lo) || value_ > static_cast<double>(hi))
@@ -124,6 +125,7 @@ class Setter final : public Visitor {
     Setter s(t_, at, path, value_);
     body(s);
     found = s.found;
+    integer_key = s.integer_key;
     problem = s.problem;
   }
   void controller_at(ControllerSpec& c, std::size_t at, const std::string& path) {
@@ -139,11 +141,12 @@ class Setter final : public Visitor {
 
 }  // namespace
 
-std::string set_number(const Body& body, const std::string& path, double value) {
+std::string set_number(const Body& body, const std::string& path, double value, bool* is_integer) {
   std::vector<std::string> tokens;
   if (!split(path, tokens)) return path + ": not a path of the schema";
   Setter s(tokens, 0, "", value);
   body(s);
+  if (is_integer) *is_integer = s.integer_key;
   if (!s.found) return path + ": not a number key of the schema (only numbers can be sampled)";
   return s.problem;
 }

@@ -24,10 +24,12 @@ namespace {
 // Thrown from inside pagmo's evolve when the stop token is set or the budget is spent.
 struct Stopped {};
 
-// The search's coordinates: log10 of a log-scaled parameter, the value itself otherwise.
+// The search's coordinates: log10 of a log-scaled parameter, the value itself
+// otherwise; an integer parameter is the nearest integer to the search's value.
 double to_search(const Parameter& p, double v) { return p.scale == Scale::Log ? std::log10(v) : v; }
 double from_search(const Parameter& p, double u) {
-  const double v = p.scale == Scale::Log ? std::pow(10.0, u) : u;
+  double v = p.scale == Scale::Log ? std::pow(10.0, u) : u;
+  if (p.integer) v = std::round(v);
   return std::clamp(v, p.min, p.max);  // pow(10, log10(max)) may round past max
 }
 
@@ -134,11 +136,7 @@ TuneResult run_tune(const Evaluator& ev, const TuneOptions& opt) {
   r.budget = opt.budget ? opt.budget : spec.budget;
   r.seed = opt.seed_given ? opt.seed : spec.seed;
   r.population = population_of(spec);
-  if (r.budget < 2 * r.population)
-    throw std::invalid_argument(fmt::format("--budget: must be at least 2 x population = {} (the first population and "
-                                            "one generation), got {}",
-                                            2 * r.population, r.budget));
-  r.history.reserve(r.budget);
+  if (const std::string why = budget_problem(spec, r.budget, "--budget"); !why.empty()) throw std::invalid_argument(why);
 
   auto search = std::make_shared<Search>();
   search->ev = &ev;

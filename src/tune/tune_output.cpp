@@ -29,6 +29,25 @@ std::string field(std::string s) {
   return s;
 }
 
+// A row without its check: index, x, objectives, feasible, violating, best so far, why.
+std::string row_fields(std::uint64_t index, const Evaluation& e, double best_so_far) {
+  std::string r = std::to_string(index);
+  for (const double x : e.x) r += "," + g17(x);
+  for (const double o : e.objectives) r += "," + g17(o);
+  return r + fmt::format(",{},{},{},{}", e.feasible ? 1 : 0, e.violating, g17(best_so_far), field(e.why));
+}
+
+std::string next_check(const std::string& previous, const std::string& fields) {
+  return campaign::sha256_hex(previous + "\n" + fields).substr(0, 16);
+}
+
+// A count as written in history.csv: digits only, at most `max`.
+bool parse_count(const std::string& t, std::uint64_t max, std::uint64_t& out) {
+  if (t.empty() || t.size() > 19 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+  out = std::stoull(t);
+  return out <= max;
+}
+
 nlohmann::ordered_json point_json(const TuneSpec& s, const Evaluation& e) {
   nlohmann::ordered_json j;
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
@@ -47,45 +66,65 @@ nlohmann::ordered_json point_json(const TuneSpec& s, const Evaluation& e) {
 
 }  // namespace
 
-std::string history_header(const TuneSpec& s) {
+std::string history_header(const TuneSpec& s, bool with_check) {
   std::string h = "evaluation";
   for (const auto& p : s.parameters) h += "," + p.key;
   for (const auto& o : s.objectives) h += "," + o.text();
-  return h + ",feasible,violating_robots,best_cost,why\n";
+  return h + ",feasible,violating_robots,best_cost,why" + (with_check ? ",check\n" : "\n");
 }
 
-std::string history_row(std::uint64_t index, const Evaluation& e, double best_so_far) {
-  std::string r = std::to_string(index);
-  for (const double x : e.x) r += "," + g17(x);
-  for (const double o : e.objectives) r += "," + g17(o);
-  return r + fmt::format(",{},{},{},{}\n", e.feasible ? 1 : 0, e.violating, g17(best_so_far), field(e.why));
+std::string history_chain_start(const TuneSpec& s) { return campaign::sha256_hex(history_header(s)).substr(0, 16); }
+
+std::string history_row(std::uint64_t index, const Evaluation& e, double best_so_far, std::string& chain) {
+  const std::string fields = row_fields(index, e, best_so_far);
+  chain = next_check(chain, fields);
+  return fields + "," + chain + "\n";
 }
 
-std::vector<Evaluation> read_history(const std::filesystem::path& path, const TuneSpec& s,
-                                     std::uint64_t* complete_bytes) {
-  std::ifstream in(path, std::ios::binary);
+History read_history(const std::filesystem::path& path, const TuneSpec& s, std::uint64_t max_rows) {
   const std::string file = io::display_path(path);
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!std::filesystem::is_regular_file(st))
+    throw std::invalid_argument(file + (std::filesystem::exists(st) ? ": is not a regular file (a device, pipe or folder "
+                                                                       "cannot be a tuning's history)"
+                                                                     : ": cannot be read"));
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(file + ": cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  constexpr std::size_t kMaxLine = 1u << 16;  // a row is a few hundred bytes; `why` is one message
+  const auto read_line = [&](std::string& line) {  // false at the end or on a line cut by a hard stop
+    line.clear();
+    for (int ch; (ch = in.get()) != EOF;) {
+      if (ch == '\n') return true;
+      line.push_back(static_cast<char>(ch));
+      if (line.size() > kMaxLine) throw std::invalid_argument(fmt::format("{}: a line of more than {} bytes: not a history.csv "
+                                                                          "biped tune wrote", file, kMaxLine));
+    }
+    return false;
+  };
   const std::string header = history_header(s);
-  if (text.compare(0, header.size(), header) != 0)
+  std::string line;
+  if (!read_line(line) || line + "\n" != header)
     throw std::invalid_argument(file + ":1: the columns differ from this tune file's (" + header.substr(0, header.size() - 1) + ")");
-  std::vector<Evaluation> rows;
-  std::size_t pos = header.size();
+  History h;
+  h.complete_bytes = header.size();
+  h.chain = history_chain_start(s);
   const std::size_t np = s.parameters.size(), no = s.objectives.size();
   std::vector<std::string> f;  // a row's fields (field() keeps quotes and commas out of them)
-  for (std::size_t line = 2; pos < text.size(); ++line) {
-    const std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) break;  // a row cut by a hard stop: not a row
-    campaign::split_csv_line(text.substr(pos, end - pos), f);
-    pos = end + 1;
+  double best = std::nan("");
+  for (std::size_t lineno = 2; read_line(line); ++lineno) {
     const auto bad = [&](const std::string& what) {
-      return std::invalid_argument(fmt::format("{}:{}: {}", file, line, what));
+      return std::invalid_argument(fmt::format("{}:{}: {}", file, lineno, what));
     };
-    if (f.size() != 1 + np + no + 4) throw bad(fmt::format("{} fields, expected {}", f.size(), 1 + np + no + 4));
-    if (f[0] != std::to_string(rows.size())) throw bad(fmt::format("evaluation {} where {} was expected", f[0], rows.size()));
+    if (h.rows.size() >= max_rows)
+      throw bad(fmt::format("more rows than the {} evaluations of the tuning's budget", max_rows));
+    campaign::split_csv_line(line, f);
+    if (f.size() != 1 + np + no + 5) throw bad(fmt::format("{} fields, expected {}", f.size(), 1 + np + no + 5));
+    const std::string fields = line.substr(0, line.rfind(','));
+    if (f.back() != next_check(h.chain, fields))
+      throw bad("the row is not what biped tune wrote (its check does not follow from it and the rows before): the file "
+                "was edited; restore it, or start a new tuning in another folder");
+    if (f[0] != std::to_string(h.rows.size())) throw bad(fmt::format("evaluation {} where {} was expected", f[0], h.rows.size()));
     Evaluation e;
     const auto number = [&](const std::string& t) {
       double v = 0;
@@ -97,12 +136,18 @@ std::vector<Evaluation> read_history(const std::filesystem::path& path, const Tu
     const std::string& feas = f[1 + np + no];
     if (feas != "0" && feas != "1") throw bad("feasible must be 0 or 1, got '" + io::yaml::printable(feas) + "'");
     e.feasible = feas == "1";
-    e.violating = static_cast<std::uint64_t>(number(f[2 + np + no]));
+    if (!parse_count(f[2 + np + no], s.robots, e.violating))
+      throw bad(fmt::format("violating_robots must be an integer in 0..{}, got '{}'", s.robots,
+                            io::yaml::printable(f[2 + np + no])));
+    if (e.feasible != (e.violating == 0)) throw bad("feasible and violating_robots disagree");
+    if (e.feasible && !(best <= e.cost())) best = e.cost();
+    if (f[3 + np + no] != g17(best)) throw bad("best_cost is not the lowest feasible cost of the rows so far");
     e.why = f[4 + np + no];
-    rows.push_back(std::move(e));
+    h.rows.push_back(std::move(e));
+    h.chain = f.back();
+    h.complete_bytes += line.size() + 1;
   }
-  if (complete_bytes) *complete_bytes = pos;
-  return rows;
+  return h;
 }
 
 std::string best_yaml_text(const TuneProblem& p, const Evaluator& ev, const std::vector<double>& x) {
@@ -166,8 +211,8 @@ nlohmann::ordered_json summary_json(const TuneProblem& p, const TuneResult& r, c
 }
 
 std::string pareto_csv(const TuneSpec& s, const TuneResult& r) {
-  std::string out = history_header(s);
-  for (const std::size_t i : r.pareto) out += history_row(i, r.history[i], r.history[i].cost());
+  std::string out = history_header(s, /*with_check=*/false);
+  for (const std::size_t i : r.pareto) out += row_fields(i, r.history[i], r.history[i].cost()) + "\n";
   return out;
 }
 

@@ -43,7 +43,7 @@ std::vector<std::string> metric_names() {
 void read_objective(Problems& p, const YAML::Node& n, const std::string& path, std::vector<Objective>& out) {
   std::string text;
   if (!io::yaml::read_string(p, n, path, text)) return;
-  static const std::regex form(R"(^\s*([a-z0-9]+)\s*\(\s*([a-z_]+)(?:\[([0-3])\])?\s*\)\s*$)");
+  static const std::regex form(R"(^\s*([A-Za-z0-9]+)\s*\(\s*([A-Za-z0-9_]+)(?:\[([0-3])\])?\s*\)\s*$)");
   std::smatch m;
   if (!std::regex_match(text, m, form)) {
     p.add(path, "must be STATISTIC(METRIC) or STATISTIC(METRIC[j]), e.g. p95(max_abs_error), got " +
@@ -86,7 +86,12 @@ bool initial_value(const YAML::Node& entry, const std::string& key, double& out,
   int index = -1;
   if (std::regex_match(key, m, item)) {
     base = m[1];
-    index = std::stoi(m[2]);
+    const std::string digits = m[2];
+    if (digits.size() > 6) {  // no list of the schema is that long (and stoi would overflow)
+      why = fmt::format("index {} out of range", digits);
+      return false;
+    }
+    index = std::stoi(digits);
   }
   YAML::Node n = YAML::Clone(entry);
   std::size_t start = 0;
@@ -116,10 +121,10 @@ bool initial_value(const YAML::Node& entry, const std::string& key, double& out,
       return false;
     }
     n = n[static_cast<std::size_t>(index)];
-  } else if (index >= 0) {
+  } else if (index >= 0 && !n.IsScalar()) {
     why = "not a list: drop the [j]";
     return false;
-  }
+  }  // a per-joint list written as one number for all joints: its joint j is that number
   if (!n.IsScalar() || !io::yaml::parse_number(n.Scalar(), out)) {
     why = "not a number key of the controller's parameters";
     return false;
@@ -173,11 +178,16 @@ void read_parameter(Problems& p, const std::string& key, const YAML::Node& n, co
                             par.initial, par.min, par.max));
     return;
   }
-  // Both ends must be values the controller accepts (the schema's own ranges).
+  // Both ends must be values the controller accepts (the schema's own ranges). A
+  // count is searched as a real number and rounded: its bounds must be counts.
   for (const double v : {par.min, par.max}) {
     Scenario sc = base;
-    const std::string problem =
-        schema::set_number([&](schema::Visitor& vis) { schema::describe(vis, sc); }, "controllers[0]." + key, v);
+    const std::string problem = schema::set_number([&](schema::Visitor& vis) { schema::describe(vis, sc); },
+                                                   "controllers[0]." + key, v, &par.integer);
+    if (par.integer && v != std::round(v)) {
+      p.add(path, fmt::format("{} is an integer: min and max must be integers, got min {} and max {}", key, par.min, par.max));
+      return;
+    }
     if (!problem.empty()) {
       p.add(path, problem);
       return;
@@ -256,6 +266,13 @@ std::uint64_t default_population(Algorithm a, std::size_t parameters) {
 }
 std::uint64_t population_of(const TuneSpec& s) {
   return s.population ? s.population : default_population(s.algorithm, s.parameters.size());
+}
+
+std::string budget_problem(const TuneSpec& s, std::uint64_t budget, const std::string& option) {
+  const std::uint64_t pop = population_of(s);
+  if (budget >= 2 * pop) return "";
+  return fmt::format("{}: must be at least 2 x population = {} (the first population and one generation), got {}", option,
+                     2 * pop, budget);
 }
 
 bool is_tune_file(const YAML::Node& root) { return root.IsMap() && root["tune"].IsDefined(); }
@@ -358,12 +375,28 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
     p.add(r.sub("objectives"), fmt::format("{} objectives need algorithm nsga2; {} minimises one", s.objectives.size(),
                                            to_string(s.algorithm)));
   if (s.objectives.size() > 3) p.add(r.sub("objectives"), "at most 3 objectives");
-  if (multi_objective(s.algorithm) && s.population % 4 != 0)
-    p.add(r.sub("population"), fmt::format("must be a multiple of 4 for nsga2, got {}", s.population));
+  if (multi_objective(s.algorithm) && s.objectives.size() < 2)
+    p.add(r.sub("objectives"), "nsga2 finds the Pareto front of 2 or 3 objectives; with one objective use pso, cmaes or sade");
+  // pagmo2's own preconditions on the population (checked in its evolve(), after the first population has run).
+  const std::uint64_t pop = population_of(s);
+  const std::uint64_t least = s.algorithm == Algorithm::Sade ? 7 : s.algorithm == Algorithm::Cmaes ? 5
+                              : s.algorithm == Algorithm::Nsga2 ? 8 : 4;
+  if (pop < least)
+    p.add(r.sub("population"), fmt::format("{} needs a population of at least {}, got {}", to_string(s.algorithm), least, pop));
+  else if (multi_objective(s.algorithm) && pop % 4 != 0)
+    p.add(r.sub("population"), fmt::format("must be a multiple of 4 for nsga2, got {}", pop));
   p.throw_if_any(source);
-  if (s.budget < 2 * population_of(s))
-    p.add(r.sub("budget"), fmt::format("must be at least 2 x population = {} (the first population and one generation), got {}",
-                                       2 * population_of(s), s.budget));
+  if (const std::string why = budget_problem(s, s.budget, r.sub("budget")); !why.empty()) p.add_line(why);
+  // Every robot's draw, not only sample 0's: an invalid robot would make every candidate infeasible.
+  for (std::uint64_t k = 1; k < s.robots && p.count() < 10; ++k) {
+    try {
+      (void)campaign::sample_scenario(tp.campaign, k);
+    } catch (const io::ScenarioError& e) {
+      for (const auto& line : e.problems()) p.add(fmt::format("tune.robots: robot {} (campaign sample {})", k, k), line);
+    } catch (const std::invalid_argument& e) {
+      p.add(fmt::format("tune.robots: robot {} (campaign sample {})", k, k), e.what());
+    }
+  }
   p.throw_if_any(source);
   return tp;
 }

@@ -494,10 +494,10 @@ struct Walker::Impl {
     cur.tracking = step_metrics.result();
     res.steps.push_back(cur);
     if (!cur.impact_valid && o.stop_on_invalid_impact) {
+      // The reason first: new_step() clears the step in progress, its impact_problem included.
+      const std::string reason = fmt::format("impact at t = {:.6f} s (step {}): {}", te, step, cur.impact_problem);
       new_step();  // the step is complete (in res.steps): nothing is in progress
-      return finish(WalkStatus::InvalidImpact,
-                    fmt::format("impact at t = {:.6f} s (step {}): {}", te, step, cur.impact_problem), &tr.q_plus,
-                    &tr.dq_plus);
+      return finish(WalkStatus::InvalidImpact, reason, &tr.q_plus, &tr.dq_plus);
     }
     if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
     xs += pfoot[0];

@@ -296,9 +296,6 @@ double json_double(const nlohmann::ordered_json& root, const std::string& key, c
 std::string json_string(const nlohmann::ordered_json& root, const std::string& key, const std::string& file);
 // The campaign.status of dir/summary.json, "" when dir has no summary.json.
 std::string campaign_status(const std::filesystem::path& dir);
-// Why dir holds a campaign that --resume could still finish ("status interrupted",
-// "no summary.json", "summary.json unreadable"); "" when it holds none.
-std::string unfinished_campaign(const std::filesystem::path& dir);
 
 // The end of a campaign session (mc, mc --resume, mc-merge): statistics from
 // dir/samples.partial.csv, which is then renamed to samples.csv, and summary.json

@@ -46,8 +46,17 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 // directory. Throws OutputError naming the first path that fails and why.
 void prepare_output_dir(const std::filesystem::path& dir);
 
-// The manifest of an output folder: {"files": [paths relative to the folder]}.
+// The manifest of an output folder: {"kind", "command", "files": [paths relative
+// to the folder]}; kind and command say which command wrote the folder
+// (io/output_folder.hpp), empty in folders written before they were recorded.
 inline constexpr const char* kManifestName = ".biped-outputs.json";
+struct Manifest {
+  bool present = false;  // dir holds a manifest biped can read
+  std::string kind, command;
+  std::vector<std::string> files;
+};
+Manifest read_manifest(const std::filesystem::path& dir);
+void write_manifest(const std::filesystem::path& dir, const Manifest& m);
 
 // Before a run writes into `dir` (already prepared): removes the files that
 // dir's manifest lists and `will_write` does not name, and the previous

@@ -13,8 +13,13 @@ namespace biped {
 
 // One controller on one scenario. Per-joint metrics are reduced to their worst
 // joint (max over joints 1..4); ISE, ITAE and energy are sums over the joints.
+// A run that did not complete has no metrics to compare (its metric fields are
+// NaN: "—" in the table, null in the JSON), only its status, end time and reason;
+// its contact is "VIOLATED" when it was, else unknown.
 struct BenchmarkRow {
-  std::string scenario, file, controller, kind, mode, status;
+  std::string scenario, file, controller, kind, mode, status, reason;
+  bool completed = false;
+  double end_time_s = 0;
   double max_error = 0, rms_error = 0, final_error = 0;  // rad, worst joint
   double ise = 0, itae = 0;                              // rad^2 s, rad s^2
   double peak_torque = 0, chattering = 0;                // N m, worst joint

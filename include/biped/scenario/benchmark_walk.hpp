@@ -19,7 +19,8 @@ struct WalkBenchmarkRow {
   bool contact_valid = false;
   double min_normal_force_N = 0, max_friction_ratio = 0, max_energy_lost_J = 0, max_abs_y_late_rad = 0;
   int scuff_count = 0;
-  // Over every recorded sample of the walk, worst joint (y = q_{1..4} - h_d):
+  // Over every recorded sample of the walk, worst joint (y = q_{1..4} - h_d); NaN
+  // ("—", null) when the walk did not complete: part of a walk is not comparable.
   double max_abs_y_rad = 0, rms_y_rad = 0, peak_torque_Nm = 0;
   double chattering_Nm = 0;  // RMS torque change between samples of the same step (not across impacts)
   double energy_J = 0;       // ∫ Σ |u q̇| dt over the steps

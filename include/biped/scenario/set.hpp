@@ -12,7 +12,8 @@ namespace biped::schema {
 
 // Sets the number at `path` to `value`. Returns "" when set, else the problem
 // as the reader would word it ("PATH: must be > 0, got -1"; "PATH: not a number
-// key of the schema").
-std::string set_number(const Body& body, const std::string& path, double value);
+// key of the schema"). With `is_integer`, tells whether the key holds an integer
+// (a count such as smc.wnn.nodes) rather than a real number.
+std::string set_number(const Body& body, const std::string& path, double value, bool* is_integer = nullptr);
 
 }  // namespace biped::schema

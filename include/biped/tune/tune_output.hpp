@@ -24,14 +24,26 @@ inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kParetoFile = "pareto.csv";
 inline constexpr const char* kResumeFile = "resume.json";
 
-std::string history_header(const TuneSpec& s);
-std::string history_row(std::uint64_t index, const Evaluation& e, double best_so_far);
-// The rows of a history.csv written for spec s, in order. A last line without
-// its newline (a hard stop while writing it) is dropped. Throws
+// history.csv's header; with_check: its last column, `check`, chains every row
+// to those before it (the first 16 hex digits of SHA-256 of the previous row's
+// check and this row's other fields; the header's hash before the first row),
+// so --resume finds any row edited since it was written. pareto.csv has no check.
+std::string history_header(const TuneSpec& s, bool with_check = true);
+// The check chain's start for spec s (what the first row's check follows).
+std::string history_chain_start(const TuneSpec& s);
+// One row; `chain` is the previous row's check, replaced by this row's.
+std::string history_row(std::uint64_t index, const Evaluation& e, double best_so_far, std::string& chain);
+
+struct History {
+  std::vector<Evaluation> rows;   // in order
+  std::uint64_t complete_bytes = 0;  // where the complete rows end (a resumed run appends there)
+  std::string chain;              // the last row's check (the chain's start when there is none)
+};
+// The rows of a history.csv written for spec s, in order: a regular file, lines
+// of bounded length, at most max_rows rows, every check matching. A last line
+// without its newline (a hard stop while writing it) is dropped. Throws
 // std::invalid_argument naming the file and line for anything else wrong.
-// complete_bytes: where the complete rows end (a resumed run appends there).
-std::vector<Evaluation> read_history(const std::filesystem::path& path, const TuneSpec& s,
-                                     std::uint64_t* complete_bytes = nullptr);
+History read_history(const std::filesystem::path& path, const TuneSpec& s, std::uint64_t max_rows);
 
 // best.yaml's text: the problem's tree with x set on the tuned controller and
 // campaign.runs = robots (a comment on top says what it reproduces).

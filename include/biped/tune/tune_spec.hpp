@@ -31,6 +31,7 @@ struct Parameter {
   double min = 0.0, max = 0.0;
   Scale scale = Scale::Linear;
   double initial = 0.0;  // the file's value (the first candidate evaluated)
+  bool integer = false;  // a count (smc.wnn.nodes): the search's values are rounded to integers
 };
 
 // Per-robot measures an objective can use, from the run's RunMetrics (worst
@@ -74,6 +75,10 @@ struct TuneSpec {
 };
 std::uint64_t default_population(Algorithm a, std::size_t parameters);
 std::uint64_t population_of(const TuneSpec& s);
+// Empty when `budget` evaluations can run the spec's search (at least the first
+// population and one generation), else the problem, worded for `option`
+// ("--budget" or "tune.budget").
+std::string budget_problem(const TuneSpec& s, std::uint64_t budget, const std::string& option);
 
 struct TuneProblem {
   std::string source;        // the file, for messages
