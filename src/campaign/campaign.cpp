@@ -147,6 +147,26 @@ void split_csv_line(const std::string& line, std::vector<std::string>& out) {
 
 const std::vector<std::string>& metric_names() { return metric_set(MetricSetKind::SingleStep).names; }
 
+std::string campaign_schema_markdown() {
+  const std::vector<schema::KeyDoc> keys = {
+      {"runs", "integer", "", "(required by biped mc)", fmt::format("1..{}, digits only", kMaxRuns),
+       "samples of the campaign (`biped mc --runs` overrides it)"},
+      {"seed", "integer", "", "(required)", "0..2^64-1, digits only",
+       "sample k's draws come from a generator seeded from (seed, k) alone"},
+  };
+  const std::vector<schema::KeyDoc> dists = {
+      {"uniform", "[a, b]", "the key's", "", "two finite numbers, a <= b (a == b: the constant a)", "uniform on [a, b)"},
+      {"normal", "{mean: m, std: s}", "the key's", "", "both required, finite, s >= 0", "normal with mean m and standard "
+                                                                                      "deviation s"},
+  };
+  return schema::key_table("`campaign`", "A campaign file is a scenario file (single-step or walking) with this section; "
+                                         "docs/MONTE_CARLO.md.",
+                           keys) +
+         schema::key_table("Distributions", "Any numeric scalar of the scenario may instead be a one-key map: a draw per "
+                                            "sample, set through the same schema as the file's value (and checked as it).",
+                           dists);
+}
+
 Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source) {
   std::vector<std::string> pr;
   Campaign c;

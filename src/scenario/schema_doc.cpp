@@ -8,6 +8,7 @@
 
 #include "biped/control/registry.hpp"
 #include "biped/scenario/describe.hpp"
+#include "biped/scenario/walk_scenario.hpp"
 
 namespace biped::schema {
 
@@ -172,26 +173,56 @@ std::string cell(const std::string& s) {
   return out;
 }
 
-}  // namespace
 
-std::string markdown(const Body& body) {
+std::string table_text(const std::string& heading, const std::string& note, const std::vector<Row>& rows) {
+  std::ostringstream md;
+  md << "### " << heading << "\n\n";
+  if (!note.empty()) md << note << "\n\n";
+  md << "| key | type | unit | default | check | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& r : rows)
+    md << "| " << cell(r.key) << " | " << cell(r.type) << " | " << cell(r.unit) << " | " << cell(r.def) << " | "
+       << cell(r.check) << " | " << cell(r.doc) << " |\n";
+  md << "\n";
+  return md.str();
+}
+
+// Each non-empty table of body, as text.
+std::vector<std::string> table_texts(const Body& body) {
   std::vector<Table> tables;
   {
     DocWriter w(tables, "");
     body(w);
   }
-  std::ostringstream md;
-  for (const auto& t : tables) {
-    if (t.rows.empty()) continue;
-    md << "### " << (!t.title.empty() ? t.title : t.path.empty() ? "Top level" : code(t.path)) << "\n\n";
-    if (!t.note.empty()) md << t.note << "\n\n";
-    md << "| key | type | unit | default | check | meaning |\n|---|---|---|---|---|---|\n";
-    for (const auto& r : t.rows)
-      md << "| " << cell(r.key) << " | " << cell(r.type) << " | " << cell(r.unit) << " | " << cell(r.def) << " | "
-         << cell(r.check) << " | " << cell(r.doc) << " |\n";
-    md << "\n";
-  }
-  return md.str();
+  std::vector<std::string> out;
+  for (const auto& t : tables)
+    if (!t.rows.empty())
+      out.push_back(table_text(!t.title.empty() ? t.title : t.path.empty() ? "Top level" : code(t.path), t.note, t.rows));
+  return out;
+}
+
+}  // namespace
+
+std::string markdown(const Body& body) {
+  std::string md;
+  for (const auto& t : table_texts(body)) md += t;
+  return md;
+}
+
+std::string walk_markdown() {
+  Scenario single = Scenario::paper();
+  single.description.clear();
+  const auto shared = table_texts([&](Visitor& v) { describe(v, single); });
+  WalkScenario walk;
+  std::string md;
+  for (const auto& t : table_texts([&](Visitor& v) { describe(v, walk); }))
+    if (std::find(shared.begin(), shared.end(), t) == shared.end()) md += t;
+  return md;
+}
+
+std::string key_table(const std::string& heading, const std::string& note, const std::vector<KeyDoc>& keys) {
+  std::vector<Row> rows;
+  for (const auto& k : keys) rows.push_back({code(k.key), k.type, k.unit, k.def, k.check, k.doc});
+  return table_text(heading, note, rows);
 }
 
 std::string scenario_markdown() {

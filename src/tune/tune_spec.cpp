@@ -277,6 +277,38 @@ std::string budget_problem(const TuneSpec& s, std::uint64_t budget, const std::s
 
 bool is_tune_file(const YAML::Node& root) { return root.IsMap() && root["tune"].IsDefined(); }
 
+std::string tune_schema_markdown() {
+  std::vector<std::string> metric_list;
+  for (const auto& m : metrics()) metric_list.push_back(m.name);
+  const TuneSpec d;
+  const std::vector<schema::KeyDoc> keys = {
+      {"controller", "name", "", "(required)", "one of controllers:", "the controller whose gains are searched"},
+      {"robots", "integer", "", std::to_string(d.robots), fmt::format("1..{}", kMaxRobots),
+       "campaign samples 0..robots-1 every candidate runs on (common random numbers)"},
+      {"algorithm", "choice", "", fmt::format("`{}`", to_string(d.algorithm)), io::yaml::list_of(kAlgorithms),
+       "pagmo2's PSO, CMA-ES, self-adaptive DE, or NSGA-II for 2-3 objectives"},
+      {"budget", "integer", "", std::to_string(d.budget), fmt::format("2 x population..{}", kMaxBudget),
+       "evaluations, the file's gains included"},
+      {"seed", "integer", "", std::to_string(d.seed), "0..2^64-1", "the optimiser's seed (the robots' is campaign.seed)"},
+      {"population", "integer", "", "pso, sade 16; cmaes max(8, 4 + 3 ln n); nsga2 20",
+       fmt::format("4..{}; cmaes >= 5, sade >= 7, nsga2 >= 8 and a multiple of 4", kMaxPopulation), "candidates per generation"},
+      {"parameters", "map KEY: {min, max, scale}", "the key's", "(required)",
+       "min < max, both values the controller accepts; scale linear or log (min > 0); an integer key's bounds integers",
+       "the gains searched: KEY is a path in the controller's entry (smc.k for every joint, smc.k[2] for one, "
+       "smc.wnn.nodes, searched as an integer); the file's value is the first candidate"},
+      {"objectives", "list of 1..3 strings", "", "[p95(max_abs_error)]",
+       "STATISTIC(METRIC) or STATISTIC(METRIC[j]); statistic mean, p50, p95, max; metric " +
+           io::yaml::list_of(metric_list),
+       "the cost over the robots; several need nsga2"},
+      {"constraints.contact_valid", "bool", "", d.constraints.contact_valid ? "true" : "false", "",
+       "every robot's stance contact valid throughout"},
+      {"constraints.max_torque_Nm", "number", "N m", "inf", "> 0", "every robot's peak |u_j| at most this"},
+  };
+  return schema::key_table("`tune`", "A tune file is a single-step campaign file (without campaign.runs) with this "
+                                     "section; docs/TUNING.md.",
+                           keys);
+}
+
 TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& source) {
   if (!is_tune_file(root)) throw io::ScenarioError(source, {"tune: required (docs/TUNING.md)"}, 0, "tune file");
   Problems p;

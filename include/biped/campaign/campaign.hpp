@@ -20,6 +20,7 @@
 
 #include "biped/campaign/distribution.hpp"
 #include "biped/campaign/metric_set.hpp"
+#include "biped/scenario/schema_doc.hpp"
 #include "biped/scenario/walk_scenario.hpp"
 #include "biped/sim/scenario.hpp"
 
@@ -95,6 +96,8 @@ bool parse_shard(const std::string& text, Shard& out);  // "i/N", 0 <= i < N
 // The largest campaign (campaign.runs, --runs). Nothing is allocated per sample
 // up front, so this bounds the run time, not the memory.
 inline constexpr std::uint64_t kMaxRuns = 1000000000ull;
+// The keys of campaign: and the distributions, as `biped schema --section campaign` lists them.
+std::string campaign_schema_markdown();
 // Failed runs listed by index per controller in summary.json (all are counted;
 // samples.csv has every one).
 inline constexpr std::size_t kFailedListed = 100;

@@ -100,5 +100,7 @@ struct TuneOverrides {
 TuneProblem load_tune_file(const std::filesystem::path& path, const TuneOverrides& o = {});
 // The file has a `tune:` section (biped run points such a file to biped tune).
 bool is_tune_file(const YAML::Node& root);
+// The keys of tune:, as `biped schema --section tune` lists them.
+std::string tune_schema_markdown();
 
 }  // namespace biped::tune
