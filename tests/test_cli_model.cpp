@@ -178,6 +178,13 @@ TEST(Cli, BadInputExitsWithCode2) {
     EXPECT_NE(r.out.find("hip_height_m"), std::string::npos) << r.out;
   }
   {
+    // A time whose torso phase overflows names --t (it printed "mass_kg ... -nan").
+    const RunResult r = cli({"model", "--theta", "0,0,0,0,0", "--plant", "true", "--t", "1e308"}, true);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--t: must lie in [-1e9, 1e9] s, got 1e+308"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  }
+  {
     const RunResult r = cli({"model", "--theta", "0,0,0,0,0"}, true);  // sanity: good input is accepted
     EXPECT_EQ(r.exit_code, 0) << r.out;
   }

@@ -328,5 +328,31 @@ TEST(DoubleSupportWalk, LoaderChecksTheKeys) {
   }
 }
 
+// A fraction so large that the swing foot starts out of the legs' reach: the
+// message names the fraction, not the hip height and step length it used to
+// blame; a gait unreachable without double support still names those two.
+TEST(DoubleSupportGait, AnUnreachableFractionIsNamed) {
+  PhaseGaitParams g;
+  g.double_support_fraction = 0.45;
+  try {
+    PhaseGait gait(g, ModelParams::paper());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("with gait.double_support_fraction = 0.45 (the gait is reachable without double support): lower "
+                        "gait.double_support_fraction"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("change gait.hip_height_m"), std::string::npos) << what;
+  }
+  g.hip_height_m = 0.9;
+  try {
+    PhaseGait gait(g, ModelParams::paper());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("change gait.hip_height_m (= 0.9)"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace biped

@@ -27,7 +27,9 @@ Command register_model(CLI::App& root) {
   return {app, [opts]() {
             const auto th = parse_doubles("--theta", opts->theta, 5);
             const auto dth = parse_doubles("--dtheta", opts->dtheta, 5);
-            if (!std::isfinite(opts->t)) throw std::invalid_argument("--t: must be finite");
+            // The torso law's phase 2 pi t / P must stay finite and exact enough to mean a time.
+            if (!(std::abs(opts->t) <= 1e9))
+              throw std::invalid_argument(fmt::format("--t: must lie in [-1e9, 1e9] s, got {}", opts->t));
             const Vec5 theta = Eigen::Map<const Vec5>(th.data());
             const Vec5 dtheta = Eigen::Map<const Vec5>(dth.data());
             const ModelParams nominal = ModelParams::paper();

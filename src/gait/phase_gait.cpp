@@ -72,23 +72,37 @@ PhaseGait::PhaseGait(const PhaseGaitParams& p, const ModelParams& model) : p_(p)
     throw std::invalid_argument(msg);
   }
   for (int i = 0; i < 5; ++i) l_[i] = model.link[i].length_m;
+  const std::string why = unreachable(p_);
+  if (why.empty()) return;
+  // With double support the swing foot starts behind: name the fraction when the gait is reachable without it.
+  PhaseGaitParams single = p_;
+  single.double_support_fraction = 0.0;
+  if (p_.double_support_fraction > 0.0 && unreachable(single).empty())
+    throw std::invalid_argument(fmt::format(
+        "invalid phase gait: {} with gait.double_support_fraction = {} (the gait is reachable without double support): "
+        "lower gait.double_support_fraction",
+        why, p_.double_support_fraction));
+  throw std::invalid_argument(fmt::format("invalid phase gait: {}; change gait.hip_height_m (= {}) or gait.step_length_m (= {})",
+                                          why, p_.hip_height_m, p_.step_length_m));
+}
+
+std::string PhaseGait::unreachable(const PhaseGaitParams& p) const {
   // A late foot's margin past the touchdown: 0.1 of the phase (the touchdown at tau = 1 - f/2).
-  const double tau_hi = 1.1 - 0.5 * p_.double_support_fraction;
+  const double tau_hi = 1.1 - 0.5 * p.double_support_fraction;
   for (int k = 0; k <= 240; ++k) {
     const double tau = -0.1 + (tau_hi + 0.1) * k / 240.0;
-    const Pts j = points(p_, tau);
+    const Pts j = points(p, tau);
     const Vec2 legs[2] = {{j.xh.v, j.yh.v}, {j.xh.v - j.xe.v, j.yh.v - j.ye.v}};
     const double sh[2] = {l_[0], l_[4]}, th[2] = {l_[1], l_[3]};
     for (int g = 0; g < 2; ++g) {
       const double r = legs[g].norm();
       const double c = detail::knee_cos(r, sh[g], th[g]);
       if (!(c < 1.0 - 1e-6) || !(c > -1.0 + 1e-6))
-        throw std::invalid_argument(fmt::format(
-            "invalid phase gait: the {} leg cannot span {:.4f} m at tau = {:.3f} (legs {} + {} m); change "
-            "gait.hip_height_m (= {}) or gait.step_length_m (= {})",
-            g == 0 ? "stance" : "swing", r, tau, sh[g], th[g], p_.hip_height_m, p_.step_length_m));
+        return fmt::format("the {} leg cannot span {:.4f} m at tau = {:.3f} (legs {} + {} m)", g == 0 ? "stance" : "swing",
+                           r, tau, sh[g], th[g]);
     }
   }
+  return "";
 }
 
 Vec2 PhaseGait::hip(double tau) const {

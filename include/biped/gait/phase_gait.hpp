@@ -66,6 +66,8 @@ class PhaseGait {
   Vec2 swing_foot(double tau) const;
 
  private:
+  // Why the legs cannot follow p's points (its first unreachable phase), "" when they can.
+  std::string unreachable(const PhaseGaitParams& p) const;
   PhaseGaitParams p_;
   double l_[5];
 };
