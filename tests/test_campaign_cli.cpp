@@ -174,6 +174,13 @@ bool wait_for(const std::function<bool()>& pred) {
 
 nlohmann::json summary_of(const fs::path& dir) { return nlohmann::json::parse(slurp(dir / "summary.json")); }
 
+// What a stopped campaign's summary says (its rows are those on disk).
+void set_status_interrupted(const fs::path& dir) {
+  auto j = nlohmann::ordered_json::parse(slurp(dir / "summary.json"));
+  j["campaign"]["status"] = "interrupted";
+  write(dir / "summary.json", j.dump(2) + "\n");
+}
+
 // The files of a folder, by name (to check that nothing but complete outputs is left).
 std::vector<std::string> names_in(const fs::path& dir) {
   std::vector<std::string> v;
@@ -327,6 +334,22 @@ TEST_F(CampaignCli, ResumeRefusesAChangedCampaignFile) {
   const Result bad = run({"mc", "--resume", out, "--runs", "5"}, root_ / "chg3");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--resume: --runs cannot be given"), std::string::npos) << bad.err;
+}
+
+// The rows to resume from are a regular file: a device under their name is refused
+// at once, naming it (/dev/zero gave "filesystem error", exit 1).
+TEST_F(CampaignCli, ResumeRefusesADeviceUnderTheRowsName) {
+  const std::string out = dir("device");
+  ASSERT_EQ(run({"mc", file("tiny"), "--no-plots", "--out", out}, root_ / "dev").code, 0);
+  set_status_interrupted(out);
+  for (const char* rows : {"samples.partial.csv", "samples.csv"}) {
+    fs::remove(fs::path(out) / "samples.csv");
+    fs::remove(fs::path(out) / "samples.partial.csv");
+    fs::create_symlink("/dev/zero", fs::path(out) / rows);
+    const Result r = run({"mc", "--resume", out}, root_ / "dev2");
+    EXPECT_EQ(r.code, 2) << rows << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(rows) + ": is not a regular file"), std::string::npos) << r.err;
+  }
 }
 
 TEST_F(CampaignCli, OptionValuesGetOneClearLine) {

@@ -141,6 +141,13 @@ TEST(CampaignWalking, CliSummarySampleAndMerge) {
     EXPECT_EQ(j["status"].get<std::string>(), t.rows[2].controllers[ci].status);
     EXPECT_TRUE(same_bits(j["mean_speed_mps"].get<double>(), t.rows[2].controllers[ci].metrics[2]));
   }
+  EXPECT_TRUE(fs::exists(d / "k" / "steps_by_controller.png")) << "the walks' comparison figure";
+  // --no-plots draws nothing (it ran gnuplot and wrote the comparison figure).
+  const auto quiet = run_cli({"mc", f.string(), "--sample", "2", "--no-plots", "--out", (d / "q").string()});
+  ASSERT_LE(quiet.code, 1) << quiet.err;
+  for (const auto& e : fs::recursive_directory_iterator(d / "q"))
+    for (const char* ext : {".png", ".svg", ".gp", ".gif"})
+      EXPECT_NE(e.path().extension(), ext) << e.path();
   fs::remove_all(d);
 }
 
