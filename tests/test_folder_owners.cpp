@@ -163,6 +163,15 @@ TEST(FolderOwnersResume, ResumeOnAnotherCommandsFolderNamesItsOwner) {
                                 "continue it with `biped mc --resume m`"),
             std::string::npos)
       << tune_on_mc.err;
+  // plot and animate read a run's folder: another command's is named, not misread (plot said "no 'controllers' object", exit 1).
+  for (const char* cmd : {"plot", "animate"}) {
+    const auto r = run_cli({cmd, "t"}, in_folder(root));
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_NE(r.err.find(std::string(cmd) + ": t: holds a tuning run written by biped tune, not a run's outputs: nothing "
+                                             "there for `biped " + cmd + "`"),
+              std::string::npos)
+        << r.err;
+  }
   // A tune file given to mc or compare names the command it belongs to.
   for (const auto& args : {std::vector<std::string>{"mc", "tune.yaml"}, {"compare", "tune.yaml", "--out", "c"}}) {
     const auto r = run_cli(args, in_folder(root));

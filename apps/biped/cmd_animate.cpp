@@ -12,6 +12,7 @@
 
 #include "biped/io/gnuplot.hpp"
 #include "biped/io/output.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -107,6 +108,7 @@ Command register_animate(CLI::App& root) {
               throw std::invalid_argument(fmt::format("--fps: must be a finite number > 0, got {}", *fps));
             if (*max_frames < 1) throw std::invalid_argument(fmt::format("--max-frames: must be >= 1, got {}", *max_frames));
             const std::filesystem::path d(*dir);
+            io::require_folder_kind(d, io::FolderKind::Run, "biped animate", "animate: " + io::display_path(d));
             const Csv c = read_csv(d / "run.csv");
             io::prepare_output_dir(d);  // the drawings go beside run.csv (exit 3 when they cannot)
             io::record_outputs(d, {"anim_frames.dat", "footprints.dat", "walk.gp", "frame.gp", "limit_cycle.gp",

@@ -221,7 +221,7 @@ int resume_mc(const McOpts& o) {
                                 io::display_path(fs::path(o.resume) / campaign::kResumeFile));
   const fs::path dir(o.resume);
   const std::string rfile = io::display_path(dir / campaign::kResumeFile);
-  io::require_resumable(dir, io::FolderKind::Campaign, "biped mc");
+  io::require_folder_kind(dir, io::FolderKind::Campaign, "biped mc --resume", "--resume " + io::display_path(dir));
   if (!fs::exists(dir / campaign::kResumeFile))
     throw std::invalid_argument(fmt::format("--resume {}: no {} there: not a folder written by biped mc", io::display_path(dir),
                                             campaign::kResumeFile));

@@ -4,6 +4,7 @@
 
 #include "biped/scenario/figures.hpp"
 #include "biped/io/output.hpp"
+#include "biped/io/output_folder.hpp"
 #include "commands.hpp"
 
 namespace biped::cli {
@@ -50,6 +51,8 @@ Command register_plot(CLI::App& root) {
               std::cerr << "biped: plot: " << io::display_path(o->dir) << ": no such directory\n";
               return kExitBadInput;
             }
+            // Another command's folder (a campaign's, a tuning's) is named, not misread (exit 2).
+            io::require_folder_kind(o->dir, io::FolderKind::Run, "biped plot", "plot: " + io::display_path(o->dir));
             if (!fs::exists(fs::path(o->dir) / "summary.json")) {
               std::cerr << "biped: plot: " << io::display_path(fs::path(o->dir) / "summary.json")
                         << ": not found (is " << io::display_path(o->dir) << " a finished run?)\n";

@@ -226,7 +226,7 @@ int resume_tune(const TuneOpts& o) {
                                               io::display_path(fs::path(o.resume) / tune::kResumeFile)));
   const fs::path dir(o.resume);
   const std::string rfile = io::display_path(dir / tune::kResumeFile);
-  io::require_resumable(dir, io::FolderKind::Tune, "biped tune");
+  io::require_folder_kind(dir, io::FolderKind::Tune, "biped tune --resume", "--resume " + io::display_path(dir));
   if (!fs::exists(dir / tune::kResumeFile))
     throw std::invalid_argument(fmt::format("--resume {}: no {} there: not a folder written by biped tune",
                                             io::display_path(dir), tune::kResumeFile));

@@ -124,17 +124,19 @@ void claim_output_dir(const fs::path& dir, FolderKind kind, const std::string& c
   write_manifest(dir, m);
 }
 
-void require_resumable(const fs::path& dir, FolderKind kind, const std::string& command) {
+void require_folder_kind(const fs::path& dir, FolderKind kind, const std::string& command, const std::string& what) {
   const std::string shown = display_path(dir);
   std::error_code ec;
   if (!fs::is_directory(fs::status(dir, ec)))
-    throw FolderClaimError(fmt::format("--resume {}: {}", shown, present(dir) ? "not a folder" : "no such folder"));
+    throw FolderClaimError(fmt::format("{}: {}", what, present(dir) ? "not a folder" : "no such folder"));
   const FolderOwner o = folder_owner(dir);
   if (!o.ours || o.kind == kind) return;
+  // The command that continues it, for an unfinished one or when a continuation was asked for.
   const char* resume = info(o.kind).resume;
-  throw FolderClaimError(fmt::format("--resume {}: holds {}, not {}{}", shown, o.description(), info(kind).what,
-                                     *resume ? fmt::format(": continue it with `{} {}`", resume, shown)
-                                             : fmt::format(": nothing there for `{} --resume` to continue", command)));
+  const bool hint = *resume && (!o.unfinished.empty() || command.ends_with("--resume"));
+  throw FolderClaimError(fmt::format("{}: holds {}, not {}{}", what, o.description(), info(kind).what,
+                                     hint ? fmt::format(": continue it with `{} {}`", resume, shown)
+                                          : fmt::format(": nothing there for `{}`", command)));
 }
 
 }  // namespace biped::io

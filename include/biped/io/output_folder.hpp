@@ -42,9 +42,12 @@ class FolderClaimError : public std::invalid_argument {
 void claim_output_dir(const std::filesystem::path& dir, FolderKind kind, const std::string& command,
                       const std::string& option = "--out");
 
-// `biped mc --resume DIR` / `biped tune --resume DIR`: dir must hold an
-// unfinished output of `kind`. Throws FolderClaimError naming what dir holds
-// instead and the command that continues it.
-void require_resumable(const std::filesystem::path& dir, FolderKind kind, const std::string& command);
+// A command that reads a folder (`biped mc --resume DIR`, `biped tune --resume
+// DIR`, `biped plot DIR`, `biped animate DIR`): dir must exist and must not hold
+// another kind's outputs. Throws FolderClaimError naming what dir holds instead
+// and the command that continues it; `what` is how the message starts
+// ("--resume DIR", "plot: DIR").
+void require_folder_kind(const std::filesystem::path& dir, FolderKind kind, const std::string& command,
+                         const std::string& what);
 
 }  // namespace biped::io
