@@ -381,6 +381,7 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
   };
 
   for (std::size_t n = 0; n <= n_steps; ++n) {
+    if (opt.stop && opt.stop->load(std::memory_order_relaxed)) throw StopRequested();
     const double t = st.time();
     const bool last = n == n_steps;
     // Stage 1 (also the sample at t): controller at the current state.

@@ -837,7 +837,10 @@ Walker::~Walker() = default;
 bool Walker::next_step() {
   Impl& w = *impl_;
   bool impacted = false;
-  while (!w.ended && !impacted) w.sample_and_step(impacted);
+  while (!w.ended && !impacted) {
+    if (w.o.stop && w.o.stop->load(std::memory_order_relaxed)) throw StopRequested();
+    w.sample_and_step(impacted);
+  }
   return !w.ended;
 }
 

@@ -15,7 +15,9 @@
 // Model. A run ends early, with a status and the time, on a non-finite state,
 // a joint leaving its range, or the hip reaching the ground; what was recorded
 // up to then is kept.
+#include <atomic>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "biped/control/controller.hpp"
@@ -61,7 +63,15 @@ struct SimOptions {
   // stop_on_contact_violation the run also ends there with status ContactLost.
   ContactLimits contact{};
   bool stop_on_contact_violation = false;
+  // Stop token, read once per integration step: once true, simulate() throws
+  // StopRequested (a caller abandoning a long run: the Python package's Ctrl-C).
+  const std::atomic<bool>* stop = nullptr;
   std::vector<std::string> problems(const std::string& prefix = "") const;
+};
+
+// A run abandoned through SimOptions::stop or WalkOptions::stop; it has no result.
+struct StopRequested : std::runtime_error {
+  StopRequested() : std::runtime_error("run stopped on request") {}
 };
 
 enum class RunStatus { Completed, NonFinite, JointLimit, HipOnGround, ContactLost };

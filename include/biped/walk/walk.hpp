@@ -21,6 +21,7 @@
 // invalid impact (ground pulling, slipping, old stance foot not lifting), a
 // step that never ends, a non-finite state, or (optionally) a stance-contact
 // violation. What was recorded is kept.
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -67,6 +68,8 @@ struct WalkOptions {
   // (N s) a two-foot touchdown may carry outside the friction cone or pulling and
   // still keep the rear foot down (model/double_support.hpp); 0 = strict.
   double double_support_pull_tol_Ns = 0.0;
+  // Stop token, read once per integration step: once true, the walk throws StopRequested (sim/closed_loop.hpp).
+  const std::atomic<bool>* stop = nullptr;
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 
