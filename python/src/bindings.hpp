@@ -25,16 +25,40 @@ void bind_run(py::module_& m);
 void bind_mc(py::module_& m);
 void bind_python_reference(py::module_& m);  // biped.Reference, what a Python controller is given
 
-// Five numbers (a sequence or an array of shape (5,)) as a Vec5; ValueError naming `what`.
+// repr(v) for a message, cut after kReprChars characters ("... (N characters)"): a
+// huge argument must not become a huge message. A repr that raises is described by its type.
+inline constexpr Py_ssize_t kReprChars = 80;
+std::string short_repr(const py::handle& v);
+
+// What is wrong with a value that should hold n numbers: its shape (not a sequence or
+// 1-d array of n), or the entry at `index` (None, a string, what float() refuses).
+struct NumbersProblem {
+  bool shape = false;
+  std::size_t index = 0;
+  py::object item;  // the entry that is not a number
+  explicit operator bool() const { return shape || item; }
+};
+// n numbers (a list, tuple or anything numpy makes a 1-d array of) into out.
+NumbersProblem read_numbers(const py::handle& v, std::size_t n, double* out);
+// "WHAT: expected N numbers, got ..." or "WHAT[i]: must be a number, got None".
+std::string numbers_message(const NumbersProblem& p, const py::handle& v, std::size_t n, const std::string& what);
+// Five numbers as a Vec5; ValueError naming `what` (and the index of an entry that is not a number).
 Vec5 to_vec5(const py::handle& v, const char* what);
+// A finite number (not a bool, string or None); ValueError naming `what`.
+double to_finite(const py::handle& v, const char* what);
+// A str; TypeError naming `what` (pybind11's own message would dump every argument's repr).
+std::string to_str(const py::handle& v, const char* what);
 // A fresh numpy array holding a copy of an Eigen vector or matrix (row-major shape).
 py::array_t<double> to_numpy(const Eigen::Ref<const Eigen::MatrixXd>& m, bool vector);
 // JSON (summary.json's entries) as Python objects: dict, list, float, int, bool, None.
 py::object to_python(const nlohmann::ordered_json& j);
-// A Python value (dict, list, tuple, str, bool, int, float, None) as a YAML tree;
-// numbers are written as Python's repr (the shortest text that reads back exactly).
-YAML::Node to_yaml(const py::handle& v, const std::string& path);
+// A Python value (dict, list, tuple, str, bool, int, float, None, numpy scalars and
+// arrays) as a YAML tree; numbers are written as Python's repr (the shortest text that
+// reads back exactly). Within an input file's bounds (io::kMaxYamlDepth, io::kMaxYamlNodes):
+// beyond them io::ScenarioError under `source`, naming the path (`path` is the value's
+// own, "" for a whole scenario); a value that contains itself is a TypeError.
+YAML::Node to_yaml(const py::handle& v, const std::string& path, const std::string& source);
 // A Python value as the value text of the override "path=value" (`--set`); `path` names it in errors.
-std::string override_text(const py::handle& v, const std::string& path);
+std::string override_text(const py::handle& v, const std::string& path, const std::string& source);
 
 }  // namespace biped::py_bind

@@ -12,7 +12,8 @@
 namespace biped::py_bind {
 namespace {
 
-Point point_named(const std::string& name) {
+Point point_named(const py::handle& arg) {
+  const std::string name = to_str(arg, "point");
   static const std::map<std::string, Point> points = {
       {"stance_foot", Point::StanceFoot}, {"stance_knee", Point::StanceKnee}, {"hip", Point::Hip},
       {"torso_top", Point::TorsoTop},     {"swing_knee", Point::SwingKnee},   {"swing_foot", Point::SwingFoot},
@@ -20,16 +21,17 @@ Point point_named(const std::string& name) {
   const auto it = points.find(name);
   if (it == points.end())
     throw py::value_error(fmt::format("point: must be one of stance_foot, stance_knee, hip, torso_top, swing_knee, "
-                                      "swing_foot, com, got '{}'",
-                                      name));
+                                      "swing_foot, com, got {}",
+                                      short_repr(arg)));
   return it->second;
 }
 
 // `biped model --plant nominal|true --t T`: the paper's nominal robot, or the true plant at time t.
-Model make_model(const std::string& plant, double t) {
+Model make_model(const py::object& plant_arg, const py::object& t_arg) {
+  const std::string plant = to_str(plant_arg, "plant");
   if (plant != "nominal" && plant != "true")
-    throw py::value_error(fmt::format("plant: must be 'nominal' or 'true', got '{}'", plant));
-  if (!std::isfinite(t)) throw py::value_error("t: must be finite");
+    throw py::value_error(fmt::format("plant: must be 'nominal' or 'true', got {}", short_repr(plant_arg)));
+  const double t = to_finite(t_arg, "t");
   const ModelParams nominal = ModelParams::paper();
   return plant == "true" ? TruePlant(nominal, UncertaintyLaw::paper()).model_at(t) : Model(nominal);
 }
@@ -101,7 +103,7 @@ Angles are absolute (theta1..theta5, rad) unless a function says relative.)")
            py::arg("theta"), "Potential energy (J), zero at stance-foot height.")
       .def(
           "position",
-          [](const Model& md, const std::string& point, const py::object& th) {
+          [](const Model& md, const py::object& point, const py::object& th) {
             return vec(md.position(point_named(point), to_vec5(th, "theta")));
           },
           py::arg("point"), py::arg("theta"),
@@ -109,7 +111,7 @@ Angles are absolute (theta1..theta5, rad) unless a function says relative.)")
           "stance foot.")
       .def(
           "jacobian",
-          [](const Model& md, const std::string& point, const py::object& th) {
+          [](const Model& md, const py::object& point, const py::object& th) {
             return mat(md.jacobian(point_named(point), to_vec5(th, "theta")));
           },
           py::arg("point"), py::arg("theta"), "d(x, y)/dtheta of a point, 2x5.")

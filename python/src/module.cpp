@@ -13,4 +13,6 @@ PYBIND11_MODULE(_biped, m) {
   pb::bind_python_reference(m);
   pb::bind_run(m);
   pb::bind_mc(m);
+  m.def("_short_repr", [](const pybind11::handle& v) { return pb::short_repr(v); },
+        "repr() cut for a message (the helper every message of the package uses).");
 }

@@ -6,9 +6,11 @@
 
 namespace biped::py_bind {
 
-PyScenario::PyScenario(YAML::Node root, std::string source, std::optional<std::filesystem::path> path)
+PyScenario::PyScenario(YAML::Node root, std::string source, std::optional<std::filesystem::path> path,
+                       std::optional<ScenarioKind> kind)
     : root_(std::move(root)), source_(std::move(source)), path_(std::move(path)) {
-  if (root_.IsMap() && root_["campaign"].IsDefined()) kind_ = ScenarioKind::Campaign;
+  if (kind) kind_ = *kind;
+  else if (root_.IsMap() && root_["campaign"].IsDefined()) kind_ = ScenarioKind::Campaign;
   else if (is_walking_scenario(root_)) kind_ = ScenarioKind::Walking;
   check();
 }
@@ -34,7 +36,9 @@ void PyScenario::set(const std::string& assignment) {
   } catch (const io::ScenarioError& e) {
     throw io::ScenarioError(source_, e.problems());  // under the file's name, as `--set` reports it
   }
-  PyScenario next(copy, source_, path_);
+  // Checked as the kind it was loaded as: the CLI tells the kind from the file before
+  // its --set (walk.steps=3 on a single-step file is an unknown key there, not a walk).
+  PyScenario next(copy, source_, path_, kind_);
   *this = std::move(next);
 }
 

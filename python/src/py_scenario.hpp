@@ -37,7 +37,9 @@ class PyScenario {
   std::string resolved_yaml() const;  // everything used, defaults included
 
  private:
-  PyScenario(YAML::Node root, std::string source, std::optional<std::filesystem::path> path);
+  // kind: told from the tree when not given.
+  PyScenario(YAML::Node root, std::string source, std::optional<std::filesystem::path> path,
+             std::optional<ScenarioKind> kind = std::nullopt);
   void check() const;  // parses as kind(): throws what the loader throws
   YAML::Node root_;
   std::string source_;

@@ -38,11 +38,9 @@ class PythonController final : public Controller {
       py::gil_scoped_acquire gil;
       call([&] {
         const py::object r = h_->obj.attr("compute")(ctx.t, vec5(*ctx.q), vec5(*ctx.dq), PyReference{*ctx.ref, *ctx.nominal});
-        const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
-        if (!a || a.ndim() != 1 || a.shape(0) != 4)
-          throw std::invalid_argument(fmt::format("must return 4 torques (u1..u4, N m), got {}",
-                                                  py::str(py::repr(r)).cast<std::string>()));
-        u = Eigen::Map<const Vec4>(a.data());
+        if (const NumbersProblem p = read_numbers(r, 4, u.data()))
+          throw std::invalid_argument(fmt::format("must return 4 torques (u1..u4, N m), got {}{}", short_repr(r),
+                                                  p.shape ? "" : fmt::format(": [{}] is not a number", p.index)));
       }, "compute()");
     }
     out = ControlOutput{};
@@ -107,7 +105,7 @@ ControllerSpec python_controller_spec(const std::string& name, py::object obj) {
   if (!py::hasattr(obj, "compute"))
     throw py::type_error(fmt::format("controllers['{}']: must be a controller kind name, a (kind, params) pair or an "
                                      "object with compute(t, q, dq, ref), got {}",
-                                     name, py::str(py::repr(obj)).cast<std::string>()));
+                                     name, short_repr(obj)));
   return ControllerSpec::make(name, kPythonKind, PythonControllerParams{std::make_shared<PyObjectHandle>(std::move(obj))});
 }
 
@@ -129,11 +127,12 @@ void bind_python_reference(py::module_& m) {
       .def(
           "torques_for",
           [](const PyReference& r, const py::object& U_actuated) {
-            const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(U_actuated);
-            if (!a || a.ndim() != 1 || a.shape(0) != 4)
-              throw py::value_error("U_actuated: expected 4 numbers (the commanded accelerations of joints 1..4)");
+            Vec4 Ua;
+            if (const NumbersProblem p = read_numbers(U_actuated, 4, Ua.data()))
+              throw py::value_error(numbers_message(p, U_actuated, 4, "U_actuated") +
+                                    " (the commanded accelerations of joints 1..4)");
             Vec5 U, tau_q;
-            close_loop(r.nominal, r.s, Eigen::Map<const Vec4>(a.data()), U, tau_q);
+            close_loop(r.nominal, r.s, Ua, U, tau_q);
             return to_numpy(tau_q.tail<4>(), true);
           },
           py::arg("U_actuated"),

@@ -122,9 +122,10 @@ ControllerSpec controller_entry(const std::string& name, const py::handle& v, st
     const ControllerType* t = find_controller_type(kind);
     node = YAML::Node(YAML::NodeType::Map);
     node["kind"] = kind;
-    node[t ? t->params_key : kind] = to_yaml(v[py::int_(1)], "");
+    const std::string key = t ? t->params_key : kind;
+    node[key] = to_yaml(v[py::int_(1)], fmt::format("controllers[{}].{}", index, key), source);
   } else if (py::isinstance<py::dict>(v)) {
-    node = to_yaml(v, "");
+    node = to_yaml(v, fmt::format("controllers[{}]", index), source);
   } else {
     return python_controller_spec(name, py::reinterpret_borrow<py::object>(v));
   }
@@ -142,9 +143,9 @@ std::vector<ControllerSpec> extra_controllers(const py::object& controllers, std
   std::vector<ControllerSpec> out;
   if (controllers.is_none()) return out;
   if (!py::isinstance<py::dict>(controllers))
-    throw py::type_error("controllers: must be a dict {name: controller}");
+    throw py::type_error("controllers: must be a dict {name: controller}, got " + short_repr(controllers));
   for (const auto& [k, v] : controllers.cast<py::dict>()) {
-    if (!py::isinstance<py::str>(k)) throw py::type_error("controllers: names must be strings");
+    if (!py::isinstance<py::str>(k)) throw py::type_error("controllers: names must be strings, got " + short_repr(k));
     out.push_back(controller_entry(k.cast<std::string>(), v, first_index + out.size(), source));
   }
   return out;

@@ -19,8 +19,9 @@ void bind_scenario(py::module_& m) {
 by the CLI's strict loader whenever it changes (docs/SCENARIO.md, WALKING.md, MONTE_CARLO.md).)")
       .def(
           "set",
-          [](PyScenario& s, const std::string& path, const py::object& value) {
-            s.set(path + "=" + override_text(value, path));
+          [](PyScenario& s, const py::object& path_arg, const py::object& value) {
+            const std::string path = to_str(path_arg, "path");
+            s.set(path + "=" + override_text(value, path, s.source()));
             return &s;
           },
           py::arg("path"), py::arg("value"), py::return_value_policy::reference_internal,
@@ -57,14 +58,16 @@ by the CLI's strict loader whenever it changes (docs/SCENARIO.md, WALKING.md, MO
       .def("yaml", &PyScenario::tree_text, "The tree as given, overrides applied (YAML text).")
       .def(py::pickle([](const PyScenario& s) { return py::make_tuple(s.tree_text(), s.source()); },
                       [](const py::tuple& t) {
-                        return PyScenario::from_tree(YAML::Load(t[0].cast<std::string>()), t[1].cast<std::string>());
+                        const std::string source = t[1].cast<std::string>();  // bounded as a file is
+                        return PyScenario::from_tree(io::parse_yaml_text(t[0].cast<std::string>(), source), source);
                       }))
       .def("__repr__", [](const PyScenario& s) { return fmt::format("<biped.Scenario {} ({})>", s.name(), s.source()); });
 
   m.def("_load_file", &PyScenario::from_file, py::arg("path"));
   m.def(
       "_load_tree",
-      [](const py::object& tree) { return PyScenario::from_tree(to_yaml(tree, ""), "<dict>"); }, py::arg("tree"));
+      [](const py::object& tree) { return PyScenario::from_tree(to_yaml(tree, "", "<dict>"), "<dict>"); },
+      py::arg("tree"));
   m.def("controller_kinds", &controller_kinds, "The registered controller kinds (`kind:` in a scenario).");
 }
 

@@ -85,3 +85,27 @@ def test_errors_in_a_python_controller_are_python_exceptions():
         biped.run(SHORT, controllers={"bad": 42})
     with pytest.raises(NotImplementedError):
         biped.Controller().compute(0, None, None, None)
+
+
+def test_a_bad_return_value_is_named_with_a_short_message():
+    with pytest.raises(RuntimeError, match=r"compute\(\) must return 4 torques \(u1\.\.u4, N m\), got \[1\.0, None, 2\.0, 3\.0\]: "
+                                           r"\[1\] is not a number$"):
+        biped.run(SHORT, controllers={"bad": Constant([1.0, None, 2.0, 3.0])})  # None used to be a NaN torque
+    with pytest.raises(RuntimeError) as e:
+        biped.run(SHORT, controllers={"bad": Constant(list(range(10**6)))})
+    assert len(str(e.value)) < 300 and "characters)" in str(e.value)
+    with pytest.raises(biped.ScenarioError) as e:
+        biped.run(SHORT, controllers={"bad": "x" * 10**6})  # a kind name
+    assert len(str(e.value)) < 300
+    with pytest.raises(TypeError) as e:
+        biped.run(SHORT, controllers={"bad": [0] * 10**6})
+    assert len(str(e.value)) < 300 and "characters)" in str(e.value)
+
+
+def test_torques_for_refuses_what_is_not_a_number():
+    class UsesNone(biped.Controller):
+        def compute(self, t, q, dq, ref):
+            return ref.torques_for([0.0, None, 0.0, 0.0])
+
+    with pytest.raises(RuntimeError, match=r"raised ValueError: U_actuated\[1\]: must be a number, got None"):
+        biped.run(SHORT, controllers={"c": UsesNone()})

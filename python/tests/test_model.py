@@ -65,3 +65,47 @@ def test_bad_input_is_a_clear_error():
 
 def test_version():
     assert biped.__version__ == "0.1.0"
+
+
+def test_none_or_text_inside_an_array_is_refused_naming_the_argument_and_index():
+    m = biped.Model()
+    for bad in ([0.1, None, 0, 0, 0], np.array([0.1, None, 0, 0, 0]), (0.1, "1", 0, 0, 0), np.array(list("01234"))):
+        with pytest.raises(ValueError, match=r"^theta\[\d\]: must be a number, got "):  # None used to be NaN
+            m.dynamics(bad, [0] * 5)
+    with pytest.raises(ValueError, match=r"^dtheta\[4\]: must be a number, got None$"):
+        m.dynamics([0] * 5, [0, 0, 0, 0, None])
+    with pytest.raises(ValueError, match=r"^q\[0\]: must be a number, got None$"):
+        biped.to_absolute([None] * 5)
+    # Every kind of number still reads as before, to the bit.
+    th = [0.1, 0.2, 0.0, -0.2, -0.1]
+    H = m.dynamics(th, [0] * 5)[0]
+    for same in (np.array(th), tuple(th), np.array(th, dtype=object), [np.float64(v) for v in th]):
+        assert np.array_equal(m.dynamics(same, np.zeros(5, dtype=np.int32))[0], H)
+
+
+def test_a_huge_argument_gives_a_short_message():
+    m = biped.Model()
+    big = list(range(10**6))
+    for call in (lambda: m.dynamics(big, [0] * 5), lambda: m.position(big, [0] * 5),
+                 lambda: m.position("x" * 10**6, [0] * 5), lambda: biped.Model(plant="y" * 10**7),
+                 lambda: biped.Model(t=big)):
+        with pytest.raises((ValueError, TypeError)) as e:
+            call()
+        msg = str(e.value)
+        assert len(msg) < 300 and "characters)" in msg, msg[:300]
+        assert "incompatible function arguments" not in msg
+    with pytest.raises(ValueError) as e:
+        m.dynamics(big, [0] * 5)
+    assert str(e.value) == f"theta: expected 5 numbers, got {repr(big)[:80]}... ({len(repr(big))} characters)"
+
+
+def test_typed_arguments_name_themselves():
+    with pytest.raises(ValueError, match=r"^t: must be a finite number, got None$"):
+        biped.Model(t=None)
+    with pytest.raises(ValueError, match=r"^t: must be a finite number, got inf$"):
+        biped.Model(t=float("inf"))
+    with pytest.raises(TypeError, match=r"^plant: must be a string, got 3$"):
+        biped.Model(plant=3)
+    with pytest.raises(TypeError, match=r"^point: must be a string, got None$"):
+        biped.Model().position(None, [0] * 5)
+    assert biped.Model(plant="true", t=np.float32(0.25)).total_mass == biped.Model(plant="true", t=0.25).total_mass

@@ -69,3 +69,28 @@ def test_scenarios_pickle(source):
     sc = biped.load_scenario(source / "scenarios/paper.yaml").set("sim.mode", "sampled")
     back = pickle.loads(pickle.dumps(sc))
     assert back.resolved_yaml() == sc.resolved_yaml()
+
+
+def test_set_of_a_key_of_another_kind_of_scenario_gives_the_cli_message(source, tmp_path):
+    # The kind is the file's, as the CLI tells it before its --set: walk.steps on a
+    # single-step file is an unknown key, not a switch to a walk.
+    path = source / "scenarios/paper.yaml"
+    expected = cli_error("run", path, "--set", "walk.steps=3", "--out", tmp_path, "--no-plots")
+    sc = biped.load_scenario(path)
+    with pytest.raises(biped.ScenarioError) as e:
+        sc.set("walk.steps", 3)
+    assert str(e.value) == expected
+    assert sc.kind == "single_step"
+
+
+def test_set_takes_numpy_numbers_as_the_numbers_they_are(source):
+    import numpy as np
+    sc = biped.load_scenario(source / "scenarios/paper.yaml")
+    sc.set("trials", np.int64(2)).set("controllers[1].smc.phi", np.float32(0.25)).set("sim.record_every", np.uint8(3))
+    text = sc.resolved_yaml()
+    assert "trials: 2\n" in text and "phi: 0.25" in text and "record_every: 3" in text
+    with pytest.raises(TypeError, match=r"^path: must be a string, got 3$"):
+        sc.set(3, 1)
+    with pytest.raises(biped.ScenarioError) as e:
+        sc.set("name", "n" * 10**6)
+    assert len(str(e.value)) < 300

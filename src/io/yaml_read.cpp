@@ -56,10 +56,6 @@ struct IgnoreEvents : YAML::EventHandler {
   void OnMapEnd() override {}
 };
 
-std::string depth_message() {
-  return fmt::format("nested more than {} levels deep (lists and maps; the limit of an input file)", kMaxYamlDepth);
-}
-
 }  // namespace
 
 namespace {
@@ -151,7 +147,7 @@ YAML::Node parse_yaml_text(const std::string& text, const std::string& source) {
                                                docs == 2 ? " or more" : "")});
     doc = YAML::Load(text);
   } catch (const YAML::DeepRecursion&) {
-    throw ScenarioError(source, {source + ": " + depth_message()});
+    throw ScenarioError(source, {source + ": " + yaml_depth_problem()});
   } catch (const YAML::Exception& e) {
     // yaml-cpp marks are 0-based; editors count from 1.
     throw ScenarioError(source, {fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1,
@@ -168,7 +164,14 @@ YAML::Node load_yaml_file(const std::filesystem::path& path) {
 std::string yaml_bound_problem(const YAML::Node& n) {
   TreeCount c;
   if (c.visit(n, 0)) return "";
-  if (c.too_deep) return depth_message();
+  return c.too_deep ? yaml_depth_problem() : yaml_nodes_problem();
+}
+
+std::string yaml_depth_problem() {
+  return fmt::format("nested more than {} levels deep (lists and maps; the limit of an input file)", kMaxYamlDepth);
+}
+
+std::string yaml_nodes_problem() {
   return fmt::format("more than {} YAML nodes with every alias expanded (the limit of an input file)", kMaxYamlNodes);
 }
 

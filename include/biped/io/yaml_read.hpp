@@ -68,6 +68,10 @@ YAML::Node load_yaml_file(const std::filesystem::path& path);
 // Empty when `n` is within kMaxYamlNodes / kMaxYamlDepth (aliases expanded),
 // else what exceeds them. Stops counting at the bound, so it is cheap for any tree.
 std::string yaml_bound_problem(const YAML::Node& n);
+// The two problems it reports, for trees built otherwise under the same bounds
+// (the Python package's dicts): "nested more than ... levels deep ...", "more than ... YAML nodes ...".
+std::string yaml_depth_problem();
+std::string yaml_nodes_problem();
 
 namespace yaml {
 
