@@ -53,12 +53,14 @@ class PythonController final : public Controller {
 
  private:
   // A Python exception, or a bad return value, as a C++ exception naming the controller
-  // (the run stops; biped.run raises it as RuntimeError with this message).
+  // (the run stops; biped.run raises it as RuntimeError with this message). KeyboardInterrupt,
+  // SystemExit (what is not an Exception) pass unchanged: they are not the controller's failure.
   template <typename F>
   void call(F&& f, const char* what) const {
     try {
       f();
     } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_Exception)) throw;
       throw std::runtime_error(fmt::format("controller '{}': {} raised {}", name_, what, e.what()));
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(fmt::format("controller '{}': {} {}", name_, what, e.what()));

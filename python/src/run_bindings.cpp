@@ -3,6 +3,7 @@
 // numpy views on the C++ result (no copy), kept alive by the arrays themselves.
 #include <fmt/format.h>
 
+#include <atomic>
 #include <memory>
 
 #include "bindings.hpp"
@@ -10,6 +11,7 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/scenario/walk_output.hpp"
+#include "interrupt.hpp"
 #include "py_scenario.hpp"
 #include "python_controller.hpp"
 
@@ -151,6 +153,13 @@ std::vector<ControllerSpec> extra_controllers(const py::object& controllers, std
   return out;
 }
 
+template <typename Specs>
+bool any_python(const Specs& controllers) {
+  for (const auto& c : controllers)
+    if (c.kind == kPythonKind) return true;
+  return false;
+}
+
 py::dict run(const PyScenario& ps, const py::object& controllers) {
   py::dict out;
   py::dict results;
@@ -160,11 +169,10 @@ py::dict run(const PyScenario& ps, const py::object& controllers) {
   if (ps.kind() == ScenarioKind::SingleStep) {
     Scenario sc = ps.single_step();
     for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source())) sc.controllers.push_back(std::move(c));
-    std::shared_ptr<ScenarioResult> all;
-    {
-      py::gil_scoped_release nogil;
-      all = std::make_shared<ScenarioResult>(run_scenario(sc));
-    }
+    std::atomic<bool> stop{false};
+    sc.sim.stop = &stop;  // Ctrl-C (interrupt.hpp)
+    const auto all = run_interruptible(stop, any_python(sc.controllers),
+                                       [&] { return std::make_shared<ScenarioResult>(run_scenario(sc)); });
     for (std::size_t i = 0; i < all->runs.size(); ++i) results[py::str(all->runs[i].spec.name)] = single_step_result(all, i);
     out["summary"] = to_python(io::summary_json(*all));
     out["wall_time_s"] = all->wall_time_s;
@@ -174,12 +182,11 @@ py::dict run(const PyScenario& ps, const py::object& controllers) {
     for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source())) sc.controllers.push_back(std::move(c));
     if (const auto pr = sc.problems(); !pr.empty()) throw io::ScenarioError(ps.source(), pr);
     for (std::size_t i = 0; i < sc.controllers.size(); ++i) {
-      const WalkScenario one = sc.only(i);
-      std::shared_ptr<WalkRun> w;
-      {
-        py::gil_scoped_release nogil;
-        w = std::make_shared<WalkRun>(run_walk(one));
-      }
+      WalkScenario one = sc.only(i);
+      std::atomic<bool> stop{false};
+      one.walk.stop = &stop;  // Ctrl-C (interrupt.hpp)
+      const auto w = run_interruptible(stop, any_python(one.controllers),
+                                       [&] { return std::make_shared<WalkRun>(run_walk(one)); });
       results[py::str(one.controllers.front().name)] = walk_result(one, w);
     }
     out["name"] = sc.name;
