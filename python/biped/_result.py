@@ -5,6 +5,26 @@ import io
 import numpy as np
 
 
+def column(name, values):
+    """One CSV column's texts as a numpy array: int64 for index and step, float when
+    every text is a number (exactly as written), else the texts (dtype object)."""
+    try:
+        if name in ("index", "step"):
+            return np.array([int(v) for v in values], dtype=np.int64)
+        return np.array([float(v) for v in values], dtype=float)
+    except ValueError:
+        return np.array(values, dtype=object)
+
+
+def frame(cols):
+    """{name: array} as a pandas.DataFrame when pandas is installed, else the dict itself."""
+    try:
+        import pandas as pd
+    except ImportError:
+        return cols
+    return pd.DataFrame(cols)
+
+
 def table(text):
     """A CSV text (steps.csv, samples.csv) as columns: a pandas.DataFrame when
     pandas is installed, else a dict of numpy arrays (numbers exactly as written)."""
@@ -12,21 +32,7 @@ def table(text):
     if not rows:
         return {}
     header, body = rows[0], rows[1:]
-    cols = {}
-    for j, name in enumerate(header):
-        values = [r[j] for r in body]
-        try:
-            if name in ("index", "step"):
-                cols[name] = np.array([int(v) for v in values], dtype=np.int64)
-            else:
-                cols[name] = np.array([float(v) for v in values], dtype=float)
-        except ValueError:
-            cols[name] = np.array(values, dtype=object)
-    try:
-        import pandas as pd
-    except ImportError:
-        return cols
-    return pd.DataFrame(cols)
+    return frame({name: column(name, [r[j] for r in body]) for j, name in enumerate(header)})
 
 
 class Result:
