@@ -164,3 +164,38 @@ def test_ctrl_c_stops_a_campaign_with_keyboard_interrupt(campaign):
             biped.mc(path, runs=10**6, threads=2)  # hours of samples: stopped at a sample boundary
     finally:
         timer.cancel()
+
+
+def _cpu_s():
+    import time
+    return time.process_time()
+
+
+def test_ctrl_c_stops_the_shards_running_on_process_workers(campaign):
+    # client.cancel alone leaves a running task computing (measured: 0.9 s of CPU per
+    # second after the interrupt); the shard stops at its next sample boundary once it
+    # sees the event biped.mc sets (it asks once a second).
+    import os
+    import signal
+    import threading
+    import time
+    distributed = pytest.importorskip("distributed")
+    path, _ = campaign
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        client.run(lambda: __import__("biped"))  # the worker's import is not the shard's time
+        timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        try:
+            with pytest.raises(KeyboardInterrupt):
+                biped.mc(path, runs=10**6, client=client)  # an hour of samples
+        finally:
+            timer.cancel()
+        deadline = time.monotonic() + 20
+        while True:
+            a = next(iter(client.run(_cpu_s).values()))
+            time.sleep(0.5)
+            busy = next(iter(client.run(_cpu_s).values())) - a
+            if busy < 0.2 or time.monotonic() > deadline:
+                break
+        assert busy < 0.2, f"the worker still computes: {busy:.2f} s of CPU in 0.5 s"
