@@ -86,6 +86,24 @@ def test_the_streamed_columns_equal_the_parse_of_the_text_and_of_the_cli_file(mi
     assert_same_table(df, table(expected))
 
 
+def test_the_table_is_built_without_the_text(campaign):
+    # Python's allocations while biped.mc makes a table of 2000 samples: the text and its
+    # parse were 11.5 KB per sample; the columns, then the DataFrame, are 1.7 KB (0.9 KB
+    # the DataFrame itself). The C++ buffers are not traced: they are 8 bytes a number.
+    import tracemalloc
+    pytest.importorskip("pandas")
+    path, _ = campaign
+    sc = biped.load_scenario(path).set("sim.duration_s", 0.02)
+    tracemalloc.start()
+    try:
+        df = biped.mc(sc, runs=2000, threads=2)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert len(df) == 2000
+    assert peak / 2000 < 4000, f"{peak / 2000:.0f} bytes per sample"
+
+
 def test_mc_takes_numpy_integers_and_refuses_bools_and_out_of_range_values(campaign):
     path, expected = campaign
     assert biped.mc(path, runs=np.int64(RUNS), seed=np.uint64(7), threads=np.int32(2), as_text=True) == expected
