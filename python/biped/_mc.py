@@ -1,6 +1,7 @@
 """biped.mc: Monte Carlo campaigns, in this process or spread over a dask cluster."""
 import operator
 import time
+import uuid
 
 import numpy as np
 
@@ -115,7 +116,7 @@ def mc(scenario, runs=None, threads=1, seed=None, client=None, shards=None, as_t
     if shards is None:
         shards = min(total, max(1, len(client.scheduler_info()["workers"])))
     n = _integer("shards", shards, 1, total, f"{total} (the runs)")
-    stop_name = f"biped-mc-stop-{id(scenario):x}-{np.random.default_rng().integers(2**62):x}"
+    stop_name = f"biped-mc-stop-{uuid.uuid4().hex}"  # this call's: set only if it is abandoned
     futures = [client.submit(_run_shard, scenario, n_runs, threads, seed, i, n, as_text, stop_name, pure=False)
                for i in range(n)]
     try:

@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 
 #include "bindings.hpp"
+#include "biped/io/yaml_read.hpp"
 
 namespace biped::py_bind {
 namespace {
@@ -61,9 +62,9 @@ class PythonController final : public Controller {
       f();
     } catch (py::error_already_set& e) {
       if (!e.matches(PyExc_Exception)) throw;
-      throw std::runtime_error(fmt::format("controller '{}': {} raised {}", name_, what, e.what()));
+      throw std::runtime_error(fmt::format("controller {}: {} raised {}", io::yaml::quoted(name_), what, e.what()));
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("controller '{}': {} {}", name_, what, e.what()));
+      throw std::runtime_error(fmt::format("controller {}: {} {}", io::yaml::quoted(name_), what, e.what()));
     }
   }
   std::shared_ptr<PyObjectHandle> h_;
@@ -105,9 +106,9 @@ void register_python_controller_kind() {
 
 ControllerSpec python_controller_spec(const std::string& name, py::object obj) {
   if (!py::hasattr(obj, "compute"))
-    throw py::type_error(fmt::format("controllers['{}']: must be a controller kind name, a (kind, params) pair or an "
+    throw py::type_error(fmt::format("controllers[{}]: must be a controller kind name, a (kind, params) pair or an "
                                      "object with compute(t, q, dq, ref), got {}",
-                                     name, short_repr(obj)));
+                                     io::yaml::quoted(name), short_repr(obj)));
   return ControllerSpec::make(name, kPythonKind, PythonControllerParams{std::make_shared<PyObjectHandle>(std::move(obj))});
 }
 

@@ -136,7 +136,8 @@ ControllerSpec controller_entry(const std::string& name, const py::handle& v, st
   auto spec = io::read_one_controller(p, node, fmt::format("controllers[{}]", index));
   p.throw_if_any(source);
   if (spec && spec->name != name)
-    throw py::value_error(fmt::format("controllers['{}']: its entry names it '{}'", name, spec->name));
+    throw py::value_error(
+        fmt::format("controllers[{}]: its entry names it {}", io::yaml::quoted(name), io::yaml::quoted(spec->name)));
   return *spec;
 }
 

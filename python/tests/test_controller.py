@@ -100,6 +100,9 @@ def test_a_bad_return_value_is_named_with_a_short_message():
     with pytest.raises(TypeError) as e:
         biped.run(SHORT, controllers={"bad": [0] * 10**6})
     assert len(str(e.value)) < 300 and "characters)" in str(e.value)
+    with pytest.raises(TypeError) as e:
+        biped.run(SHORT, controllers={"n" * 10**6: 42})
+    assert len(str(e.value)) < 300
 
 
 def test_torques_for_refuses_what_is_not_a_number():
