@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 
 #include "bindings.hpp"
+#include "biped/io/yaml_read.hpp"
 
 namespace biped::py_bind {
 namespace {
@@ -38,11 +39,9 @@ class PythonController final : public Controller {
       py::gil_scoped_acquire gil;
       call([&] {
         const py::object r = h_->obj.attr("compute")(ctx.t, vec5(*ctx.q), vec5(*ctx.dq), PyReference{*ctx.ref, *ctx.nominal});
-        const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
-        if (!a || a.ndim() != 1 || a.shape(0) != 4)
-          throw std::invalid_argument(fmt::format("must return 4 torques (u1..u4, N m), got {}",
-                                                  py::str(py::repr(r)).cast<std::string>()));
-        u = Eigen::Map<const Vec4>(a.data());
+        if (const NumbersProblem p = read_numbers(r, 4, u.data()))
+          throw std::invalid_argument(fmt::format("must return 4 torques (u1..u4, N m), got {}{}", short_repr(r),
+                                                  p.shape ? "" : fmt::format(": [{}] is not a number", p.index)));
       }, "compute()");
     }
     out = ControlOutput{};
@@ -55,15 +54,17 @@ class PythonController final : public Controller {
 
  private:
   // A Python exception, or a bad return value, as a C++ exception naming the controller
-  // (the run stops; biped.run raises it as RuntimeError with this message).
+  // (the run stops; biped.run raises it as RuntimeError with this message). KeyboardInterrupt,
+  // SystemExit (what is not an Exception) pass unchanged: they are not the controller's failure.
   template <typename F>
   void call(F&& f, const char* what) const {
     try {
       f();
     } catch (py::error_already_set& e) {
-      throw std::runtime_error(fmt::format("controller '{}': {} raised {}", name_, what, e.what()));
+      if (!e.matches(PyExc_Exception)) throw;
+      throw std::runtime_error(fmt::format("controller {}: {} raised {}", io::yaml::quoted(name_), what, e.what()));
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("controller '{}': {} {}", name_, what, e.what()));
+      throw std::runtime_error(fmt::format("controller {}: {} {}", io::yaml::quoted(name_), what, e.what()));
     }
   }
   std::shared_ptr<PyObjectHandle> h_;
@@ -105,9 +106,9 @@ void register_python_controller_kind() {
 
 ControllerSpec python_controller_spec(const std::string& name, py::object obj) {
   if (!py::hasattr(obj, "compute"))
-    throw py::type_error(fmt::format("controllers['{}']: must be a controller kind name, a (kind, params) pair or an "
+    throw py::type_error(fmt::format("controllers[{}]: must be a controller kind name, a (kind, params) pair or an "
                                      "object with compute(t, q, dq, ref), got {}",
-                                     name, py::str(py::repr(obj)).cast<std::string>()));
+                                     io::yaml::quoted(name), short_repr(obj)));
   return ControllerSpec::make(name, kPythonKind, PythonControllerParams{std::make_shared<PyObjectHandle>(std::move(obj))});
 }
 
@@ -129,11 +130,12 @@ void bind_python_reference(py::module_& m) {
       .def(
           "torques_for",
           [](const PyReference& r, const py::object& U_actuated) {
-            const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(U_actuated);
-            if (!a || a.ndim() != 1 || a.shape(0) != 4)
-              throw py::value_error("U_actuated: expected 4 numbers (the commanded accelerations of joints 1..4)");
+            Vec4 Ua;
+            if (const NumbersProblem p = read_numbers(U_actuated, 4, Ua.data()))
+              throw py::value_error(numbers_message(p, U_actuated, 4, "U_actuated") +
+                                    " (the commanded accelerations of joints 1..4)");
             Vec5 U, tau_q;
-            close_loop(r.nominal, r.s, Eigen::Map<const Vec4>(a.data()), U, tau_q);
+            close_loop(r.nominal, r.s, Ua, U, tau_q);
             return to_numpy(tau_q.tail<4>(), true);
           },
           py::arg("U_actuated"),
