@@ -272,6 +272,9 @@ TEST(DoubleSupportWalk, ShippedScenarioWalks50StepsWithBothFeetsContactValid) {
   report("shipped_ds_rear_impulse_Ns", rear_impulse);
   report("shipped_ds_time_fraction", d.time_fraction);
   EXPECT_LE(rear_impulse, sc.walk.double_support_pull_tol_Ns);
+  // The named approximation keeps every rear foot down: no micro-flight.
+  EXPECT_GT(sc.walk.double_support_pull_tol_Ns, 0.0);
+  EXPECT_EQ(d.micro_flights, 0);
   // Both feet at every double-support sample (the recorded rows): pushing, inside the cone.
   for (const WalkRow& w : r.rows) {
     if (!w.double_support) continue;
@@ -282,19 +285,36 @@ TEST(DoubleSupportWalk, ShippedScenarioWalks50StepsWithBothFeetsContactValid) {
   }
 }
 
-// Strict complementarity (no tolerance): keeping the rear foot down at a touchdown
-// needs it to pull, by a little, at every landing of this robot, so every
-// touchdown is the swap impact with the rear foot lifting, and the reason says so.
-TEST(DoubleSupportWalk, StrictComplementarityLiftsTheRearFootAtEveryTouchdown) {
+// Exact contact (walk.double_support_pull_tol_Ns = 0): keeping the rear foot down
+// at a touchdown needs it to pull, by a little, at every landing of this robot, so
+// the rigid impact lifts it (the consistent one of the two cases). It flies for
+// microseconds under the double support's torques, the robot on its front foot,
+// and comes back sliding forward; its re-landing then has no sticking impact (both
+// cases would pull: a sliding impact, which is not modelled), and the walk ends
+// there with that reason. Measured, nominal: a 0.15 us flight, apex 2e-13 m (under the paper's
+// uncertainty, scenarios/walk_double_support.yaml without its tolerance: 25 us, 4.4e-9 m).
+TEST(DoubleSupportWalk, ExactContactLiftsTheRearFootWhoseReLandingWouldSlide) {
   WalkScenario sc = ds_walk(3);
   sc.walk.double_support_pull_tol_Ns = 0.0;
   const WalkRun run = run_walk(sc);
-  ASSERT_FALSE(run.result.steps.empty());
-  for (const StepStats& s : run.result.steps) {
-    EXPECT_FALSE(s.double_support);
-    EXPECT_NE(s.touchdown_problem.find("rear-foot impulse F_y"), std::string::npos) << s.touchdown_problem;
-  }
-  EXPECT_EQ(run.result.double_support().steps, 0);
+  const WalkResult& r = run.result;
+  ASSERT_EQ(r.status, WalkStatus::InvalidImpact) << r.reason;
+  EXPECT_NE(r.reason.find("rear foot's re-landing at t = "), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("with the stance foot held: front-foot impulse F_y = -"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("with it free: ground would pull the landing foot"), std::string::npos) << r.reason;
+  ASSERT_TRUE(r.steps.empty());
+  ASSERT_TRUE(r.unfinished.has_value());
+  const StepStats& s = *r.unfinished;
+  EXPECT_TRUE(s.double_support);
+  EXPECT_EQ(s.micro_flights, 1);
+  EXPECT_EQ(s.rear_impulse, Vec2::Zero()) << "the lifted foot carries no impulse";
+  EXPECT_GT(s.impulse[1], 0.0);
+  report("exact_contact_micro_flight_s", s.micro_flight_s);
+  report("exact_contact_micro_flight_max_height_m", s.micro_flight_max_height_m);
+  EXPECT_GT(s.micro_flight_s, 1e-9) << "integrated, not the instantaneous rule";
+  EXPECT_LT(s.micro_flight_s, 1e-4);
+  EXPECT_GT(s.micro_flight_max_height_m, 0.0);
+  EXPECT_LT(s.micro_flight_max_height_m, 1e-9);
 }
 
 // Without a fraction nothing changes: the walk and its tables are today's.

@@ -44,7 +44,7 @@ std::string walk_steps_csv(const WalkResult& r, bool double_support) {
   s += double_support ? ",double_support,swap_touchdown,rear_impulse_x,rear_impulse_y,ds_duration,"
                         "ds_rear_min_normal_force,ds_rear_max_friction_ratio,ds_front_min_normal_force,"
                         "ds_front_max_friction_ratio,liftoff_cause,liftoff_rear_force,liftoff_foot_accel,"
-                        "liftoff_valid\n"
+                        "liftoff_valid,impulse_push,micro_flights,micro_flight_time,micro_flight_max_height\n"
                       : "\n";
   for (const StepStats& st : r.steps) {
     s += fmt::format("{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
@@ -61,12 +61,13 @@ std::string walk_steps_csv(const WalkResult& r, bool double_support) {
     for (const Vec4* v : {&m.max_abs_error, &m.rms_error, &m.observer_correlation, &m.max_abs_upsilon})
       for (int l = 0; l < 4; ++l) s += fmt::format(",{:.6g}", (*v)[l]);
     if (double_support)
-      s += fmt::format(",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{}",
+      s += fmt::format(",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{},{},{:.6g},{:.6g}",
                        st.double_support ? 1 : 0, st.touchdown_problem.empty() ? 0 : 1, st.rear_impulse[0],
                        st.rear_impulse[1], st.ds_duration_s, st.ds_rear.min_normal_force_N,
                        st.ds_rear.max_friction_ratio, st.ds_front.min_normal_force_N, st.ds_front.max_friction_ratio,
                        st.liftoff_cause, st.liftoff_rear_force_N, st.liftoff_foot_accel_mps2,
-                       st.liftoff_valid ? 1 : 0);
+                       st.liftoff_valid ? 1 : 0, st.impulses_push ? 1 : 0, st.micro_flights, st.micro_flight_s,
+                       st.micro_flight_max_height_m);
     s += "\n";
   }
   return s;
@@ -202,6 +203,11 @@ nlohmann::ordered_json walk_double_support_json(const WalkScenario& sc, const Wa
           {"time_s", d.time_s},
           {"time_fraction", d.time_fraction},
           {"transitions_valid", d.transitions_valid},
+          {"impulses_push", d.impulses_push},
+          {"micro_flights", d.micro_flights},
+          {"micro_flight_time_s", d.micro_flight_s},
+          {"micro_flight_max_height_m", d.micro_flight_max_height_m},
+          {"pull_tolerance_Ns", sc.walk.double_support_pull_tol_Ns},
           {"rear_foot", foot(d.rear)},
           {"front_foot", foot(d.front)}};
 }

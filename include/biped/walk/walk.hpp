@@ -175,7 +175,17 @@ struct StepStats {
   Vec2 rear_impulse = Vec2::Zero();  // N s, the two-foot touchdown's rear-foot impulse
   double ds_duration_s = 0.0;
   Foot ds_rear, ds_front;          // both feet's contact over the double support
-  std::string liftoff_cause;       // "scheduled" (the reference's end) or "rear_force_zero" (the event)
+  std::string liftoff_cause;       // "scheduled" (the reference's end), "rear_force_zero" (the event) or
+                                   // "in_flight" (the rear foot was in a micro-flight at the phase's end)
+  // Exact contact (model/two_foot_touchdown.hpp): a touchdown whose rear foot would
+  // have to pull lifts it; it re-lands (a plastic impact), and a re-landing may in
+  // turn lift the other foot. impulse and rear_impulse then sum every impact of the sequence.
+  int micro_flights = 0;                  // flights of either foot after this touchdown
+  double micro_flight_s = 0.0;            // their total duration
+  double micro_flight_max_height_m = 0.0;  // the highest a flying foot rose (sampled, or the take-off's v^2 / 2|a|)
+  // Both feet's impulses of the touchdown's sequence push (F_y >= 0 each) inside the
+  // friction cone (|F_x| <= mu F_y); a foot that carried none counts as pushing.
+  bool impulses_push = true;
   double liftoff_rear_force_N = 0.0;    // the rear foot's normal force at the lift-off (>= 0: no pull)
   double liftoff_foot_accel_mps2 = 0.0;  // its vertical acceleration just after, in single support (>= 0: it leaves)
   bool liftoff_valid = true;
@@ -202,7 +212,7 @@ struct WalkRow {
 // ContactLost: with WalkOptions::stop_on_contact_violation, the stance foot's
 // ground reaction left the limits (the pinned-foot model no longer holds).
 // TimeLimit: max_time_s ran out before max_steps steps (not a completed walk).
-enum class WalkStatus { Completed, Fell, InvalidImpact, Stalled, NonFinite, ContactLost, TimeLimit };
+enum class WalkStatus { Completed, Fell, InvalidImpact, Stalled, NonFinite, ContactLost, TimeLimit, Zeno };
 const char* to_string(WalkStatus s);
 
 // Contact verdict of a whole walk, from the per-step stats (the unfinished step included).
@@ -222,6 +232,9 @@ struct WalkDoubleSupport {
   double time_s = 0.0, time_fraction = 0.0;  // of the finished steps' time
   StepStats::Foot rear, front;
   bool transitions_valid = true;  // every two-foot touchdown and lift-off
+  bool impulses_push = true;      // every two-foot touchdown's impulses pushed, inside the cone (StepStats::impulses_push)
+  int micro_flights = 0;
+  double micro_flight_s = 0.0, micro_flight_max_height_m = 0.0;
 };
 
 struct WalkResult {
