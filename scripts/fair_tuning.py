@@ -40,16 +40,39 @@ def seeds_table(out, controllers):
     return "\n".join(rows)
 
 
+SEEDS = (1, 2, 3)
+
+
+def renamed(entry, name):
+    """A controller entry of best.yaml (YAML text) under another name."""
+    lines = entry.splitlines()
+    for i, ln in enumerate(lines):
+        if ln.lstrip("- ").startswith("name:"):
+            indent = ln[: len(ln) - len(ln.lstrip())]
+            lines[i] = indent + ("- " if ln.lstrip().startswith("- ") else "") + "name: " + name
+            return "\n".join(lines)
+    raise ValueError("no name: in a best.yaml controller entry")
+
+
 def tuned_campaign(out, controllers):
-    """The seed-1 best.yaml files joined: one campaign of the four tuned controllers, new robots."""
+    """Every seed's best.yaml joined: one campaign of the tuned controllers (CONTROLLER_seedK), new robots,
+    and the seed-1 hybrid WNN-SMC without its observer and compensator (the ablation of its tuned gains)."""
     head, entries = None, []
     for c in controllers:
-        with open(os.path.join(out, f"pso_{c}_seed1", "best.yaml")) as f:
-            text = f.read()
-        before, after = text.split("\ncontrollers:\n", 1)
-        if head is None:
-            head = before
-        entries.append(after.rstrip("\n"))
+        for k in SEEDS:
+            with open(os.path.join(out, f"pso_{c}_seed{k}", "best.yaml")) as f:
+                text = f.read()
+            before, after = text.split("\ncontrollers:\n", 1)
+            if head is None:
+                head = before
+            entry = renamed(after.rstrip("\n"), f"{c}_seed{k}")
+            entries.append(entry)
+            if c == "hybrid_smc" and k == 1:
+                ablated = renamed(after.rstrip("\n"), "hybrid_smc_seed1_no_observer")
+                ablated = ablated.replace("      observer: true", "      observer: false").replace(
+                    "      compensator: true", "      compensator: false")
+                assert "observer: false" in ablated and "compensator: false" in ablated, "observer keys not found"
+                entries.append(ablated)
     lines = [ln for ln in head.splitlines() if not ln.startswith("#")]
     text = "\n".join(lines)
     text = text.replace("campaign:\n  seed: 1\n  runs: 32", "campaign:\n  seed: 2\n  runs: 1000")
@@ -100,12 +123,36 @@ def validation_rows_path(out):
     return os.path.join(folder, "samples.csv")
 
 
-def validation_table(out, controllers):
+def validation_rows(out):
     path = validation_rows_path(out)
     if path is None:
         return None
     with open(path) as f:
-        rows = list(csv.DictReader(f))
+        return list(csv.DictReader(f))
+
+
+def lost(rows, c):
+    """Robots on which controller c did not complete with its contact valid and every torque within the limit."""
+    n = 0
+    for r in rows:
+        ok = r[f"{c}.status"] == "completed" and r[f"{c}.contact_valid"] == "1" and \
+            max(float(r[f"{c}.max_abs_torque[{j}]"]) for j in range(4)) <= TORQUE_LIMIT
+        n += not ok
+    return n
+
+
+def seeds_lost_table(rows, controllers):
+    """Robots lost by each seed's gains, and the ablation of the hybrid's observer."""
+    table = ["| controller | robots lost, seed 1 / 2 / 3 | of |", "|---|---|---|"]
+    for c in controllers:
+        table.append(f"| {c} | {' / '.join(str(lost(rows, f'{c}_seed{k}')) for k in SEEDS)} | {len(rows)} |")
+    if "hybrid_smc_seed1_no_observer.status" in rows[0]:
+        table.append(f"| hybrid_smc seed 1, observer and compensator off | {lost(rows, 'hybrid_smc_seed1_no_observer')} | "
+                     f"{len(rows)} |")
+    return "\n".join(table)
+
+
+def validation_table(rows, controllers):
     table = ["| controller | completed, contact valid (95 % CI) | within 150 N m | max error p50 | p95 | worst | peak torque p95 | worst |",
              "|---|---|---|---|---|---|---|---|"]
     for c in controllers:
@@ -172,7 +219,9 @@ def main():
         return 0
     tuned_campaign(out, controllers)
     s = summary(os.path.join(out, f"pso_{controllers[0]}_seed1"))
-    validation = validation_table(out, controllers)
+    rows = validation_rows(out)
+    names = [f"{c}_seed{k}" for c in controllers for k in SEEDS] + ["hybrid_smc_seed1_no_observer"]
+    validation = None if rows is None else validation_table(rows, names)
     if validation is None:
         print(f"fair_tuning.py: {out}/validation holds no finished campaign of {out}/tuned_mc.yaml: "
               f"run `biped mc {out}/tuned_mc.yaml --out {out}/validation` (scripts/fair_tuning.sh does)", file=sys.stderr)
@@ -183,7 +232,9 @@ def main():
     parts = [f"## PSO, budget {s['budget']} ({s['evaluations']} evaluations), p95 of max error over the {s['robots']} robots",
              seeds_table(out, controllers)]
     if validation is not None:
-        parts += [f"## The seed-1 gains on {runs} new robots (campaign seed 2)", validation]
+        parts += [f"## Every seed's gains on the same {runs} new robots (campaign seed 2): robots lost",
+                  seeds_lost_table(rows, controllers),
+                  f"## Every seed's gains on {runs} new robots (campaign seed 2)", validation]
     if all(os.path.exists(os.path.join(out, f"nsga2_{c}", "pareto.csv")) for c in controllers):
         parts += ["## NSGA-II fronts: the lowest p95 max error within a p95 chattering budget", pareto_table(out, controllers)]
         pareto_figure(out, controllers)

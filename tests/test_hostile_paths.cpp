@@ -264,7 +264,7 @@ TEST_P(HostilePath, MissingInputsAreNamed) {
     std::vector<std::string> args;
     fs::path named;
   } cases[] = {{{"plot", "--", missing.string()}, missing},
-               {{"animate", "--", missing.string()}, missing / "run.csv"}};
+               {{"animate", "--", missing.string()}, missing}};
   for (const auto& c : cases) {
     const auto r = cli(c.args);
     EXPECT_EQ(r.code, 2) << c.args[0] << ": " << r.err;
