@@ -5,7 +5,7 @@
 JOBS ?= $(shell nproc)
 ARGS ?=
 
-.PHONY: deps configure build run test python bench sanitize fuzz clean
+.PHONY: deps configure build run test python bench sanitize fuzz clean docs-check
 
 deps:
 	@bash scripts/install-deps.sh
@@ -47,6 +47,11 @@ sanitize: deps
 
 clean:
 	rm -rf build .venv
+
+# The README's deterministic numbers against the shipped commands' output (also a ctest test).
+docs-check: configure
+	@cmake --build --preset release -j $(JOBS) --target biped
+	/usr/bin/python3 scripts/docs_check.py
 
 # Scenario-loader fuzzers (clang + libFuzzer, ASan + UBSan) in build/fuzz,
 # each run for FUZZ_TIME seconds; a crash fails the target (fuzz/run.sh).

@@ -12,3 +12,10 @@ if(BIPED_PCH)
 endif()
 include(GoogleTest)
 gtest_discover_tests(biped_tests DISCOVERY_TIMEOUT 60)
+
+# The README's deterministic numbers recomputed by the shipped commands (scripts/docs_check.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_check COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/docs_check.py
+                                   --biped $<TARGET_FILE:biped>)
+endif()
