@@ -1,7 +1,8 @@
 # Learning while walking: classical SMC and the phase-indexed learning hybrid SMC
 # walk 60 steps under the paper's uncertainty, with impacts and one continuous
-# clock (no resets: the disturbance, the torso-mass law and the controllers'
-# adaptive state run on from step to step).
+# clock (the disturbance, the torso-mass law, the WNN weights and E_hat run on
+# from step to step; only the integral of e is reset at each impact,
+# walk.reset_integral_at_impact's default).
 name: walk_learning
 description: "learning while walking: classical SMC vs the phase-indexed learning hybrid SMC, 60 steps, paper uncertainty"
 uncertainty: paper
