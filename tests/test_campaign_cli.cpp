@@ -336,6 +336,19 @@ TEST_F(CampaignCli, ResumeRefusesAChangedCampaignFile) {
   EXPECT_NE(bad.err.find("--resume: --runs cannot be given"), std::string::npos) << bad.err;
 }
 
+// Robots that fail are a campaign's data: exit 0 once it ran to its end, 1 only
+// with --fail-on-failed-sample (a walking campaign whose robots slipped exited 1).
+TEST_F(CampaignCli, FailedRobotsAreDataNotAnExitCode) {
+  const fs::path f = root_ / "failing.yaml";
+  write(f, std::string(kTiny) + "controllers:\n  - {name: st, kind: super_twisting, super_twisting: {k1: 1e300}}\n");
+  const Result r = run({"mc", f.string(), "--no-plots", "--out", dir("failing")}, root_ / "fail1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(summary_of(dir("failing"))["statistics"]["controllers"]["st"]["failures"], 6);
+  const Result strict =
+      run({"mc", f.string(), "--no-plots", "--fail-on-failed-sample", "--out", dir("failing2")}, root_ / "fail2");
+  EXPECT_EQ(strict.code, 1) << strict.err;
+}
+
 // The rows to resume from are a regular file: a device under their name is refused
 // at once, naming it (/dev/zero gave "filesystem error", exit 1).
 TEST_F(CampaignCli, ResumeRefusesADeviceUnderTheRowsName) {

@@ -7,7 +7,8 @@
 // DIR/samples.csv, and DIR/summary.json (campaign.status "complete" or
 // "interrupted") is written last. DIR/resume.json records what --resume needs.
 // With --sample K, reruns exactly sample K as a normal run (CSVs + summary.json,
-// as `biped run`). Exit 1 when some run did not complete, 130/143 after a signal.
+// as `biped run`). Exit 0 once the campaign ran to its end (failed robots are its
+// data; --fail-on-failed-sample: exit 1 then), 130/143 after a signal.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -42,6 +43,7 @@ struct McOpts {
   std::string shard = "0/1";
   std::string resume;
   bool plots = true;
+  bool fail_on_failed_sample = false;  // exit 1 when some sample's run did not complete (scripts that want it)
 };
 
 void progress_line(std::uint64_t done, std::uint64_t total, double t, bool tty, int& last_decile, std::uint64_t skip) {
@@ -126,7 +128,7 @@ void print_failures(const nlohmann::ordered_json& statistics) {
 // One session of a campaign into dir: from sample position `skip` of the shard
 // (samples.partial.csv already holds `keep_bytes` bytes: its header and those rows).
 int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campaign::RunOptions ro, const fs::path& dir,
-                std::uint64_t keep_bytes, bool plots) {
+                std::uint64_t keep_bytes, bool plots, bool fail_on_failed_sample) {
   const bool tty = ::isatty(2) != 0;
   int last_decile = static_cast<int>(10 * ro.skip / std::max<std::uint64_t>(1, meta.samples_total));
   ro.progress = [&, skip = ro.skip](std::uint64_t d, std::uint64_t t, double el) {
@@ -165,9 +167,10 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
       this_session, run.wall_time_s, run.wall_time_s > 0 ? static_cast<double>(this_session) / run.wall_time_s : 0.0,
       run.wall_time_s > 0 ? static_cast<double>(this_session * c.controllers.size()) / run.wall_time_s : 0.0,
       run.threads, ro.skip ? fmt::format(" after {} done before", ro.skip) : "", io::display_path(dir), nfig);
+  // Robots that fall are the campaign's data (counted in the summary): exit 0 unless asked otherwise.
   const bool any_failed = std::any_of(summary["statistics"]["controllers"].begin(), summary["statistics"]["controllers"].end(),
                                       [](const auto& e) { return e["failures"].template get<std::uint64_t>() > 0; });
-  return any_failed ? kExitRunFailed : kExitOk;
+  return any_failed && fail_on_failed_sample ? kExitRunFailed : kExitOk;
 }
 
 int run_mc(const McOpts& o) {
@@ -205,7 +208,7 @@ int run_mc(const McOpts& o) {
   resume["seed"] = c.seed;
   resume["shard"] = meta.shard;
   io::write_file_atomic(dir / campaign::kResumeFile, io::json_text(resume) + "\n");
-  return run_session(c, meta, ro, dir, 0, o.plots);
+  return run_session(c, meta, ro, dir, 0, o.plots, o.fail_on_failed_sample);
 }
 
 // --resume DIR: the campaign file (its hash checked), seed, runs and shard come
@@ -279,7 +282,7 @@ int resume_mc(const McOpts& o) {
                                                 ro.shard.index(ro.skip), meta.shard));
     keep = in.complete_bytes();
   }
-  return run_session(c, meta, ro, dir, keep, o.plots);
+  return run_session(c, meta, ro, dir, keep, o.plots, o.fail_on_failed_sample);
 }
 }  // namespace
 
@@ -303,6 +306,8 @@ Command register_mc(CLI::App& root) {
   app->add_option("--sample", o->sample, "rerun only sample K as a normal run (CSVs + summary.json)");
   app->add_option("--resume", o->resume, "continue the interrupted campaign in DIR (its file, seed, runs and shard)");
   app->add_flag("!--no-plots", o->plots, "skip the figures");
+  app->add_flag("--fail-on-failed-sample", o->fail_on_failed_sample,
+                "exit 1 when some sample's run did not complete (default: 0 once the campaign ran to its end)");
   return {app, [o]() { return o->resume.empty() ? run_mc(*o) : resume_mc(*o); }};
 }
 
