@@ -23,6 +23,7 @@ Model::Inertial Model::Inertial::plus_scaled(const Inertial& d, double w) const 
     r.h_diag[i] = h_diag[i] + w * d.h_diag[i];
   }
   for (int k = 0; k < 8; ++k) r.coupling[k] = coupling[k] + w * d.coupling[k];
+  r.rotor = rotor + w * d.rotor;
   return r;
 }
 
@@ -46,6 +47,11 @@ Model::Inertial Model::inertial_of(const ModelParams& p) {
     k.mu[i] = m[i] * a[i] + l[i] * beyond[i];
     k.h_diag[i] = L[i].inertia_kgm2 + m[i] * a[i] * a[i] + l[i] * l[i] * beyond[i];
   }
+  // The rotors' 1/2 J N^2 sum_j dq_j^2 is 1/2 dtheta^T (J N^2 R) dtheta with R =
+  // sum_j e_j e_j^T (docs/MODEL.md §2): diagonal (1, 2, 2, 2, 1) here, the
+  // couplings in the kernel. Adding +0.0 leaves a rigid-link model's bits alone.
+  k.rotor = p.rotor.reflected_kgm2();
+  for (int i = 0; i < 5; ++i) k.h_diag[i] += dynamics_kernel::kRotorDiagonal[i] * k.rotor;
   for (int c = 0; c < 8; ++c) k.coupling[c] = l[kPairs[c].i] * k.mu[kPairs[c].j];
   return k;
 }

@@ -34,6 +34,7 @@ TruePlant::TruePlant(const ModelParams& nominal, const UncertaintyLaw& law)
     l.inertia_kgm2 = 0.0;
   }
   unit.link[2].mass_kg = 1.0;
+  unit.rotor = {};  // the rotors' J N^2 does not scale with the torso mass
   d_inertial_dm3_ = Model::inertial_of(unit);
 }
 

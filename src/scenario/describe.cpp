@@ -28,17 +28,32 @@ void describe(Visitor& v, LinkParams& l) {
 void describe(Visitor& v, ModelParams& m) {
   std::string base = "paper";
   v.choice({"base", "",
-            "the robot the other keys modify: paper (Table 1) or rabbit (Chevallereau et al. 2003, docs/MODEL.md); "
-            "`model: rabbit` is short for {base: rabbit}",
+            "the robot the other keys modify: paper (Table 1), rabbit (Chevallereau et al. 2003) or rabbit_book "
+            "(Westervelt et al. 2007, FROST's five_link_walker; docs/MODEL.md §1); `model: rabbit` is short for "
+            "{base: rabbit}",
             false},
-           base, {"paper", "rabbit"});
-  if (v.reading() && v.given("base")) m = base == "rabbit" ? ModelParams::rabbit() : ModelParams::paper();
+           base, ModelParams::preset_names());
+  if (v.reading() && v.given("base")) m = ModelParams::preset(base);
   v.number({"gravity_mps2", "m/s^2", "gravity"}, m.gravity_mps2, limits::gravity());
   Rows links;
   links.names = {"stance_shank", "stance_thigh", "torso", "swing_thigh", "swing_shank"};
   links.row_doc = "links";
   v.rows({"links", "", "the nominal links: a list of 5 in chain order or a map by link name (any subset)"}, links,
          [&](Visitor& r, int i) { describe(r, m.link[static_cast<std::size_t>(i)]); });
+  // Written out only when set, so the resolved dump of a rigid-link robot is what it always was.
+  const bool rotor_set = !(m.rotor == RotorParams{});
+  v.section({"rotor", "",
+             "the motors of the four actuated joints: J N^2 adds to each relative joint's inertia (docs/MODEL.md §2; "
+             "FROST's RABBIT: inertia_kgm2 3.32e-4, gear_ratio 50)",
+             rotor_set},
+            [&](Visitor& r) { describe(r, m.rotor); });
+}
+
+void describe(Visitor& v, RotorParams& r) {
+  v.number({"inertia_kgm2", "kg m^2", "rotor inertia J about its axis (0 = no rotors: the rigid-link model)"},
+           r.inertia_kgm2, at_least(0.0, 1.0));
+  v.number({"gear_ratio", "", "gear ratio N (motor turns per joint turn); the joint sees J N^2"}, r.gear_ratio,
+           above(0.0, 1000.0));
 }
 
 void describe(Visitor& v, Sinusoid& s) {
@@ -185,7 +200,7 @@ void describe(Visitor& v, Scenario& sc) {
     sc.uncertainty = UncertaintyLaw::paper(period);
     sc.sim.duration_s = period;
   }
-  v.section({"model", "", "the nominal robot (what the controllers know): `paper`, `rabbit` or a map"},
+  v.section({"model", "", "the nominal robot (what the controllers know): `paper`, `rabbit`, `rabbit_book` or a map"},
             [&](Visitor& m) { describe(m, sc.model); }, "base");
   v.section({"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},
             [&](Visitor& u) { describe(u, sc.uncertainty); }, "base");

@@ -89,7 +89,7 @@ void check_clock_gait(Problems& p, const GaitParams& g, const ModelParams& m, co
     std::optional<std::string> error;  // the exception's text, nullopt when it builds
   };
   // Compared bit for bit (a message may print -0 where 0 == -0): the structs are doubles only, no padding.
-  static_assert(sizeof(GaitParams) == 6 * sizeof(double) && sizeof(ModelParams) == 21 * sizeof(double));
+  static_assert(sizeof(GaitParams) == 6 * sizeof(double) && sizeof(ModelParams) == 23 * sizeof(double));
   thread_local std::optional<Last> last;
   if (!last || std::memcmp(&last->g, &g, sizeof g) != 0 || std::memcmp(&last->m, &m, sizeof m) != 0) {
     std::optional<std::string> error;
@@ -181,13 +181,18 @@ void cross_checks(Problems& p, const Scenario& sc, const YAML::Node& root, bool 
 // The structs' own checks, after the loader's: anything they find that the
 // loader did not is reported too (mapped to the YAML path where the names
 // differ), so a rule added to a struct is never silently skipped by the loader.
+// ModelParams::problems at the file's paths (link[i] is links[i] there).
+std::vector<std::string> model_problems(const ModelParams& model) {
+  std::vector<std::string> out = model.problems("model.");
+  for (auto& m : out)
+    if (m.rfind("model.link[", 0) == 0) m = "model.links[" + m.substr(std::string("model.link[").size());
+  return out;
+}
+
 void struct_checks(Problems& p, const Scenario& sc) {
   std::vector<std::string> all;
   auto add = [&](const std::vector<std::string>& v) { all.insert(all.end(), v.begin(), v.end()); };
-  std::vector<std::string> model = sc.model.problems("model.");
-  for (auto& m : model)
-    if (m.rfind("model.link[", 0) == 0) m = "model.links[" + m.substr(std::string("model.link[").size());
-  add(model);
+  add(model_problems(sc.model));
   add(sc.uncertainty.problems("uncertainty."));
   add(sc.gait.problems("gait."));
   std::vector<std::string> sim = sc.sim.problems("sim.");
@@ -484,10 +489,12 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
         if (cur.Scalar() == "none") base.uncertainty = UncertaintyLaw::none();
         cur = YAML::Clone(scenario_to_yaml(base)["uncertainty"]);
       }
-      if (cur.IsScalar() && i == 1 && segs[0].key == "model" && (cur.Scalar() == "paper" || cur.Scalar() == "rabbit")) {
+      const auto& presets = ModelParams::preset_names();
+      if (cur.IsScalar() && i == 1 && segs[0].key == "model" &&
+          std::find(presets.begin(), presets.end(), cur.Scalar()) != presets.end()) {
         // `model: rabbit` then a single field: start from that robot, written out.
         Scenario base = paper;
-        if (cur.Scalar() == "rabbit") base.model = ModelParams::rabbit();
+        base.model = ModelParams::preset(cur.Scalar());
         cur = YAML::Clone(scenario_to_yaml(base)["model"]);
       }
       if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
@@ -517,6 +524,40 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
   }
 }
 
+
+ModelParams model_from_yaml(const YAML::Node& model, const std::vector<std::string>& overrides,
+                            const std::string& source) {
+  YAML::Node root(YAML::NodeType::Map);
+  if (model && !model.IsNull()) root["model"] = YAML::Clone(model);
+  Problems p;
+  for (const auto& o : overrides) {
+    const std::string path = o.substr(0, o.find('='));
+    if (path.rfind("model.", 0) != 0) {
+      p.add_line(fmt::format("{}: not a model key (only model.* keys set the robot here, e.g. "
+                             "model.rotor.gear_ratio=50)",
+                             yaml::quoted(path)));
+      continue;
+    }
+    try {
+      apply_override(root, o);
+    } catch (const ScenarioError& e) {
+      for (const auto& line : e.problems()) p.add_line(line);
+    }
+  }
+  auto raise_if_any = [&] {  // "SOURCE: invalid model (N problems): ..."
+    if (!p.empty()) throw ScenarioError(source, p.list(), p.omitted(), "model");
+  };
+  raise_if_any();
+  // The scenario's own `model` key (its shorthand and checks), on its own.
+  ModelParams out = ModelParams::paper();
+  schema::read_yaml(p, root, "", [&](schema::Visitor& v) {
+    v.section({"model", "", ""}, [&](schema::Visitor& m) { schema::describe(m, out); }, "base");
+  });
+  if (p.empty())
+    for (const auto& line : model_problems(out)) p.add_line(line);
+  raise_if_any();
+  return out;
+}
 
 YAML::Node scenario_to_yaml(const Scenario& sc) {
   Scenario copy = sc;

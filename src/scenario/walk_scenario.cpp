@@ -137,7 +137,7 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc) {
 void describe(schema::Visitor& v, WalkScenario& sc) {
   v.text({"name", "", "names the walk"}, sc.name);
   v.text({"description", "", "free text"}, sc.description);
-  v.section({"model", "", "the nominal robot, as in a single-step scenario: `paper`, `rabbit` or a map"},
+  v.section({"model", "", "the nominal robot, as in a single-step scenario: `paper`, `rabbit`, `rabbit_book` or a map"},
             [&](schema::Visitor& m) { schema::describe(m, sc.model); }, "base");
   // `none` (the default) and `paper` are the two laws; a map starts from none.
   v.section({"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},

@@ -81,6 +81,7 @@ struct LaneDynamics {  // Dynamics / RelativeDynamics
 struct LaneInertial {  // Model::Inertial
   D total_mass;
   D mu[5], h_diag[5], coupling[8];
+  D rotor;
 };
 struct LaneTrig {
   D s[5], c[5];
@@ -184,6 +185,7 @@ BIPED_KERNEL void plant_terms(const Robots& r, double t, PlantLanes& out) {
     out.k.h_diag[i] = lanes::select(tv, r.k0.h_diag[i] + w * r.dk.h_diag[i], r.k0.h_diag[i]);
   }
   for (int c = 0; c < 8; ++c) out.k.coupling[c] = lanes::select(tv, r.k0.coupling[c] + w * r.dk.coupling[c], r.k0.coupling[c]);
+  out.k.rotor = lanes::select(tv, r.k0.rotor + w * r.dk.rotor, r.k0.rotor);
   D arg[5], sn[5], cs[5];
   for (int i = 0; i < 5; ++i) arg[i] = r.omega[i] * t + r.phase[i];
   auto small = lanes::abs(arg[0]) < 1e5;
@@ -688,6 +690,8 @@ void simulate_batch(const Model& nominal, const ReferenceTable& table, const Con
       b.robots.k0.coupling[c][l] = k0.coupling[c];
       b.robots.dk.coupling[c][l] = dk.coupling[c];
     }
+    b.robots.k0.rotor[l] = k0.rotor;
+    b.robots.dk.rotor[l] = dk.rotor;
     b.robots.m3_base[l] = p->torso_mass_base();
     b.robots.amplitude[l] = p->law().torso_mass_amplitude;
     b.robots.time_varying[l] = p->law().time_varying() ? -1 : 0;

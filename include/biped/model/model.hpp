@@ -55,6 +55,9 @@ class Model {
     double mu[5] = {};
     double h_diag[5] = {};
     double coupling[8] = {};  // l_i mu_j for the coupled pairs
+    // J N^2 of the rotors (docs/MODEL.md §2): h_diag holds its diagonal share,
+    // the kernel adds the constant couplings of adjacent links.
+    double rotor = 0.0;
     // this + w * d, member by member
     Inertial plus_scaled(const Inertial& d, double w) const;
   };

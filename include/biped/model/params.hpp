@@ -22,15 +22,36 @@ struct LinkParams {
   bool operator==(const LinkParams&) const = default;
 };
 
+// The motors of the four actuated joints (stance knee, stance hip, swing hip,
+// swing knee), all alike: rotor inertia J and gear ratio N add the reflected
+// inertia J N^2 on each relative joint, 1/2 J N^2 dq_j^2 of kinetic energy
+// (docs/MODEL.md §2, "Rotor inertia"). J = 0 (the default) is the rigid-link model.
+struct RotorParams {
+  double inertia_kgm2 = 0.0;  // J, about the rotor's axis
+  double gear_ratio = 1.0;    // N: motor turns per joint turn
+  // J N^2 (+0.0 when J is zero, of either sign).
+  double reflected_kgm2() const { return inertia_kgm2 * gear_ratio * gear_ratio + 0.0; }
+  bool operator==(const RotorParams&) const = default;
+};
+
 struct ModelParams {
   std::array<LinkParams, 5> link{};
   double gravity_mps2 = defaults::kGravity;
+  RotorParams rotor{};
 
   // Paper Table 1: torso 14.79 kg, thighs 5.28 kg, shanks 2.23 kg; I = 0.033 kg m^2.
   static ModelParams paper();
   // The planar 5-link RABBIT (Chevallereau et al., IEEE CSM 2003): torso 12 kg,
   // femurs 6.8 kg, tibias 3.2 kg, legs 0.8 m (params.cpp cites the table).
   static ModelParams rabbit();
+  // RABBIT as Westervelt et al. (CRC 2007) and FROST's five_link_walker give it:
+  // the 2003 masses, inertias and leg lengths, other COMs, a 0.63 m torso
+  // (params.cpp cites the files).
+  static ModelParams rabbit_book();
+  // The presets by the name a file gives them (`model: rabbit`): paper, rabbit,
+  // rabbit_book; preset() throws std::invalid_argument naming the choices.
+  static const std::vector<std::string>& preset_names();
+  static ModelParams preset(const std::string& name);
 
   // Human-readable problems (empty when valid), each naming the field and value,
   // e.g. "link[2].mass_kg: must be > 0, got -1".

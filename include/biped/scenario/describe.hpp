@@ -10,6 +10,7 @@ namespace biped::schema {
 
 void describe(Visitor& v, LinkParams& l);
 void describe(Visitor& v, ModelParams& m);
+void describe(Visitor& v, RotorParams& r);
 void describe(Visitor& v, Sinusoid& s);
 void describe(Visitor& v, UncertaintyLaw& u);
 void describe(Visitor& v, GaitParams& g);       // the clock gait

@@ -51,6 +51,14 @@ std::optional<ControllerSpec> read_one_controller(yaml::Problems& p, const YAML:
 YAML::Node controller_to_yaml(const ControllerSpec& c);
 void emit_yaml(YAML::Emitter& e, const YAML::Node& n);
 
+// The robot alone, read as a scenario file's `model:` reads it: `model` is what
+// a file gives under that key (a preset name such as "rabbit_book", a map, or a
+// null node for the paper's robot), then each "model.<key>=value" override as
+// --set applies it (`biped model`, biped.Model). Throws ScenarioError under
+// `source`, every problem naming its key ("model.rotor.gear_ratio: must be > 0, got 0").
+ModelParams model_from_yaml(const YAML::Node& model, const std::vector<std::string>& overrides,
+                            const std::string& source);
+
 // Everything that was used, defaults included: loading this gives the same Scenario.
 YAML::Node scenario_to_yaml(const Scenario& sc);
 std::string scenario_to_yaml_text(const Scenario& sc);
