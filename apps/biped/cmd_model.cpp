@@ -7,6 +7,7 @@
 #include "biped/io/json_util.hpp"
 #include "biped/model/relative.hpp"
 #include "biped/plant/true_plant.hpp"
+#include "biped/scenario/scenario_yaml.hpp"
 #include "biped/io/output.hpp"
 #include "commands.hpp"
 
@@ -15,13 +16,21 @@ namespace biped::cli {
 Command register_model(CLI::App& root) {
   auto* app = root.add_subcommand("model", "Print H, B, G (absolute and relative), hip, swing foot and energy at a state");
   struct Opts {
-    std::string theta, dtheta = "0,0,0,0,0", plant = "nominal";
+    std::string theta, dtheta = "0,0,0,0,0", plant = "nominal", model = "paper";
+    std::vector<std::string> sets;
     double t = 0.0;
   };
   auto opts = std::make_shared<Opts>();
   app->add_option("--theta", opts->theta, "absolute angles theta1..theta5 (rad), comma-separated")->required();
   app->add_option("--dtheta", opts->dtheta, "absolute angular velocities (rad/s), comma-separated");
-  app->add_option("--plant", opts->plant, "nominal (paper Table 1) or true (the paper's uncertain plant)")
+  app->add_option("--model", opts->model,
+                  "the robot, as a scenario's `model:` names it: paper (Table 1), rabbit (Chevallereau et al. 2003) "
+                  "or rabbit_book (Westervelt et al. 2007 / FROST); docs/MODEL.md §1")
+      ->check(CLI::IsMember(ModelParams::preset_names()));
+  app->add_option("--set", opts->sets,
+                  "change the robot: model.<key>=value, as `biped run --set` (e.g. --set "
+                  "model.rotor.inertia_kgm2=3.32e-4 --set model.rotor.gear_ratio=50; repeatable)");
+  app->add_option("--plant", opts->plant, "nominal (the robot above) or true (the paper's uncertain plant on it)")
       ->check(CLI::IsMember({"nominal", "true"}));
   app->add_option("--t", opts->t, "time (s), for the true plant's time-varying torso mass");
   return {app, [opts]() {
@@ -32,7 +41,8 @@ Command register_model(CLI::App& root) {
               throw std::invalid_argument(fmt::format("--t: must lie in [-1e9, 1e9] s, got {}", opts->t));
             const Vec5 theta = Eigen::Map<const Vec5>(th.data());
             const Vec5 dtheta = Eigen::Map<const Vec5>(dth.data());
-            const ModelParams nominal = ModelParams::paper();
+            // The scenario loader's `model:` reader and --set (io::model_from_yaml): its keys, checks and messages.
+            const ModelParams nominal = io::model_from_yaml(YAML::Node(opts->model), opts->sets, "biped model");
             const Model model = opts->plant == "true" ? TruePlant(nominal, UncertaintyLaw::paper()).model_at(opts->t)
                                                       : Model(nominal);
             const Dynamics d = model.dynamics(theta, dtheta);

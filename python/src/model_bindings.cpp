@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "biped/model/relative.hpp"
 #include "biped/plant/true_plant.hpp"
+#include "biped/scenario/scenario_yaml.hpp"
 
 namespace biped::py_bind {
 namespace {
@@ -26,13 +27,21 @@ Point point_named(const py::handle& arg) {
   return it->second;
 }
 
-// `biped model --plant nominal|true --t T`: the paper's nominal robot, or the true plant at time t.
-Model make_model(const py::object& plant_arg, const py::object& t_arg) {
+// `biped model --model M --plant nominal|true --t T`: the robot M (a preset name or a dict
+// like a scenario's `model:`, read by the scenario loader), or the paper's true plant on it at t.
+Model make_model(const py::object& plant_arg, const py::object& t_arg, const py::object& model_arg) {
   const std::string plant = to_str(plant_arg, "plant");
   if (plant != "nominal" && plant != "true")
     throw py::value_error(fmt::format("plant: must be 'nominal' or 'true', got {}", short_repr(plant_arg)));
   const double t = to_finite(t_arg, "t");
-  const ModelParams nominal = ModelParams::paper();
+  if (!py::isinstance<py::str>(model_arg) && !py::isinstance<py::dict>(model_arg))
+    throw py::type_error(fmt::format("model: must be 'paper', 'rabbit', 'rabbit_book' or a dict like a scenario's "
+                                     "model: section, got {}",
+                                     short_repr(model_arg)));
+  const std::string source = "biped.Model";
+  const YAML::Node node = py::isinstance<py::str>(model_arg) ? YAML::Node(model_arg.cast<std::string>())
+                                                             : to_yaml(model_arg, "model", source);
+  const ModelParams nominal = io::model_from_yaml(node, {}, source);
   return plant == "true" ? TruePlant(nominal, UncertaintyLaw::paper()).model_at(t) : Model(nominal);
 }
 
@@ -44,10 +53,14 @@ py::array_t<double> mat(const Eigen::Ref<const Eigen::MatrixXd>& m) { return to_
 void bind_model(py::module_& m) {
   py::class_<Model>(m, "Model", R"(The planar 5-link biped's rigid-body model (docs/MODEL.md).
 
-Model() is the paper's nominal robot (Table 1); Model(plant="true", t=...) is the
-paper's uncertain true plant at time t, as `biped model --plant true --t T`.
-Angles are absolute (theta1..theta5, rad) unless a function says relative.)")
-      .def(py::init(&make_model), py::arg("plant") = "nominal", py::arg("t") = 0.0)
+Model() is the paper's nominal robot (Table 1); Model(model="rabbit") and
+Model(model="rabbit_book") the two RABBITs, and Model(model={...}) a robot written
+as a scenario's `model:` section (e.g. {"base": "rabbit_book", "rotor":
+{"inertia_kgm2": 3.32e-4, "gear_ratio": 50}}), as `biped model --model M --set ...`.
+Model(plant="true", t=...) is the paper's uncertain true plant on that robot at
+time t, as `biped model --plant true --t T`. Angles are absolute (theta1..theta5,
+rad) unless a function says relative.)")
+      .def(py::init(&make_model), py::arg("plant") = "nominal", py::arg("t") = 0.0, py::arg("model") = "paper")
       .def(
           "dynamics",
           [](const Model& md, const py::object& theta, const py::object& dtheta) {
