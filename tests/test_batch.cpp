@@ -46,13 +46,20 @@ UncertaintyLaw robot_law(int i, double period) {
   return u;
 }
 
+Scenario scenario_on(const ModelParams& model) {
+  Scenario sc = Scenario::paper();
+  sc.model = model;
+  return sc;
+}
+
 struct Fixture {
   Scenario sc = Scenario::paper();
   Model nominal{sc.model};
   ClockGait gait{sc.gait, sc.model};
   InitialState x0 = initial_state_on_reference(gait);
   std::vector<TruePlant> plants;
-  explicit Fixture(double duration, std::vector<UncertaintyLaw> laws) {
+  explicit Fixture(double duration, std::vector<UncertaintyLaw> laws, const ModelParams& model = ModelParams::paper())
+      : sc(scenario_on(model)) {
     sc.sim.duration_s = duration;
     sc.sim.record = false;
     for (const auto& u : laws) plants.emplace_back(sc.model, u);
@@ -95,6 +102,19 @@ TEST(Batch, EveryLaneIsSimulateOfItsRobot) {
   robust.wnn.inputs = {WnnInput::Error, WnnInput::Phase, WnnInput::AnkleVelocity};
   robust.wnn.input_scale = {0.01, 1.0, 0.5};
   f.compare(SlidingModeController(robust, "robust"), "hybrid_smc, sigma, dead zone, 6 nodes, phase input");
+}
+
+// The rotors' J N^2 (model.rotor) reach the lanes through the shared H kernel, time-varying torso included.
+TEST(Batch, LanesWithRotorsAreSimulateOfTheirRobots) {
+  ModelParams geared = ModelParams::paper();
+  geared.rotor = {3.32e-4, 50.0};
+  const Fixture f(0.12, laws(4), geared);
+  ASSERT_EQ(f.plants[1].model_at_zero().params().rotor, geared.rotor);
+  const auto with = f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc, rotors");
+  f.compare(ComputedTorqueController(CtcParams{}), "ctc, rotors");
+  const Fixture rigid(0.12, laws(4));
+  const auto without = rigid.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc");
+  EXPECT_NE(bits(with[0].max_abs_torque[0]), bits(without[0].max_abs_torque[0]));  // the rotors matter
 }
 
 TEST(Batch, FewerRobotsThanLanes) {

@@ -139,6 +139,68 @@ TEST(Cli, ModelTruePlantUsesTheUncertainModel) {
   EXPECT_GT(rel_diff(j["H"], Model(ModelParams::paper()).mass_matrix(th)), 0.1);
 }
 
+// H printed equals the library's to the bit (JSON doubles round-trip).
+void expect_h_bits(const json& H, const Mat5& want) {
+  ASSERT_EQ(H.size(), 5u);
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 5; ++c) EXPECT_EQ(H[r][c].get<double>(), want(r, c)) << r << "," << c;
+}
+
+// --model names a preset and --set changes it, through the scenario loader's model: reader.
+TEST(Cli, ModelTakesAPresetAndModelKeys) {
+  Vec5 th, dth;
+  th << 0.1, -0.2, 0.05, 0.3, -0.1;
+  dth << 0.3, -0.5, 0.2, 1.0, -0.7;
+  RunResult r = cli({"model", "--model", "rabbit_book", "--theta", csv(th), "--dtheta", csv(dth)});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const Model book(ModelParams::rabbit_book());
+  json j = json::parse(r.out);
+  expect_h_bits(j["H"], book.mass_matrix(th));
+  EXPECT_EQ(j["energy"]["kinetic"].get<double>(), book.kinetic_energy(th, dth));
+  EXPECT_EQ(j["swing_foot"][1].get<double>(), book.position(Point::SwingFoot, th)[1]);
+  r = cli({"model", "--model", "rabbit", "--theta", csv(th)});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_h_bits(json::parse(r.out)["H"], Model(ModelParams::rabbit()).mass_matrix(th));
+  // FROST's motors: J N^2 = 0.83 kg m^2 on each actuated joint.
+  r = cli({"model", "--model", "rabbit_book", "--set", "model.rotor.inertia_kgm2=3.32e-4", "--set",
+           "model.rotor.gear_ratio=50", "--theta", csv(th)});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ModelParams geared = ModelParams::rabbit_book();
+  geared.rotor = {3.32e-4, 50.0};
+  j = json::parse(r.out);
+  expect_h_bits(j["H"], Model(geared).mass_matrix(th));
+  EXPECT_NEAR(j["relative"]["H"][1][1].get<double>() - relative_dynamics(book, to_relative(th), Vec5::Zero()).H(1, 1),
+              0.83, 1e-12);
+  // The true plant on that robot.
+  r = cli({"model", "--model", "rabbit_book", "--plant", "true", "--t", "0.2", "--theta", csv(th)});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_h_bits(json::parse(r.out)["H"],
+                TruePlant(ModelParams::rabbit_book(), UncertaintyLaw::paper()).model_at(0.2).mass_matrix(th));
+  // Without --model: the paper's robot, as before.
+  r = cli({"model", "--theta", csv(th)});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_h_bits(json::parse(r.out)["H"], Model(ModelParams::paper()).mass_matrix(th));
+}
+
+TEST(Cli, ModelKeysThatAreWrongAreNamed) {
+  const std::pair<Args, std::string> cases[] = {
+      {{"--set", "model.rotor.gear_ratio=0"}, "model.rotor.gear_ratio: must lie in (0, 1000], got 0"},
+      {{"--set", "model.rotor.inertia_kgm2=-1"}, "model.rotor.inertia_kgm2: must lie in [0, 1], got -1"},
+      {{"--set", "model.rotor.inertia_kgm2=.nan"}, "model.rotor.inertia_kgm2"},
+      {{"--set", "model.rotor.inertia=1"}, "model.rotor.inertia"},
+      {{"--set", "sim.dt_s=0.1"}, "'sim.dt_s': not a model key"},
+      {{"--set", "model.links.torso.mass_kg"}, "must be path=value"},
+      {{"--model", "robbit"}, "--model"},
+  };
+  for (const auto& [extra, needle] : cases) {
+    Args args{"model", "--theta", "0,0,0,0,0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = cli(args, true);
+    EXPECT_EQ(r.exit_code, 2) << needle << ": " << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << r.out;
+  }
+}
+
 TEST(Cli, GaitPrintsQDqDdq) {
   const RunResult r = cli({"gait", "--t", "0.3"});
   ASSERT_EQ(r.exit_code, 0) << r.out;

@@ -109,3 +109,48 @@ def test_typed_arguments_name_themselves():
     with pytest.raises(TypeError, match=r"^point: must be a string, got None$"):
         biped.Model().position(None, [0] * 5)
     assert biped.Model(plant="true", t=np.float32(0.25)).total_mass == biped.Model(plant="true", t=0.25).total_mass
+
+
+# The two RABBITs and a robot written as a scenario's model: section, against `biped model`.
+def test_rabbit_book_equals_the_cli_bit_for_bit():
+    theta, dtheta = STATES[0]
+    j = model_json(theta, dtheta, "--model", "rabbit_book")
+    H, B, G = biped.Model(model="rabbit_book").dynamics(theta, dtheta)
+    assert H.tolist() == j["H"] and B.tolist() == j["B"] and G.tolist() == j["G"]
+    assert biped.Model(model="rabbit").mass_matrix(theta).tolist() == model_json(theta, dtheta, "--model", "rabbit")["H"]
+    # The paper's robot is still the default, and the book's differs from the 2003 table.
+    assert biped.Model().mass_matrix(theta).tolist() == model_json(theta, dtheta)["H"]
+    assert H.tolist() != biped.Model(model="rabbit").mass_matrix(theta).tolist()
+
+
+def test_a_model_dict_with_rotors_equals_the_cli_with_set():
+    theta, dtheta = STATES[0]
+    frost = {"base": "rabbit_book", "rotor": {"inertia_kgm2": 3.32e-4, "gear_ratio": 50}}
+    j = model_json(theta, dtheta, "--model", "rabbit_book", "--set", "model.rotor.inertia_kgm2=3.32e-4",
+                   "--set", "model.rotor.gear_ratio=50")
+    m = biped.Model(model=frost)
+    H, B, G = m.dynamics(theta, dtheta)
+    assert H.tolist() == j["H"] and B.tolist() == j["B"]
+    # J N^2 = 0.83 kg m^2 on each actuated joint's diagonal in relative angles, nothing else.
+    rigid = biped.Model(model="rabbit_book").relative(theta, dtheta)["H"]
+    np.testing.assert_allclose(m.relative(theta, dtheta)["H"] - rigid, np.diag([0, 0.83, 0.83, 0.83, 0.83]),
+                               rtol=0, atol=1e-12)
+    true = biped.Model(plant="true", t=0.2, model=frost)
+    assert true.mass_matrix(theta).tolist() == model_json(
+        theta, dtheta, "--model", "rabbit_book", "--set", "model.rotor.inertia_kgm2=3.32e-4",
+        "--set", "model.rotor.gear_ratio=50", "--plant", "true", "--t", "0.2")["H"]
+
+
+def test_a_bad_model_is_a_clear_error_naming_the_key():
+    with pytest.raises(biped.ScenarioError, match=r"model\.rotor\.gear_ratio: must lie in \(0, 1000\], got 0"):
+        biped.Model(model={"rotor": {"gear_ratio": 0}})
+    with pytest.raises(biped.ScenarioError, match=r"model\.rotor\.inertia_kgm2: must lie in \[0, 1\], got -0\.001"):
+        biped.Model(model={"base": "rabbit", "rotor": {"inertia_kgm2": -1e-3}})
+    with pytest.raises(biped.ScenarioError, match=r"model\.rotor\.inertia_kgm2"):
+        biped.Model(model={"rotor": {"inertia_kgm2": float("nan")}})
+    with pytest.raises(biped.ScenarioError, match=r"model\.base: .*rabbit_book"):
+        biped.Model(model="robbit")
+    with pytest.raises(TypeError, match=r"^model: must be 'paper', 'rabbit', 'rabbit_book' or a dict"):
+        biped.Model(model=3)
+    with pytest.raises(ValueError, match="plant: must be 'nominal' or 'true', got 'fake'"):
+        biped.Model(plant="fake", model="rabbit")
