@@ -27,6 +27,7 @@ TEST(Rabbit, PresetIsThePublishedTable) {
   EXPECT_NEAR(tibia_com_from_knee, 0.128, 1e-15);
   EXPECT_DOUBLE_EQ(r.link[1].mass_kg, 6.8);
   EXPECT_DOUBLE_EQ(r.link[1].inertia_kgm2, 0.47);
+  EXPECT_DOUBLE_EQ(r.link[1].length_m, 0.4);
   EXPECT_NEAR(femur_com_from_hip, 0.163, 1e-15);
   EXPECT_DOUBLE_EQ(r.link[2].mass_kg, 12.0);
   EXPECT_DOUBLE_EQ(r.link[2].inertia_kgm2, 1.33);
