@@ -160,7 +160,7 @@ TEST(Presets, ModelFromYamlIsTheScenarioReader) {
       [] { io::model_from_yaml(YAML::Node("robbit"), {}, "biped model"); }, {"model.base", "rabbit_book"});
   test_support::expect_throw_with<io::ScenarioError>(
       [] { io::model_from_yaml(YAML::Node("paper"), {"model.links.torso.com_m=0.9"}, "biped model"); },
-      {"model.links.torso.com_m: must lie in [0, length_m = 0.486], got 0.9"});
+      {"model.links[2].com_m: must lie in [0, length_m = 0.486], got 0.9"});  // as `biped run --set` names it
 }
 
 // The paper's experiment on the book's RABBIT tells the story of scenarios/rabbit.yaml.

@@ -98,7 +98,7 @@ TEST(Rotor, MassMatrixIsTheLinksPlusTheReflectedInertiaOfEachJoint) {
   report("max |K - (links + rotors)| / K", ke_err);
   report("max |H - (sum m J^T J + I + J N^2 T^T D T)| / max|H|", h_err);
   EXPECT_LT(ke_err, 2e-14);
-  EXPECT_LT(h_err, 2e-14);
+  EXPECT_LT(h_err, 5e-15);
 }
 
 // In relative angles the rotors are J N^2 on the diagonal of rows q1..q4 and nothing else.
@@ -117,7 +117,7 @@ TEST(Rotor, InRelativeAnglesTheRotorsAreOnTheActuatedDiagonal) {
     EXPECT_EQ(a.G, b.G);
   }
   report("max |H_q(rotors) - H_q(rigid) - J N^2 diag(0,1,1,1,1)| / max|H_q|", err);
-  EXPECT_LT(err, 1e-14);
+  EXPECT_LT(err, 3e-15);
 }
 
 // Energy of the unactuated, undamped robot with rotors under RK4: the drift
@@ -157,7 +157,7 @@ TEST(Rotor, EnergyConservedUnforcedWithFourthOrderDrift) {
     worst = std::max(worst, d2);
   }
   report("max energy drift at h = 1e-3 over 1 s (J)", worst);
-  EXPECT_LT(worst, 5e-5);
+  EXPECT_LT(worst, 6e-9);
 }
 
 // The impact (docs/MODEL.md §2, "Rotor inertia"): a rigid rotation of the whole
@@ -191,7 +191,7 @@ TEST(Rotor, ImpactConservesTheLinksAngularMomentumAboutTheImpactPoint) {
   }
   report("max |L+ - L-| / (1 + |L-|) about the impact point, with rotors", worst);
   report("max |dtheta+ (rotors) - dtheta+ (rigid)| (rad/s)", change);
-  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst, 1e-14);
   EXPECT_GT(change, 1e-2);
 }
 
@@ -222,9 +222,9 @@ TEST(Rotor, DoubleSupportPassiveMotionConservesEnergy) {
   report("energy_drift_J", drift);
   report("front_foot_drift_m", foot);
   report("max |KKT - projected| ddtheta", kkt);
-  EXPECT_LT(drift, 1e-11);
-  EXPECT_LT(foot, 1e-13);
-  EXPECT_LT(kkt, 1e-11);
+  EXPECT_LT(drift, 1e-12);
+  EXPECT_LT(foot, 5e-15);
+  EXPECT_LT(kkt, 2e-13);
 }
 
 // The true plant keeps the nominal robot's rotors, also with a time-varying torso mass.
