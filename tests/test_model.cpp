@@ -476,8 +476,7 @@ double rk4_energy_drift(const Model& m, State s, double h, double t_end) {
 // here is 35 rad/s (w h = 0.14 at h = 4e-3). The observed order therefore
 // starts near 5 at coarse h and settles to 4 as h shrinks. A non-conservative
 // model (wrong B or G) gives a drift that does not vanish with h: order ~ 0.
-TEST(Model, EnergyConservedUnforcedWithFourthOrderDrift) {
-  const Model& model = paper_model();
+void expect_energy_conserved_at_fourth_order(const Model& model) {
   std::mt19937 rng(8675309u);
   const double hs[4] = {4e-3, 2e-3, 1e-3, 5e-4};
   const double t_end = 1.0;
@@ -529,6 +528,17 @@ TEST(Model, EnergyConservedUnforcedWithFourthOrderDrift) {
   report("min fitted order", min_slope);
   report("max fitted order", max_slope);
   EXPECT_LT(worst_drift_fine, 5e-4);
+}
+
+TEST(Model, EnergyConservedUnforcedWithFourthOrderDrift) { expect_energy_conserved_at_fourth_order(paper_model()); }
+
+// The same with motor rotors (docs/MODEL.md §2, "Rotor inertia"): the book's RABBIT
+// with FROST's J = 3.32e-4 kg m^2, N = 50. A B missing the rotors' part of H would
+// not conserve the energy (it has none: J N^2 R is constant).
+TEST(Model, EnergyConservedUnforcedWithRotors) {
+  ModelParams p = ModelParams::rabbit_book();
+  p.rotor = {3.32e-4, 50.0};
+  expect_energy_conserved_at_fourth_order(Model(p));
 }
 
 }  // namespace

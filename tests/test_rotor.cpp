@@ -2,8 +2,9 @@
 // the four actuated relative joints, added once in the shared H. Checked against
 // what the kernel does not compute itself: the kinetic energy of the links plus
 // sum_j 1/2 J N^2 dq_j^2 with dq from the relative-angle map, H in relative
-// angles, energy under RK4, the impact map's momentum, double support; and J = 0
-// against the rigid-link model to the bit. The lanes are in tests/test_batch.cpp.
+// angles, the impact map's momentum, double support; and J = 0 against the
+// rigid-link model to the bit. Energy under RK4 is in tests/test_model.cpp, the
+// lanes in tests/test_batch.cpp.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -120,45 +121,7 @@ TEST(Rotor, InRelativeAnglesTheRotorsAreOnTheActuatedDiagonal) {
   EXPECT_LT(err, 3e-15);
 }
 
-// Energy of the unactuated, undamped robot with rotors under RK4: the drift
-// shrinks at fourth order (a wrong B for the rotors' H would leave a drift that does not).
-struct State {
-  Vec5 th, dth;
-};
-double energy(const Model& m, const State& s) { return m.kinetic_energy(s.th, s.dth) + m.potential_energy(s.th); }
-double rk4_energy_drift(const Model& m, State s, double h, double t_end) {
-  auto f = [&](const State& x) { return State{x.dth, m.forward_dynamics(x.th, x.dth, Vec5::Zero())}; };
-  auto axpy = [](const State& x, double a, const State& k) { return State{x.th + a * k.th, x.dth + a * k.dth}; };
-  const double e0 = energy(m, s);
-  double drift = 0.0;
-  for (int k = 0; k < static_cast<int>(std::lround(t_end / h)); ++k) {
-    const State k1 = f(s), k2 = f(axpy(s, 0.5 * h, k1)), k3 = f(axpy(s, 0.5 * h, k2)), k4 = f(axpy(s, h, k3));
-    s.th += h / 6.0 * (k1.th + 2.0 * k2.th + 2.0 * k3.th + k4.th);
-    s.dth += h / 6.0 * (k1.dth + 2.0 * k2.dth + 2.0 * k3.dth + k4.dth);
-    drift = std::max(drift, std::abs(energy(m, s) - e0));
-  }
-  return drift;
-}
-
-TEST(Rotor, EnergyConservedUnforcedWithFourthOrderDrift) {
-  const Model m(book_with_rotors());
-  std::mt19937 rng(8675309u);
-  double worst = 0.0;
-  for (int trial = 0; trial < 3; ++trial) {
-    Vec5 th = uniform_vec(rng, -1.0, 1.0);
-    th.head<3>().array() += kPi;  // swinging about the hanging equilibrium
-    const State s0{th, uniform_vec(rng, -0.5, 0.5)};
-    const double d1 = rk4_energy_drift(m, s0, 2e-3, 1.0), d2 = rk4_energy_drift(m, s0, 1e-3, 1.0);
-    const double order = std::log2(d1 / d2);
-    std::cout << "  state " << trial << ": E0 = " << energy(m, s0) << " J, drift " << d1 << ", " << d2
-              << " J at h = 2, 1 ms, order " << order << "\n";
-    EXPECT_GT(order, 3.5) << trial;
-    EXPECT_LT(order, 5.5) << trial;
-    worst = std::max(worst, d2);
-  }
-  report("max energy drift at h = 1e-3 over 1 s (J)", worst);
-  EXPECT_LT(worst, 6e-9);
-}
+// Energy under RK4 with rotors: tests/test_model.cpp, Model.EnergyConservedUnforcedWithRotors.
 
 // The impact (docs/MODEL.md §2, "Rotor inertia"): a rigid rotation of the whole
 // robot leaves every joint angle unchanged, so the rotors' terms of H drop out of
