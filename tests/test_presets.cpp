@@ -147,6 +147,7 @@ TEST(Presets, ModelFromYamlIsTheScenarioReader) {
   EXPECT_EQ(io::model_from_yaml(YAML::Node("rabbit_book"),
                                 {"model.rotor.inertia_kgm2=3.32e-4", "model.rotor.gear_ratio=50"}, "x"),
             want);
+  EXPECT_EQ(io::model_from_yaml(YAML::Node("paper"), {"model=rabbit_book"}, "x"), ModelParams::rabbit_book());
   EXPECT_EQ(io::model_from_yaml(YAML::Load("{base: rabbit_book, rotor: {inertia_kgm2: 3.32e-4, gear_ratio: 50}}"),
                                 {}, "x"),
             want);

@@ -532,7 +532,7 @@ ModelParams model_from_yaml(const YAML::Node& model, const std::vector<std::stri
   Problems p;
   for (const auto& o : overrides) {
     const std::string path = o.substr(0, o.find('='));
-    if (path.rfind("model.", 0) != 0) {
+    if (path != "model" && path.rfind("model.", 0) != 0) {
       p.add_line(fmt::format("{}: not a model key (only model.* keys set the robot here, e.g. "
                              "model.rotor.gear_ratio=50)",
                              yaml::quoted(path)));
