@@ -52,7 +52,8 @@ TEST(FairTuningScript, AnInterruptedValidationStopsTheScriptAndTheNextRunResumes
   const std::string tables = slurp(out / "tables.md");
   EXPECT_NE(tables.find("## PSO, budget 32 (32 evaluations), p95 of max error over the 32 robots"), std::string::npos)
       << tables;
-  EXPECT_NE(tables.find("## The seed-1 gains on 2000 new robots (campaign seed 2)"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("## Every seed's gains on the same 2000 new robots (campaign seed 2): robots lost"), std::string::npos)
+      << tables;
   EXPECT_NE(tables.find("/2000 ("), std::string::npos) << tables;
   fs::remove_all(dir);
 }

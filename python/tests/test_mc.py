@@ -36,8 +36,9 @@ def mixed_campaign(tmp_path_factory):
     sc = biped.load_scenario(path).set("sim.duration_s", 0.3)
     sc.set("controllers[3]", {"name": "weak", "kind": "ctc", "ctc": {"kp": 0, "kd": 0}})
     path.write_text(sc.yaml())
-    p = cli("mc", path, "--runs", 8, "--seed", 7, "--threads", 2, "--out", d / "out", "--no-plots", check=False)
-    assert p.returncode == 1, p.stderr  # exit 1: some runs failed, every row written
+    p = cli("mc", path, "--runs", 8, "--seed", 7, "--threads", 2, "--out", d / "out", "--no-plots",
+            "--fail-on-failed-sample", check=False)
+    assert p.returncode == 1, p.stderr  # exit 1 (asked for): some runs failed, every row written
     return path, (d / "out/samples.csv").read_text()
 
 
