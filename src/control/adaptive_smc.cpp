@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "biped/control/laws.hpp"
 #include "biped/control/registry.hpp"
 
 namespace biped {
@@ -65,24 +66,9 @@ void AdaptiveSmcController::reset_at_impact(std::span<double> x) const {
 
 void AdaptiveSmcController::compute(const ControlContext& ctx, std::span<const double> x, ControlOutput& out,
                                     std::span<double> dx) const {
-  const Vec4 e = ctx.q->tail<4>() - ctx.ref->q.tail<4>();
-  const Vec4 de = ctx.dq->tail<4>() - ctx.ref->dq.tail<4>();
-  const Eigen::Map<const Vec4> integral_e(x.data());
-  const Eigen::Map<const Vec4> K(x.data() + 4);
-  const Vec4 s = de + p_.lambda1.cwiseProduct(e) + p_.lambda2.cwiseProduct(integral_e);  // (11)
-  Vec4 sw, dK;
-  Vec4 K_used;
-  for (int l = 0; l < 4; ++l) {
-    // A sampled (or coarse) integration of dK/dt can step below k_min; the gain applied never does.
-    K_used[l] = std::max(K[l], p_.k_min[l]);
-    sw[l] = K_used[l] * sat(s[l] / p_.phi);
-    const double a = std::abs(s[l]);
-    dK[l] = K[l] > p_.k_min[l] ? p_.gain_rate[l] * a * (a > p_.epsilon[l] ? 1.0 : (a < p_.epsilon[l] ? -1.0 : 0.0))
-                               : p_.gain_rate[l] * p_.k_min[l];
-  }
-  const Vec4 Ua = ctx.ref->ddq.tail<4>() - p_.lambda1.cwiseProduct(de) - p_.lambda2.cwiseProduct(e) - sw;
-  Eigen::Map<Vec4>(dx.data()) = e;  // d/dt int e = e
-  Eigen::Map<Vec4>(dx.data() + 4) = dK;
+  Vec4 Ua, s, K_used;
+  laws::adaptive_smc(p_.lambda1, p_.lambda2, p_.k_min, p_.gain_rate, p_.epsilon, p_.phi, ctx.q->data(), ctx.dq->data(),
+                     *ctx.ref, x.data(), Ua.data(), dx.data(), s.data(), K_used.data());
   close_loop(*ctx.nominal, *ctx.ref, Ua, out.U, out.tau_q);
   out.s = s;
   out.upsilon_hat.setZero();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "biped/control/laws.hpp"
 #include "biped/control/registry.hpp"
 
 namespace biped {
@@ -58,14 +59,8 @@ void ComputedTorqueController::reset_at_impact(std::span<double> x) const { init
 
 void ComputedTorqueController::compute(const ControlContext& ctx, std::span<const double> x, ControlOutput& out,
                                        std::span<double> dx) const {
-  const Vec4 e = ctx.q->tail<4>() - ctx.ref->q.tail<4>();
-  const Vec4 de = ctx.dq->tail<4>() - ctx.ref->dq.tail<4>();
-  Vec4 Ua = ctx.ref->ddq.tail<4>() - p_.kd.cwiseProduct(de) - p_.kp.cwiseProduct(e);
-  if (integral_) {
-    const Eigen::Map<const Vec4> integral_e(x.data());
-    Ua -= p_.ki.cwiseProduct(integral_e);
-    Eigen::Map<Vec4>(dx.data()) = e;  // d/dt int e = e
-  }
+  Vec4 Ua;
+  laws::ctc(p_, integral_, ctx.q->data(), ctx.dq->data(), *ctx.ref, x.data(), Ua.data(), dx.data());
   close_loop(*ctx.nominal, *ctx.ref, Ua, out.U, out.tau_q);
   out.s.setZero();
   out.upsilon_hat.setZero();

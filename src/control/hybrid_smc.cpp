@@ -1,5 +1,7 @@
 #include "biped/control/hybrid_smc.hpp"
 
+#include "biped/control/laws.hpp"
+
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -198,13 +200,9 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
   double* __restrict dxs = dx.data();
   const int eh = e_hat_offset();
   double e[4], de[4], s[4], ddqd[4];
-  for (int l = 0; l < 4; ++l) {
-    const int j = l + 1;  // index into the 5-vectors (q0 is the ankle)
-    e[l] = q[j] - r.q[j];
-    de[l] = dq[j] - r.dq[j];
-    s[l] = de[l] + p_.lambda1[l] * e[l] + p_.lambda2[l] * xs[l];
-    ddqd[l] = r.ddq[j];
-  }
+  laws::tracking_errors(q.data(), dq.data(), r, e, de);
+  laws::sliding_surface(p_.lambda1, p_.lambda2, e, de, xs, s);
+  for (int l = 0; l < 4; ++l) ddqd[l] = r.ddq[l + 1];
   double ups_hat[4] = {0.0, 0.0, 0.0, 0.0};
   double wnorm2 = 0.0;
   if (p_.observer) {
@@ -249,18 +247,10 @@ void SlidingModeController::compute(const ControlContext& ctx, std::span<const d
       ups_hat[l] = y;
     }
   }
-  double e_hat[4] = {0.0, 0.0, 0.0, 0.0}, de_hat[4] = {0.0, 0.0, 0.0, 0.0};
-  if (p_.compensator)
-    for (int l = 0; l < 4; ++l) {
-      e_hat[l] = xs[eh + l];
-      de_hat[l] = p_.lambda_e[l] * std::abs(s[l]);
-    }
+  double e_hat[4];
   Vec4 Ua;
-  for (int l = 0; l < 4; ++l) {
-    Ua[l] = ddqd[l] - p_.lambda1[l] * de[l] - p_.lambda2[l] * e[l] - ups_hat[l] - (e_hat[l] + p_.k[l]) * sat(s[l] / p_.phi);
-    dxs[l] = e[l];
-    dxs[eh + l] = de_hat[l];
-  }
+  laws::smc(p_.lambda1, p_.lambda2, p_.k, p_.phi, p_.compensator, p_.lambda_e, eh, r, e, de, s, ups_hat, xs, Ua.data(),
+            dxs, e_hat);
   out.s = Eigen::Map<const Vec4>(s);
   out.upsilon_hat = Eigen::Map<const Vec4>(ups_hat);
   out.e_hat = Eigen::Map<const Vec4>(e_hat);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "biped/control/laws.hpp"
 #include "biped/control/registry.hpp"
 
 namespace biped {
@@ -75,25 +76,12 @@ void SuperTwistingController::reset_at_impact(std::span<double> x) const {
 
 void SuperTwistingController::compute(const ControlContext& ctx, std::span<const double> x, ControlOutput& out,
                                       std::span<double> dx) const {
-  const Vec4 e = ctx.q->tail<4>() - ctx.ref->q.tail<4>();
-  const Vec4 de = ctx.dq->tail<4>() - ctx.ref->dq.tail<4>();
-  const Eigen::Map<const Vec4> integral_e(x.data());
-  const Eigen::Map<const Vec4> v(x.data() + 4);
-  const Vec4 s = de + p_.lambda1.cwiseProduct(e) + p_.lambda2.cwiseProduct(integral_e);  // (11)
-  Vec4 u, dv;
-  for (int l = 0; l < 4; ++l) {
-    const double sign = s[l] > 0.0 ? 1.0 : (s[l] < 0.0 ? -1.0 : 0.0);
-    const double root = std::sqrt(std::abs(s[l])) * sign, k3 = p_.k3[l];
-    // phi1 = |s|^(1/2) sign s + k3 s;  2 phi1' phi1 = sign s + 3 k3 |s|^(1/2) sign s + 2 k3^2 s.
-    u[l] = -k1_[l] * (root + k3 * s[l]) + v[l];
-    dv[l] = k3 == 0.0 ? -k2_[l] * sign : -k2_[l] * (sign + 3.0 * k3 * root + 2.0 * k3 * k3 * s[l]);
-  }
-  const Vec4 Ua = ctx.ref->ddq.tail<4>() - p_.lambda1.cwiseProduct(de) - p_.lambda2.cwiseProduct(e) + u;
-  Eigen::Map<Vec4>(dx.data()) = e;  // d/dt int e = e
-  Eigen::Map<Vec4>(dx.data() + 4) = dv;
+  Vec4 Ua, s;
+  laws::super_twisting(p_.lambda1, p_.lambda2, k1_, k2_, p_.k3, ctx.q->data(), ctx.dq->data(), *ctx.ref, x.data(),
+                       Ua.data(), dx.data(), s.data());
   close_loop(*ctx.nominal, *ctx.ref, Ua, out.U, out.tau_q);
   out.s = s;
-  out.upsilon_hat = -v;  // v -> -Upsilon on the sliding surface
+  out.upsilon_hat = -Eigen::Map<const Vec4>(x.data() + 4);  // v -> -Upsilon on the sliding surface
   out.e_hat.setZero();
   out.wnn_weight_norm = 0.0;
 }

@@ -49,6 +49,14 @@ BIPED_KERNEL D min(D a, D b) {
   return b < a ? b : a;
 }
 
+// sqrt lane by lane (correctly rounded, so every lane is std::sqrt's bits).
+BIPED_KERNEL double sqrt(double x) { return std::sqrt(x); }
+BIPED_KERNEL Lane4 sqrt(Lane4 x) {
+  Lane4 r;
+  for (int l = 0; l < kLanes; ++l) r[l] = __builtin_sqrt(x[l]);
+  return r;
+}
+
 BIPED_KERNEL bool any(bool m) { return m; }
 BIPED_KERNEL bool any(Mask<Lane4> m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 
