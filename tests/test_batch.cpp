@@ -10,8 +10,10 @@
 #include <filesystem>
 
 #include "biped/campaign/campaign.hpp"
+#include "biped/control/adaptive_smc.hpp"
 #include "biped/control/ctc.hpp"
 #include "biped/control/hybrid_smc.hpp"
+#include "biped/control/super_twisting.hpp"
 #include "biped/sim/batch.hpp"
 #include "biped/sim/scenario.hpp"
 
@@ -102,6 +104,14 @@ TEST(Batch, EveryLaneIsSimulateOfItsRobot) {
   robust.wnn.inputs = {WnnInput::Error, WnnInput::Phase, WnnInput::AnkleVelocity};
   robust.wnn.input_scale = {0.01, 1.0, 0.5};
   f.compare(SlidingModeController(robust, "robust"), "hybrid_smc, sigma, dead zone, 6 nodes, phase input");
+  // Every kind that declares a law in lanes (control/laws.hpp): super-twisting, Levant's and the generalised one,
+  // and the adaptive-gain SMC.
+  f.compare(SuperTwistingController(SuperTwistingParams{}, "super_twisting"), "super_twisting");
+  SuperTwistingParams gen;
+  gen.k3.setConstant(20.0);
+  gen.lipschitz.setConstant(100.0);
+  f.compare(SuperTwistingController(gen, "gen"), "generalised super-twisting");
+  f.compare(AdaptiveSmcController(AdaptiveSmcParams{}, "adaptive_smc"), "adaptive_smc");
 }
 
 // The rotors' J N^2 (model.rotor) reach the lanes through the shared H kernel, time-varying torso included.
@@ -172,6 +182,16 @@ TEST(Batch, WhatItDoesNotRun) {
   stop.stop_on_contact_violation = true;
   EXPECT_FALSE(batch_supports(ComputedTorqueController(CtcParams{}), stop));
   EXPECT_TRUE(batch_supports(ComputedTorqueController(CtcParams{}), SimOptions{}));
+  EXPECT_TRUE(batch_supports(AdaptiveSmcController(AdaptiveSmcParams{}, "a"), SimOptions{}));
+  // A kind that declares no law in lanes (the Controller default) runs one robot at a time.
+  struct NoLanes final : Controller {
+    std::string name() const override { return "none"; }
+    int state_size() const override { return 0; }
+    void initial_state(std::span<double>) const override {}
+    void compute(const ControlContext&, std::span<const double>, ControlOutput&, std::span<double>) const override {}
+    std::unique_ptr<Controller> clone() const override { return std::make_unique<NoLanes>(); }
+  };
+  EXPECT_FALSE(batch_supports(NoLanes{}, SimOptions{}));
 }
 
 // paper_mc, shortened: rows of run_campaign (in lanes when enabled) equal
@@ -197,6 +217,18 @@ TEST(Batch, CampaignRowsEqualTheOneRobotPath) {
         one_csv += campaign::samples_csv_row(campaign::run_sample(c, shard.index(p)));
       EXPECT_EQ(lanes_csv, one_csv) << threads << " threads, shard " << shard.text();
     }
+  // The kinds that gained lanes by being written as laws: their campaign rows too.
+  root["controllers"] = YAML::Load("[{name: st, kind: super_twisting}, {name: gst, kind: super_twisting, "
+                                   "super_twisting: {k3: 20, lipschitz: 100}}, {name: asmc, kind: adaptive_smc}]");
+  const campaign::Campaign k = campaign::campaign_from_yaml(root, "paper_mc (short), super-twisting and adaptive SMC");
+  EXPECT_EQ(campaign::runs_in_lanes(k), batch_enabled());
+  campaign::RunOptions ro;
+  ro.runs = 7;
+  std::string lanes_csv, one_csv;
+  ro.on_row = [&](const campaign::SampleRow& r) { lanes_csv += campaign::samples_csv_row(r); };
+  EXPECT_EQ(campaign::run_campaign(k, ro).in_lanes, batch_enabled());
+  for (std::uint64_t i = 0; i < ro.runs; ++i) one_csv += campaign::samples_csv_row(campaign::run_sample(k, i));
+  EXPECT_EQ(lanes_csv, one_csv);
 }
 
 TEST(Batch, CampaignsThatDrawMoreThanTheUncertaintyRunOneRobotAtATime) {

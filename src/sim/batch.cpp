@@ -20,8 +20,11 @@
 #include <utility>
 #include <vector>
 
+#include "biped/control/adaptive_smc.hpp"
 #include "biped/control/ctc.hpp"
 #include "biped/control/hybrid_smc.hpp"
+#include "biped/control/laws.hpp"
+#include "biped/control/super_twisting.hpp"
 #include "biped/model/dynamics_kernel.hpp"
 #include "biped/numerics/fast_math.hpp"
 #include "biped/numerics/lanes.hpp"
@@ -45,8 +48,7 @@ BatchRunResult batch_result_of(const RunResult& r) {
 
 bool batch_supports(const Controller& controller, const SimOptions& opt) {
   if (opt.mode != SimMode::Continuous || opt.stop_on_contact_violation) return false;
-  return dynamic_cast<const ComputedTorqueController*>(&controller) ||
-         dynamic_cast<const SlidingModeController*>(&controller);
+  return controller.lane_law() != LaneLaw::None;  // the kind's declared capability (control/laws.hpp)
 }
 
 bool batch_enabled() {
@@ -201,51 +203,14 @@ BIPED_KERNEL void plant_terms(const Robots& r, double t, PlantLanes& out) {
     }
 }
 
-// The controller, its constants broadcast to every lane.
+// The controller: its declared law (Controller::lane_law) and, for that law,
+// the object whose constants every lane shares.
 struct LaneController {
-  enum Kind { Ctc, Smc } kind = Ctc;
-  const ComputedTorqueController* ctc = nullptr;
-  const SlidingModeController* smc = nullptr;
+  LaneLaw law = LaneLaw::None;
+  const Controller* c = nullptr;
   bool integral = false;  // CTC: ki != 0
   int nx = 0;
 };
-
-// close_unactuated_row (control/controller.cpp); Eigen's H.bottomRows<4>() * U
-// sums the products in column order, first product first.
-BIPED_KERNEL void close_unactuated_row(const LaneDynamics& n, const D* Ua, D* tau) {
-  D U[5];
-  for (int l = 0; l < 4; ++l) U[l + 1] = Ua[l];
-  D acc = n.B[0] + n.G[0];
-  for (int l = 1; l < 5; ++l) acc += n.H(0, l) * U[l];
-  U[0] = -acc / n.H(0, 0);
-  tau[0] = lanes::splat<D>(0.0);
-  for (int i = 1; i < 5; ++i) {
-    D s = n.H(i, 0) * U[0];
-    for (int k = 1; k < 5; ++k) s += n.H(i, k) * U[k];
-    tau[i] = s + (n.B[i] + n.G[i]);
-  }
-}
-
-// ComputedTorqueController::compute
-BIPED_KERNEL void ctc_compute(const LaneController& c, const GaitSample& r, const D* q, const D* dq,
-                              const LaneDynamics& n, const D* x, D* tau, D* dx) {
-  const CtcParams& p = c.ctc->params();
-  D Ua[4];
-  for (int l = 0; l < 4; ++l) {
-    const int j = l + 1;
-    const D e = q[j] - r.q[j];
-    const D de = dq[j] - r.dq[j];
-    Ua[l] = r.ddq[j] - p.kd[l] * de - p.kp[l] * e;
-    if (c.integral) {
-      Ua[l] -= p.ki[l] * x[l];
-      dx[l] = e;
-    }
-  }
-  close_unactuated_row(n, Ua, tau);
-}
-
-// sat (control/controller.hpp)
-BIPED_KERNEL D sat(D v) { return v > 1.0 ? lanes::splat<D>(1.0) : (v < -1.0 ? lanes::splat<D>(-1.0) : v); }
 
 // The WNN part of SlidingModeController::compute (control/hybrid_smc.hpp):
 // joint l's estimate Upsilon_hat_l = w_l^T Gamma_l in (14), node j's Gamma_lj
@@ -286,20 +251,15 @@ BIPED_KERNEL void wnn_outputs(const SlidingModeController& ctl, const SmcParams&
   }
 }
 
-// SlidingModeController::compute (its network: wnn_outputs).
-BIPED_KERNEL void smc_compute(const LaneController& c, const GaitSample& r, const D* q, const D* dq,
-                              const LaneDynamics& n, const D* x, D* tau, D* dx) {
-  const SlidingModeController& ctl = *c.smc;
+// SlidingModeController::compute: the surface and the law of control/laws.hpp, the network wnn_outputs.
+BIPED_KERNEL void smc_compute(const SlidingModeController& ctl, const GaitSample& r, const D* q, const D* dq,
+                              const D* x, D* Ua, D* dx) {
   const SmcParams& p = ctl.params();
   const int eh = ctl.e_hat_offset();
   D e[4], de[4], s[4], ddqd[4];
-  for (int l = 0; l < 4; ++l) {
-    const int j = l + 1;
-    e[l] = q[j] - r.q[j];
-    de[l] = dq[j] - r.dq[j];
-    s[l] = de[l] + p.lambda1[l] * e[l] + p.lambda2[l] * x[l];
-    ddqd[l] = lanes::splat<D>(r.ddq[j]);
-  }
+  laws::tracking_errors(q, dq, r, e, de);
+  laws::sliding_surface(p.lambda1, p.lambda2, e, de, x, s);
+  for (int l = 0; l < 4; ++l) ddqd[l] = lanes::splat<D>(r.ddq[l + 1]);
   D ups_hat[4] = {};
   if (p.observer) {
     const WaveletBank& bank = ctl.bank();
@@ -332,18 +292,34 @@ BIPED_KERNEL void smc_compute(const LaneController& c, const GaitSample& r, cons
     if (inputs == kDefaultWnnInputs) wnn_outputs<kDefaultWnnInputs>(ctl, p, xin, s, x, dx, ups_hat);
     else wnn_outputs<0>(ctl, p, xin, s, x, dx, ups_hat);
   }
-  D Ua[4];
-  for (int l = 0; l < 4; ++l) {
-    D e_hat = lanes::splat<D>(0.0), de_hat = lanes::splat<D>(0.0);
-    if (p.compensator) {
-      e_hat = x[eh + l];
-      de_hat = p.lambda_e[l] * lanes::abs(s[l]);
+  D e_hat[4];
+  laws::smc(p.lambda1, p.lambda2, p.k, p.phi, p.compensator, p.lambda_e, eh, r, e, de, s, ups_hat, x, Ua, dx, e_hat);
+}
+
+// The controller's law for every lane (its kind's, control/laws.hpp), then the ankle row's closure (eq. 14).
+BIPED_KERNEL void control_lanes(const LaneController& c, const GaitSample& r, const D* q, const D* dq,
+                                const LaneDynamics& n, const D* x, D* tau, D* dx) {
+  D Ua[4], s[4], k_used[4];
+  switch (c.law) {
+    case LaneLaw::Ctc:
+      laws::ctc(static_cast<const ComputedTorqueController*>(c.c)->params(), c.integral, q, dq, r, x, Ua, dx);
+      break;
+    case LaneLaw::Smc: smc_compute(*static_cast<const SlidingModeController*>(c.c), r, q, dq, x, Ua, dx); break;
+    case LaneLaw::SuperTwisting: {
+      const auto& st = *static_cast<const SuperTwistingController*>(c.c);
+      laws::super_twisting(st.params().lambda1, st.params().lambda2, st.k1(), st.k2(), st.params().k3, q, dq, r, x, Ua,
+                           dx, s);
+      break;
     }
-    Ua[l] = ddqd[l] - p.lambda1[l] * de[l] - p.lambda2[l] * e[l] - ups_hat[l] - (e_hat + p.k[l]) * sat(s[l] / p.phi);
-    dx[l] = e[l];
-    dx[eh + l] = de_hat;
+    case LaneLaw::AdaptiveSmc: {
+      const AdaptiveSmcParams& p = static_cast<const AdaptiveSmcController*>(c.c)->params();
+      laws::adaptive_smc(p.lambda1, p.lambda2, p.k_min, p.gain_rate, p.epsilon, p.phi, q, dq, r, x, Ua, dx, s, k_used);
+      break;
+    }
+    case LaneLaw::None: break;
   }
-  close_unactuated_row(n, Ua, tau);
+  D U[5];
+  laws::close_unactuated_row_of(n, Ua, U, tau);
 }
 
 struct alignas(kLaneAlign) Batch {
@@ -367,8 +343,7 @@ BIPED_KERNEL void evaluate_at(const Batch& b, const PlantLanes& pt, const GaitSa
   dynamics_kernel::fill_dynamics(pt.k, b.robots.gravity, sp, truth);
   to_relative(nom_abs, nom);
   const BasicSpdFactor<D> true_mass(truth.H);
-  if (b.ctrl.kind == LaneController::Ctc) ctc_compute(b.ctrl, ref, q, dq, nom, x, tau, dx);
-  else smc_compute(b.ctrl, ref, q, dq, nom, x, tau, dx);
+  control_lanes(b.ctrl, ref, q, dq, nom, x, tau, dx);
   for (int l = 0; l < 4; ++l) {
     const double lim = b.opt->torque_limit[l];
     D& u = tau[l + 1];
@@ -531,7 +506,7 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
   D* const x_try = buf.array(6);
   {
     std::vector<double> x_init(nxs);
-    (b.ctrl.ctc ? static_cast<const Controller*>(b.ctrl.ctc) : b.ctrl.smc)->initial_state(x_init);
+    b.ctrl.c->initial_state(x_init);
     for (std::size_t i = 0; i < nxs; ++i) x[i] = lanes::splat<D>(x_init[i]);
   }
   D q[5], dq[5];
@@ -705,14 +680,9 @@ void simulate_batch(const Model& nominal, const ReferenceTable& table, const Con
       b.robots.phase[i][l] = s.phase_rad;
     }
   }
-  if (const auto* c = dynamic_cast<const ComputedTorqueController*>(&controller)) {
-    b.ctrl.kind = LaneController::Ctc;
-    b.ctrl.ctc = c;
-    b.ctrl.integral = c->state_size() > 0;
-  } else {
-    b.ctrl.kind = LaneController::Smc;
-    b.ctrl.smc = dynamic_cast<const SlidingModeController*>(&controller);
-  }
+  b.ctrl.law = controller.lane_law();
+  b.ctrl.c = &controller;
+  b.ctrl.integral = b.ctrl.law == LaneLaw::Ctc && controller.state_size() > 0;
   b.ctrl.nx = controller.state_size();
 #if BIPED_HAVE_V3_PATH
   if (active_vector_path() == VectorPath::X86_64_V3) return run_batch_v3(b, x0, out.data());

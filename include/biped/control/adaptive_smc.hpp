@@ -43,6 +43,7 @@ void describe(schema::Visitor& v, AdaptiveSmcParams& p);
 
 class AdaptiveSmcController final : public Controller {
  public:
+  LaneLaw lane_law() const override { return LaneLaw::AdaptiveSmc; }
   AdaptiveSmcController(const AdaptiveSmcParams& p, std::string name);  // throws std::invalid_argument
   std::string name() const override { return name_; }
   int state_size() const override { return 8; }

@@ -42,9 +42,16 @@ struct ControlOutput {
   double wnn_weight_norm = 0.0;     // Frobenius norm of all WNN weights
 };
 
+// A kind's law in lanes (control/laws.hpp), the capability it declares: the
+// engine runs several robots per step (sim/batch.hpp) for a controller whose
+// kind names its law here; None runs one robot at a time.
+enum class LaneLaw { None, Ctc, Smc, SuperTwisting, AdaptiveSmc };
+
 class Controller {
  public:
   virtual ~Controller() = default;
+  // The law this controller's kind is written as for lanes (None: one robot at a time).
+  virtual LaneLaw lane_law() const { return LaneLaw::None; }
   virtual std::string name() const = 0;
   // Length of the adaptive state x.
   virtual int state_size() const = 0;

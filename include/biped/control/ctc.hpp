@@ -24,6 +24,7 @@ void describe(schema::Visitor& v, CtcParams& p);
 
 class ComputedTorqueController final : public Controller {
  public:
+  LaneLaw lane_law() const override { return LaneLaw::Ctc; }
   explicit ComputedTorqueController(const CtcParams& p);  // throws std::invalid_argument
   std::string name() const override { return "ctc"; }
   // x = int e dt (4 values) when any ki is non-zero; no state otherwise.

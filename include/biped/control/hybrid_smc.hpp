@@ -81,6 +81,7 @@ CtcParams boundary_layer_equivalent_ctc(const SmcParams& p);
 
 class SlidingModeController final : public Controller {
  public:
+  LaneLaw lane_law() const override { return LaneLaw::Smc; }
   SlidingModeController(const SmcParams& p, std::string name);  // throws std::invalid_argument
   std::string name() const override { return name_; }
   int state_size() const override { return state_size_; }

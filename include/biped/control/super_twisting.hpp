@@ -62,6 +62,7 @@ void describe(schema::Visitor& v, SuperTwistingParams& p);
 
 class SuperTwistingController final : public Controller {
  public:
+  LaneLaw lane_law() const override { return LaneLaw::SuperTwisting; }
   SuperTwistingController(const SuperTwistingParams& p, std::string name);  // throws std::invalid_argument
   std::string name() const override { return name_; }
   int state_size() const override { return 8; }
@@ -71,6 +72,8 @@ class SuperTwistingController final : public Controller {
   std::unique_ptr<Controller> clone() const override { return std::make_unique<SuperTwistingController>(*this); }
   void reset_at_impact(std::span<double> x) const override;  // clears int e, keeps v (the estimate of Upsilon)
   const SuperTwistingParams& params() const { return p_; }
+  const Vec4& k1() const { return k1_; }  // the gains in use (Levant's rule where not given)
+  const Vec4& k2() const { return k2_; }
 
  private:
   SuperTwistingParams p_;
