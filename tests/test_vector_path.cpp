@@ -138,4 +138,41 @@ TEST(VectorPath, CliOutputsAreByteIdenticalOnBothPathsAndRecordThePath) {
   fs::remove_all(root);
 }
 
+// The 8-lane engine of x86-64-v4 (AVX-512): a campaign's rows equal the 4-lane
+// and the one-robot path's, for a run count that is not a multiple of 8, every
+// kind that declares a law in lanes, and the summary names the engine.
+TEST(VectorPath, EightLanesGiveTheRowsOfFourAndOfOneRobot) {
+  if (!biped::select_vector_path(VectorPath::X86_64_V4)) GTEST_SKIP() << "no x86-64-v4 on this build or CPU";
+  biped::select_vector_path(VectorPath::X86_64_V3);
+  const fs::path root = fs::temp_directory_path() / ("biped_lanes8_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::string yaml = slurp(std::string(BIPED_SOURCE_DIR) + "/scenarios/paper_mc.yaml");
+  yaml = yaml.substr(0, yaml.find("controllers:")) +
+         "controllers:\n  - {name: ctc, kind: ctc, ctc: {ki: 5}}\n  - {name: smc, kind: smc}\n"
+         "  - {name: hybrid_smc, kind: hybrid_smc}\n  - {name: st, kind: super_twisting}\n"
+         "  - {name: asmc, kind: adaptive_smc}\n";
+  std::ofstream(root / "all.yaml") << yaml;
+  const std::vector<std::string> args = {"mc", (root / "all.yaml").string(), "--runs", "21", "--threads", "2",
+                                         "--no-plots", "--out"};
+  for (const char* path : {"x86-64-v4", "x86-64-v3"}) {
+    auto a = args;
+    a.push_back((root / path).string());
+    ASSERT_EQ(run_cli(path, a), 0);
+  }
+  ::setenv("BIPED_BATCH", "off", 1);
+  auto a = args;
+  a.push_back((root / "one").string());
+  ASSERT_EQ(run_cli("x86-64-v3", a), 0);
+  ::unsetenv("BIPED_BATCH");
+  EXPECT_NE(slurp(root / "x86-64-v4" / "summary.json").find("\"engine\": \"lanes8\""), std::string::npos);
+  EXPECT_NE(slurp(root / "x86-64-v3" / "summary.json").find("\"engine\": \"lanes4\""), std::string::npos);
+  EXPECT_NE(slurp(root / "one" / "summary.json").find("\"engine\": \"one_robot\""), std::string::npos);
+  const std::string eight = slurp(root / "x86-64-v4" / "samples.csv");
+  EXPECT_GT(eight.size(), 1000u);
+  EXPECT_TRUE(eight == slurp(root / "x86-64-v3" / "samples.csv")) << "8 lanes differ from 4";
+  EXPECT_TRUE(eight == slurp(root / "one" / "samples.csv")) << "8 lanes differ from one robot at a time";
+  fs::remove_all(root);
+}
+
 }  // namespace

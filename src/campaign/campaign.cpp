@@ -424,9 +424,9 @@ struct LaneShared {
 
 void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
                       LaneShared& shared, std::span<SampleRow> rows) {
-  constexpr std::size_t kLanes = 4;
+  const auto kLanes = static_cast<std::size_t>(batch_width());
   if (index.size() > kLanes || rows.size() < index.size())
-    throw std::invalid_argument("samples_in_lanes: at most 4 samples, a row for each");
+    throw std::invalid_argument("samples_in_lanes: at most batch_width() samples, a row for each");
   // The samples that are valid scenarios run in lanes; any other is run_sample's (its row says why).
   std::vector<Scenario> sc;
   std::vector<std::size_t> at;  // rows[at[i]] is lane i's
@@ -471,7 +471,7 @@ void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, R
     for (const auto& s : sc) plants.emplace_back(s.model, s.uncertainty);
     std::vector<const TruePlant*> pp;
     for (const auto& p : plants) pp.push_back(&p);
-    BatchRunResult res[kLanes];
+    BatchRunResult res[kMaxBatchWidth];
     for (std::size_t k = 0; k < shared.controllers.size(); ++k) {
       simulate_batch(*shared.nominal, table, *shared.controllers[k], pp, shared.x0, s0.sim,
                      std::span<BatchRunResult>(res, pp.size()));
@@ -541,15 +541,15 @@ CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
     }
     delivered_count = delivered;
   };
-  // Four consecutive positions at a time when the samples run in lanes
+  // batch_width() consecutive positions at a time when the samples run in lanes
   // (samples_in_lanes); each row is the one run_sample gives.
   out.in_lanes = runs_in_lanes(c);
-  const std::uint64_t group = out.in_lanes ? 4 : 1;
+  const std::uint64_t group = out.in_lanes ? static_cast<std::uint64_t>(batch_width()) : 1;
   const auto worker = [&] {
     ReferenceCache cache;
     LaneShared shared;
-    std::uint64_t index[4];
-    SampleRow rows[4];
+    std::uint64_t index[kMaxBatchWidth];
+    SampleRow rows[kMaxBatchWidth];
     while (!stopping()) {
       const std::uint64_t p = next.fetch_add(group);
       if (p >= out.total) break;
@@ -1275,7 +1275,7 @@ DirSession run_campaign_into_dir(const Campaign& c, CampaignMeta& meta, RunOptio
   meta.status = s.run.interrupted() ? "interrupted" : "complete";
   meta.samples_done = s.run.done;
   meta.threads = s.run.threads;
-  meta.engine = s.run.in_lanes ? "lanes4" : "one_robot";
+  meta.engine = s.run.in_lanes ? fmt::format("lanes{}", batch_width()) : "one_robot";
   meta.wall_time_s += s.run.wall_time_s;
   s.summary = finish_campaign_dir(dir, meta, c.controllers.size());
   return s;

@@ -112,7 +112,7 @@ WaveletBank::WaveletBank(const WnnParams& p, int networks) {
 void WaveletBank::outputs(const double* x, double* gamma) const {
   if (nets_.empty()) return;
 #if BIPED_HAVE_V3_PATH
-  if (active_vector_path() == VectorPath::X86_64_V3)
+  if (uses_v3_kernels(active_vector_path()))
     return bank_outputs_v3(x, inputs_, networks(), npad_, stride_, centre_.data(), inv_dilation_.data(), gamma);
 #endif
   bank_outputs_base(x, inputs_, networks(), npad_, stride_, centre_.data(), inv_dilation_.data(), gamma);
@@ -120,7 +120,7 @@ void WaveletBank::outputs(const double* x, double* gamma) const {
 
 void WaveletBank::inputs_from(const Signals& sig, double* x) const {
 #if BIPED_HAVE_V3_PATH
-  if (active_vector_path() == VectorPath::X86_64_V3)
+  if (uses_v3_kernels(active_vector_path()))
     return scale_inputs_v3(sig.v[0], in_.data(), inv_scale_.data(), inputs_, x);
 #endif
   scale_inputs_base(sig.v[0], in_.data(), inv_scale_.data(), inputs_, x);

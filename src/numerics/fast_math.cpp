@@ -66,6 +66,7 @@ bool cpu_has(VectorPath p) {
 #if BIPED_HAVE_V3_PATH
   __builtin_cpu_init();
   if (p == VectorPath::X86_64_V3) return __builtin_cpu_supports("x86-64-v3");
+  if (p == VectorPath::X86_64_V4) return __builtin_cpu_supports("x86-64-v4");
   return p == VectorPath::X86_64;
 #else
   return p == VectorPath::Portable;
@@ -77,7 +78,11 @@ VectorPath detect_vector_path() {
   if (const char* forced = std::getenv("BIPED_VECTOR_PATH")) {
     if (std::strcmp(forced, "x86-64") == 0) return VectorPath::X86_64;
     if (std::strcmp(forced, "x86-64-v3") == 0 && cpu_has(VectorPath::X86_64_V3)) return VectorPath::X86_64_V3;
+    if (std::strcmp(forced, "x86-64-v4") == 0 && cpu_has(VectorPath::X86_64_V4)) return VectorPath::X86_64_V4;
   }
+  // x86-64-v4 only when asked: on the AMD EPYC (Zen 4) this project measures on,
+  // whose AVX-512 runs as two 256-bit halves, the 8-lane engine is ~12 % slower
+  // than the 4-lane one (docs/PERFORMANCE.md); both give the same bits.
   return cpu_has(VectorPath::X86_64_V3) ? VectorPath::X86_64_V3 : VectorPath::X86_64;
 #else
   return VectorPath::Portable;
@@ -100,7 +105,7 @@ void sincos_in_place(const double* x, double* s, double* c, int n) {
   for (int i = 0; i < n; ++i) small = small && std::abs(x[i]) < 1e5;
   if (small) {
 #if BIPED_HAVE_V3_PATH
-    if (active_vector_path() == VectorPath::X86_64_V3) return sincos_vector_v3(x, s, c, n);
+    if (uses_v3_kernels(active_vector_path())) return sincos_vector_v3(x, s, c, n);
 #endif
     return sincos_vector_base(x, s, c, n);
   }
@@ -112,7 +117,7 @@ void sincos_in_place(const double* x, double* s, double* c, int n) {
 
 void exp_in_place(double* v, int n) {
 #if BIPED_HAVE_V3_PATH
-  if (active_vector_path() == VectorPath::X86_64_V3) return exp_v3(v, n);
+  if (uses_v3_kernels(active_vector_path())) return exp_v3(v, n);
 #endif
   exp_base(v, n);
 }
@@ -124,6 +129,7 @@ const char* to_string(VectorPath p) {
     case VectorPath::Portable: return "portable";
     case VectorPath::X86_64: return "x86-64";
     case VectorPath::X86_64_V3: return "x86-64-v3";
+    case VectorPath::X86_64_V4: return "x86-64-v4";
   }
   return "portable";
 }

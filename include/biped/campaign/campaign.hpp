@@ -240,7 +240,7 @@ struct CampaignMeta {
   std::string status = "complete";  // "complete" or "interrupted"
   std::uint64_t samples_done = 0, samples_total = 0;
   unsigned threads = 1;
-  // How the samples ran: "lanes4" (four robots per step, runs_in_lanes),
+  // How the samples ran: "lanes4" or "lanes8" (robots per step, runs_in_lanes, sim/batch.hpp's batch_width()),
   // "one_robot", or "merged" (mc-merge); the rows are the same either way.
   std::string engine = "one_robot";
   double wall_time_s = 0.0;  // over every session of a resumed campaign

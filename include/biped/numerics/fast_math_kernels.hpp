@@ -28,9 +28,11 @@
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define BIPED_HAVE_V3_PATH 1
 #define BIPED_TARGET_V3 __attribute__((target("arch=x86-64-v3")))
+#define BIPED_TARGET_V4 __attribute__((target("arch=x86-64-v4")))
 #else
 #define BIPED_HAVE_V3_PATH 0
 #define BIPED_TARGET_V3
+#define BIPED_TARGET_V4
 #endif
 
 namespace biped::fast_math {
@@ -142,5 +144,9 @@ BIPED_KERNEL Block4 load4(const double* p) {
   return b;
 }
 BIPED_KERNEL void store4(double* p, const Block4& b) { std::memcpy(p, &b, sizeof b); }
+
+// Eight doubles in one vector: one AVX-512 register in the x86-64-v4 build.
+typedef double Block8 __attribute__((vector_size(64)));
+typedef std::uint64_t Block8Bits __attribute__((vector_size(64)));
 
 }  // namespace biped::fast_math

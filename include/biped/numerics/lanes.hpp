@@ -17,6 +17,7 @@
 namespace biped::lanes {
 
 using Lane4 = fast_math::Block4;
+using Lane8 = fast_math::Block8;  // the x86-64-v4 (AVX-512) build's
 inline constexpr int kLanes = 4;
 
 template <typename D>
@@ -38,6 +39,9 @@ BIPED_KERNEL double abs(double x) { return std::abs(x); }
 BIPED_KERNEL Lane4 abs(Lane4 x) {
   return std::bit_cast<Lane4>(std::bit_cast<fast_math::Block4Bits>(x) & ~(fast_math::Block4Bits{} + (1ull << 63)));
 }
+BIPED_KERNEL Lane8 abs(Lane8 x) {
+  return std::bit_cast<Lane8>(std::bit_cast<fast_math::Block8Bits>(x) & ~(fast_math::Block8Bits{} + (1ull << 63)));
+}
 
 // std::max(a, b) / std::min(a, b) lane by lane: b when a < b (resp. b < a), else a (a NaN b keeps a).
 template <typename D>
@@ -51,13 +55,21 @@ BIPED_KERNEL D min(D a, D b) {
 
 // sqrt lane by lane (correctly rounded, so every lane is std::sqrt's bits).
 BIPED_KERNEL double sqrt(double x) { return std::sqrt(x); }
-BIPED_KERNEL Lane4 sqrt(Lane4 x) {
-  Lane4 r;
-  for (int l = 0; l < kLanes; ++l) r[l] = __builtin_sqrt(x[l]);
+template <typename L>
+BIPED_KERNEL L sqrt_lanes(L x) {
+  L r;
+  for (int l = 0; l < static_cast<int>(sizeof(L) / sizeof(double)); ++l) r[l] = __builtin_sqrt(x[l]);
   return r;
 }
+BIPED_KERNEL Lane4 sqrt(Lane4 x) { return sqrt_lanes(x); }
+BIPED_KERNEL Lane8 sqrt(Lane8 x) { return sqrt_lanes(x); }
 
 BIPED_KERNEL bool any(bool m) { return m; }
 BIPED_KERNEL bool any(Mask<Lane4> m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+BIPED_KERNEL bool any(Mask<Lane8> m) { return (m[0] | m[1] | m[2] | m[3] | m[4] | m[5] | m[6] | m[7]) != 0; }
+
+// The lanes of a vector type (1 for double).
+template <typename D>
+inline constexpr int width = sizeof(D) / sizeof(double);
 
 }  // namespace biped::lanes

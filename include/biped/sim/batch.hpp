@@ -1,6 +1,6 @@
 #pragma once
-// Several robots per step: one controller run on up to four robots at once,
-// one robot per lane of a 4-wide vector (numerics/lanes.hpp), the robots
+// Several robots per step: one controller run on up to eight robots at once,
+// one robot per lane of a 4- or 8-wide vector (numerics/lanes.hpp, batch_width()), the robots
 // differing only in their true plant (a Monte Carlo campaign whose samples
 // randomise the uncertainty alone: campaign/campaign.cpp). Each lane computes
 // exactly what simulate() computes for its robot, operation for operation
@@ -43,11 +43,16 @@ bool batch_supports(const Controller& controller, const SimOptions& opt);
 // a time). A campaign's summary.json records the path that ran ("engine").
 bool batch_enabled();
 
-// Runs the controller on plants.size() (1..4) robots: the same nominal model,
+// The lanes of a batch: 8 on the x86-64-v4 path (AVX-512), else 4
+// (numerics/fast_math.hpp, VectorPath; every width gives the same bits).
+int batch_width();
+inline constexpr int kMaxBatchWidth = 8;
+
+// Runs the controller on plants.size() (1..batch_width()) robots: the same nominal model,
 // reference table (of `gait` at opt.dt_s, with midpoints), initial state and
 // options, robot i on *plants[i], its result into out[i]. Throws
 // std::invalid_argument when !batch_supports(controller, opt), for a table
-// that does not serve the run, or for 0 or more than 4 plants.
+// that does not serve the run, or for 0 or more than batch_width() plants.
 void simulate_batch(const Model& nominal, const ReferenceTable& table, const Controller& controller,
                     std::span<const TruePlant* const> plants, const InitialState& x0, const SimOptions& opt,
                     std::span<BatchRunResult> out);
