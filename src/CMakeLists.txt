@@ -52,6 +52,9 @@ endforeach()
 
 # pagmo2 is the tune module's alone (its optimisers), linked where it is used.
 target_link_libraries(biped_tune PRIVATE Pagmo::pagmo)
+# OpenSSL's libcrypto: the SHA-256 of campaign and tune files (campaign/file_hash.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(biped_campaign PRIVATE OpenSSL::Crypto)
 
 # A folder of sources that is not a listed module would silently not be built.
 file(GLOB BIPED_SOURCE_FOLDERS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -208,6 +208,17 @@ TEST_F(TuneHostile, DocumentedObjectivesAndKeysAreAccepted) {
       << huge;
 }
 
+// The file's hash is taken after the file is checked as an input (a regular file of at most 1 MiB):
+// `biped mc /dev/zero` and `biped tune /dev/zero` read forever before.
+TEST_F(TuneHostile, ADeviceAsTheFileIsRefusedAtOnce) {
+  for (const char* cmd : {"mc", "tune", "compare"}) {
+    const auto r = cli({cmd, "/dev/zero", "--out", "d"});
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("/dev/zero: is not a regular file"), std::string::npos) << cmd << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(root_ / "d"));
+}
+
 // The history grows as it goes: a budget of 10^7 starts under a 700 MB address
 // space (it reserved ~1 GB up front and failed with "out of memory").
 TEST_F(TuneHostile, AHugeBudgetDoesNotReserveItsHistoryUpFront) {
