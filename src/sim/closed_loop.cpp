@@ -202,6 +202,17 @@ Vec5 ClosedLoopStepper::held_acceleration(double t, const Trig& trig, const Vec5
   return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, tau, pt.disturbance);
 }
 
+Vec5 ClosedLoopStepper::derivative(double t_ref, const Vec5& q, const Vec5& dq, std::span<const double> x,
+                                   std::span<double> dx) {
+  const Trig trig = Trig::of(absolute_of(q));
+  evaluate_at(t_ref, source_at(t_ref, q, dq, ref2_), trig, q, dq, x, ev2_, dx);
+  return ev2_.ddq;
+}
+
+Vec5 ClosedLoopStepper::held_derivative(double t_ref, const Vec5& q, const Vec5& dq) {
+  return held_acceleration(t0_ + t_ref, Trig::of(absolute_of(q)), dq, ev_.control.tau_q);
+}
+
 void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
   const double t = t_ref_;

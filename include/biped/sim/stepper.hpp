@@ -96,6 +96,14 @@ class ClosedLoopStepper {
   // The true robot at t = 0 (its kinematics; lengths do not vary in time).
   const Model& true_model() const { return s_.plant->model_at_zero(); }
 
+  // The closed loop as an ODE right-hand side anywhere (an adaptive integrator's
+  // stages, sim/adaptive.hpp): continuous mode's q_dd and dx at reference time
+  // t_ref and (q, dq, x), the reference from the gait (or the source) at t_ref.
+  // Scratch only: evaluation() and the state do not change.
+  Vec5 derivative(double t_ref, const Vec5& q, const Vec5& dq, std::span<const double> x, std::span<double> dx);
+  // Sampled mode's plant: q_dd at (t_ref, q, dq) under the current evaluation's torque, held.
+  Vec5 held_derivative(double t_ref, const Vec5& q, const Vec5& dq);
+
   // Ground reaction of the true robot at the current evaluation (linear momentum balance, sim/contact.hpp).
   Vec2 ground_reaction() const;
   // The recorded row of the current evaluation.
