@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(pagmo REQUIRED)  # biped tune's optimisers (src/tune/optimise.cpp only)
+find_package(SUNDIALS 6 REQUIRED CONFIG)  # sim.integrator: cvode_bdf (src/sim/adaptive.cpp only)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

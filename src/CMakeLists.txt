@@ -50,8 +50,11 @@ foreach(line IN LISTS BIPED_MODULE_LINES)
   endif()
 endforeach()
 
-# pagmo2 is the tune module's alone (its optimisers), linked where it is used.
+# pagmo2 is the tune module's alone (its optimisers), linked where it is used;
+# SUNDIALS CVODE the sim module's (the adaptive integrator, sim/adaptive.cpp).
 target_link_libraries(biped_tune PRIVATE Pagmo::pagmo)
+target_link_libraries(biped_sim PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 
 # A folder of sources that is not a listed module would silently not be built.
 file(GLOB BIPED_SOURCE_FOLDERS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -106,6 +106,12 @@ int run_file(const RunOpts& o) {
     for (const auto& run : result.runs) {
       std::cout << run.spec.name << ": " << to_string(run.result.status);
       if (!run.result.ok()) std::cout << " at t = " << run.result.end_time_s << " s (" << run.result.reason << ")";
+      if (run.result.integrator != Integrator::Rk4) {
+        const IntegratorStats& s = run.result.integrator_stats;
+        std::cout << "\n  integrator: " << to_string(run.result.integrator) << ", " << s.steps << " steps ("
+                  << s.rejected << " rejected), " << s.rhs_evaluations << " evaluations, " << s.jacobians
+                  << " Jacobians";
+      }
       std::cout << "\n  contact: " << contact_verdict(run, sc.sim.contact.mu) << "\n  "
                 << io::swing_foot_text(run.metrics, sc.sim.contact.swing_foot_tolerance_m) << "\n";
     }

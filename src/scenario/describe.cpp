@@ -107,11 +107,29 @@ void describe(Visitor& v, PhaseGaitParams& g) {
 void describe(Visitor& v, SimOptions& s) {
   enumeration(v, {"mode", "", "continuous: the controller inside every RK4 stage; sampled: once per dt_s, held"},
               s.mode, {"continuous", "sampled"});
-  enumeration(v, {"integrator", "", "the fixed-step scheme of the plant (and, continuous, of the controller's state)"},
-              s.integrator, {to_string(Integrator::Rk4)});
-  v.number({"dt_s", "s", "RK4 step (continuous) or sample time (sampled)"}, s.dt_s, above(0.0));
+  enumeration(v, {"integrator", "",
+                  "the scheme of the plant (and, continuous, of the controller's state): rk4, fixed step dt_s; "
+                  "cvode_bdf, SUNDIALS CVODE's error-controlled BDF, its own steps, sampled every dt_s"},
+              s.integrator, {to_string(Integrator::Rk4), to_string(Integrator::CvodeBdf)});
+  v.number({"dt_s", "s", "RK4 step (continuous) or sample time (sampled); cvode_bdf: the output grid"}, s.dt_s,
+           above(0.0));
+  // The adaptive integrator's keys are in the resolved dump only when it runs (an RK4 run's dump is unchanged).
+  const bool adaptive = s.integrator != Integrator::Rk4;
+  v.number({"rtol", "", "cvode_bdf: relative tolerance of the local error (rk4: unused)", adaptive}, s.rtol,
+           at_least(kMinRtol, kMaxRtol));
+  v.number({"atol", "state units",
+            "cvode_bdf: absolute tolerance of the local error, in rad, rad/s and the controller state's units",
+            adaptive},
+           s.atol, above(0.0, kMaxAtol));
+  v.integer({"max_steps", "", "cvode_bdf: accepted integrator steps per run at most (then status step_limit)",
+             adaptive},
+            s.max_steps, 1, kMaxAdaptiveSteps);
   v.number({"duration_s", "s", "simulated time, <= gait.period_s (default: gait.period_s)"}, s.duration_s, above(0.0));
-  v.integer({"substeps", "", "plant RK4 steps per sample (sampled mode)"}, s.substeps, 1, kMaxSubsteps);
+  v.integer({"substeps", "", "plant RK4 steps per sample (sampled mode; 1 with cvode_bdf)"}, s.substeps, 1,
+            kMaxSubsteps);
+  if (v.reading() && s.integrator != Integrator::Rk4 && s.substeps != 1)
+    v.problem("substeps", fmt::format("must be 1 with integrator {} (it chooses its own steps), got {}",
+                                      to_string(s.integrator), s.substeps));
   v.integer({"record_every", "", "record every n-th step"}, s.record_every, 1, std::numeric_limits<int>::max());
   v.number({"min_hip_height_m", "m", "the run ends when the hip is lower"}, s.min_hip_height_m, finite());
   v.section({"joint_limits", "", "the run ends outside these (rad, q0..q4)"}, [&](Visitor& j) {

@@ -123,6 +123,15 @@ nlohmann::ordered_json metrics_json(const ControllerRun& run) {
   j["status"] = to_string(run.result.status);
   j["end_time_s"] = run.result.end_time_s;
   if (!run.result.reason.empty()) j["reason"] = run.result.reason;
+  if (run.result.integrator != Integrator::Rk4) {  // an RK4 run's summary is unchanged
+    const IntegratorStats& s = run.result.integrator_stats;
+    j["integrator"] = {{"method", to_string(run.result.integrator)},
+                       {"steps", s.steps},
+                       {"rejected", s.rejected},
+                       {"rhs_evaluations", s.rhs_evaluations},
+                       {"jacobians", s.jacobians},
+                       {"event_time_s", finite_or_null(run.result.event_time_s)}};
+  }
   add_run_metrics_json(j, run.metrics, run.spec.observer_seed().has_value());
   // Repeated steps: the metrics of every trial (the ones above are the last trial's).
   if (run.trial_metrics.size() > 1) {

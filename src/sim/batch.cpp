@@ -44,7 +44,9 @@ BatchRunResult batch_result_of(const RunResult& r) {
 }
 
 bool batch_supports(const Controller& controller, const SimOptions& opt) {
-  if (opt.mode != SimMode::Continuous || opt.stop_on_contact_violation) return false;
+  // The lanes take RK4's fixed steps: an adaptive integrator's run is simulate()'s, one robot at a time.
+  if (opt.mode != SimMode::Continuous || opt.stop_on_contact_violation || opt.integrator != Integrator::Rk4)
+    return false;
   return dynamic_cast<const ComputedTorqueController*>(&controller) ||
          dynamic_cast<const SlidingModeController*>(&controller);
 }

@@ -29,6 +29,8 @@ const char* to_string(RunStatus s) {
     case RunStatus::JointLimit: return "joint_limit";
     case RunStatus::HipOnGround: return "hip_on_ground";
     case RunStatus::ContactLost: return "contact_lost";
+    case RunStatus::StepLimit: return "step_limit";
+    case RunStatus::IntegratorFailed: return "integrator_failed";
   }
   return "?";
 }
@@ -41,6 +43,16 @@ std::vector<std::string> SimOptions::problems(const std::string& prefix) const {
   else if (std::isfinite(dt_s) && dt_s > duration_s)
     out.push_back(fmt::format("{}dt_s: must not exceed duration_s = {}, got {}", prefix, duration_s, dt_s));
   if (substeps < 1) out.push_back(fmt::format("{}substeps: must be >= 1, got {}", prefix, substeps));
+  if (integrator != Integrator::Rk4) {
+    if (substeps != 1)
+      out.push_back(fmt::format("{}substeps: must be 1 with integrator {} (it chooses its own steps), got {}", prefix,
+                                to_string(integrator), substeps));
+    if (!(rtol >= kMinRtol && rtol <= kMaxRtol))
+      out.push_back(fmt::format("{}rtol: must lie in [{:g}, {:g}], got {}", prefix, kMinRtol, kMaxRtol, rtol));
+    if (!(atol > 0.0 && atol <= kMaxAtol))
+      out.push_back(fmt::format("{}atol: must lie in (0, {:g}], got {}", prefix, kMaxAtol, atol));
+    if (max_steps < 1) out.push_back(fmt::format("{}max_steps: must be >= 1, got {}", prefix, max_steps));
+  }
   if (record_every < 1) out.push_back(fmt::format("{}record_every: must be >= 1, got {}", prefix, record_every));
   for (int l = 0; l < 4; ++l)
     if (!(torque_limit[l] > 0.0))
@@ -116,7 +128,8 @@ ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOpti
   } else {
     clock_source_.emplace(*s_.reference);
     source_ = &*clock_source_;
-    const bool midpoints = opt_.mode == SimMode::Continuous;
+    // RK4's midpoints; the adaptive integrator asks the gait itself between the grid times.
+    const bool midpoints = opt_.mode == SimMode::Continuous && opt_.integrator == Integrator::Rk4;
     if (s_.reference_table && s_.reference_table->serves(opt_.dt_s, n_steps_, midpoints)) {
       table_ = s_.reference_table;
     } else {
@@ -125,6 +138,7 @@ ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOpti
     }
     ev_.ref = &table_->start(0);
   }
+  if (opt_.integrator != Integrator::Rk4) make_adaptive();
 }
 
 const ClosedLoopStepper::PlantTerms& ClosedLoopStepper::plant_at(double t) {
@@ -155,6 +169,7 @@ RunStatus ClosedLoopStepper::restart(const InitialState& x0, double plant_time, 
   t_ref_ = 0.0;
   t0_ = plant_time;
   on_grid_ = true;
+  adaptive_started_ = false;  // the adaptive integrator's solution starts again here
   q_ = x0.q;
   dq_ = x0.dq;
   return check(plant_time, q_, dq_, x_, trig_, why);
@@ -271,11 +286,11 @@ void ClosedLoopStepper::sampled_step(double h) {
 }
 
 void ClosedLoopStepper::integrate(double h) {
-  // Rk4 is the only SimOptions::integrator.
   try_full_ = h == opt_.dt_s;
   const bool grid = on_grid_ && try_full_;
   // On the grid the step ends exactly at the next step's time (the table's and the cache's).
   t_try_ = grid ? static_cast<double>(n_ + 1) * opt_.dt_s : t_ref_ + h;
+  if (adaptive_) return adaptive_step(h);
   if (opt_.mode == SimMode::Sampled) return sampled_step(h);
   if (table_ && grid) {
     const ReferenceTable& table = *table_;
@@ -291,6 +306,11 @@ void ClosedLoopStepper::integrate(double h) {
 }
 
 RunStatus ClosedLoopStepper::accept(std::string& why) {
+  if (try_status_ != RunStatus::Completed) {  // the adaptive integrator stopped at a limit event
+    x_.swap(x_try_);
+    why = try_why_;
+    return try_status_;
+  }
   Trig trig_new;
   const RunStatus st = check(t0_ + t_try_, q_try_, dq_try_, x_try_, trig_new, why);
   x_.swap(x_try_);  // the controller state advances even when the step fails
@@ -348,21 +368,23 @@ RunStatus ClosedLoopStepper::check(double t, const Vec5& q, const Vec5& dq, std:
 }
 
 RunStatus ClosedLoopStepper::check_state(const SimOptions& opt, const Vec5& hip_coef, double t, const Vec5& q,
-                                         const Vec5& dq, std::span<const double> x, Trig& trig, std::string& why) {
+                                         const Vec5& dq, std::span<const double> x, Trig& trig, std::string& why,
+                                         int time_digits) {
   if (!(q.allFinite() && dq.allFinite() && all_finite(x))) {
-    why = fmt::format("non-finite state at t = {:.6f} s", t);
+    why = fmt::format("non-finite state at t = {:.{}f} s", t, time_digits);
     return RunStatus::NonFinite;
   }
   for (int i = 0; i < 5; ++i)
     if (q[i] < opt.limits.lower[i] || q[i] > opt.limits.upper[i]) {
-      why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.6f} s", i, q[i],
-                        opt.limits.lower[i], opt.limits.upper[i], t);
+      why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.{}f} s", i, q[i],
+                        opt.limits.lower[i], opt.limits.upper[i], t, time_digits);
       return RunStatus::JointLimit;
     }
   trig = Trig::of(absolute_of(q));  // also the next step's stage-1 trig
   const Vec2 hip = Model::position_from(hip_coef, trig);
   if (hip[1] <= opt.min_hip_height_m) {
-    why = fmt::format("hip height {:.4f} m reached the limit {} m at t = {:.6f} s", hip[1], opt.min_hip_height_m, t);
+    why = fmt::format("hip height {:.4f} m reached the limit {} m at t = {:.{}f} s", hip[1], opt.min_hip_height_m, t,
+                      time_digits);
     return RunStatus::HipOnGround;
   }
   return RunStatus::Completed;
@@ -375,6 +397,7 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
 
   RunResult res;
   res.controller = setup.controller->name();
+  res.integrator = opt.integrator;
   if (opt.record) res.trajectory.reserve(n_steps / every + 2);  // appending below never reallocates
   MetricsAccumulator metrics(opt.contact);
 
@@ -389,6 +412,8 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
     const auto xs = st.controller_state();
     res.final_controller_state.assign(xs.begin(), xs.end());
     res.metrics = metrics.result();
+    if (const BdfIntegrator* a = st.adaptive_integrator()) res.integrator_stats = a->stats();
+    res.event_time_s = st.event_time();
   };
 
   for (std::size_t n = 0; n <= n_steps; ++n) {
@@ -408,6 +433,7 @@ RunResult simulate(const ClosedLoopSetup& setup, const InitialState& x0, const S
       res.status = RunStatus::ContactLost;
       res.reason = why;
       res.metrics = metrics.result();
+      if (const BdfIntegrator* a = st.adaptive_integrator()) res.integrator_stats = a->stats();
       return res;
     }
     if (last) {

@@ -3,14 +3,12 @@
 add_executable(biped_analysis biped_analysis.cpp)
 target_link_libraries(biped_analysis PRIVATE biped_lib fmt::fmt)
 
-# The measurement that chose sim.integrator's adaptive method (docs/PERFORMANCE.md):
-# Boost.Odeint against SUNDIALS CVODE and ARKODE on the closed loop. Built only
-# where libsundials-dev is installed (it is not a dependency of biped).
-find_package(SUNDIALS QUIET CONFIG)
-find_package(Boost QUIET)
-if(SUNDIALS_FOUND AND Boost_FOUND)
-  add_executable(integrator_choice integrator_choice.cpp)
-  target_link_libraries(integrator_choice PRIVATE biped_lib Boost::headers SUNDIALS::cvode_shared
-                        SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-                        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
-endif()
+
+# The measurement that chose sim.integrator's adaptive method (docs/PERFORMANCE.md,
+# "The adaptive integrator"): SUNDIALS CVODE and ARKODE against Boost.Odeint's
+# dopri5 on the closed loop. Boost's headers come with libpagmo-dev.
+find_package(Boost REQUIRED)
+add_executable(integrator_choice integrator_choice.cpp)
+target_link_libraries(integrator_choice PRIVATE biped_lib Boost::headers SUNDIALS::cvode_shared
+                      SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+                      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)

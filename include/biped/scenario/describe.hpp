@@ -23,6 +23,7 @@ void describe(Visitor& v, Scenario& sc);
 // bounded: the gait check samples every millisecond of the period).
 inline constexpr double kMaxPeriodS = 60.0;
 inline constexpr int kMaxSubsteps = 1000;
+inline constexpr int kMaxAdaptiveSteps = 10000000;  // sim.max_steps: the RK4 runs' bound on steps per run
 inline constexpr int kMaxTrials = 100000;
 inline constexpr int kMaxWalkStepCount = 100000;
 inline constexpr double kMinWalkDt = 1e-6, kMaxWalkDt = 0.1;

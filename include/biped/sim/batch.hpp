@@ -11,8 +11,9 @@
 // What a batch runs: continuous mode on the clock reference's table, CTC (with
 // or without integral action), the classical and the hybrid SMC (every option
 // of SmcParams); the metrics a campaign row keeps. Anything else (sampled
-// mode, walking, a reference source, other controller kinds, a warm start,
-// stop_on_contact_violation) is simulate()'s: batch_supports() says which.
+// mode, the adaptive integrator, walking, a reference source, other controller
+// kinds, a warm start, stop_on_contact_violation) is simulate()'s:
+// batch_supports() says which.
 #include <span>
 #include <string>
 

@@ -3,13 +3,15 @@
 // and the engine walking runs on (walk/walk.hpp: the same stepper, a touchdown
 // event and the impact map).
 //
-// Fixed-step classical RK4 (sim/integrator.hpp), h = 1 ms by default, in one of two modes:
+// Fixed-step classical RK4 (sim/integrator.hpp), h = 1 ms by default, or CVODE's
+// error-controlled BDF (sim/adaptive.hpp; its own steps, its dense output on the
+// grid t_k = k dt_s, limit events located by root finding), in one of two modes:
 //  - Continuous: the controller and its adaptation are part of the ODE and are
 //    evaluated at every RK4 stage (what a Simulink fixed-step run does).
 //  - Sampled: the controller runs once per sample, its torque is held over the
 //    sample (zero-order hold, as on a real robot), its adaptive state advances
 //    by one forward-Euler step, and the plant is integrated with RK4 over
-//    `substeps` sub-intervals.
+//    `substeps` sub-intervals (or by the BDF from sample to sample).
 //
 // The plant is the true robot (TruePlant); the controller sees only the nominal
 // Model. A run ends early, with a status and the time, on a non-finite state,
@@ -24,6 +26,7 @@
 #include "biped/gait/clock_gait.hpp"
 #include "biped/model/defaults.hpp"
 #include "biped/plant/true_plant.hpp"
+#include "biped/sim/adaptive.hpp"
 #include "biped/sim/integrator.hpp"
 #include "biped/sim/metrics.hpp"
 #include "biped/sim/reference_source.hpp"
@@ -42,12 +45,21 @@ struct JointLimits {
   Vec5 upper = Eigen::Map<const Vec5>(defaults::kJointUpper);
 };
 
+// The adaptive integrator's tolerance ranges (SimOptions::rtol, atol).
+inline constexpr double kMinRtol = 1e-14, kMaxRtol = 1e-2, kMaxAtol = 1.0;
+
 struct SimOptions {
   SimMode mode = SimMode::Continuous;
   double dt_s = 1e-3;        // RK4 step (continuous) or sample time (sampled)
   double duration_s = 0.6;   // the paper's single step
   int substeps = 1;          // plant RK4 steps per sample (sampled mode)
   Integrator integrator = Integrator::Rk4;
+  // The adaptive integrator's local error control and step bound (unused by RK4):
+  // rtol relative, atol absolute in each state's unit (rad, rad/s, the controller
+  // state's), at most max_steps accepted steps per run (then status step_limit).
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  int max_steps = 1000000;
   // Record every n-th step into RunResult::trajectory; record = false records
   // nothing (a campaign that needs only the metrics). The metrics (RunResult::
   // metrics) are accumulated at every step either way.
@@ -74,7 +86,8 @@ struct StopRequested : std::runtime_error {
   StopRequested() : std::runtime_error("run stopped on request") {}
 };
 
-enum class RunStatus { Completed, NonFinite, JointLimit, HipOnGround, ContactLost };
+// StepLimit and IntegratorFailed: the adaptive integrator's (more than max_steps; CVODE gave up).
+enum class RunStatus { Completed, NonFinite, JointLimit, HipOnGround, ContactLost, StepLimit, IntegratorFailed };
 const char* to_string(RunStatus s);
 
 struct RunResult {
@@ -86,6 +99,12 @@ struct RunResult {
   Trajectory trajectory;
   RunMetrics metrics;  // of every integration step up to end_time_s, whatever was recorded
   std::vector<double> final_controller_state;  // adaptive state x at end_time_s
+  // What integrated the run, the adaptive integrator's work (zero under RK4) and,
+  // when a limit event or a non-finite closed loop ended the run, its time, located
+  // to 1e-12 s (NaN otherwise; end_time_s stays the last grid sample before it).
+  Integrator integrator = Integrator::Rk4;
+  IntegratorStats integrator_stats{};
+  double event_time_s = std::numeric_limits<double>::quiet_NaN();
   bool ok() const { return status == RunStatus::Completed; }
 };
 

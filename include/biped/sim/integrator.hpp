@@ -1,8 +1,10 @@
 #pragma once
-// The one fixed-step integrator of every closed loop: the continuous
+// The integrators of the closed loop. RK4, fixed step: the continuous
 // single-support step (controller and adaptation inside every stage), the
 // plant substeps of the sampled mode (torque held) and walking all take their
-// steps through rk4_step().
+// steps through rk4_step(). CVODE's BDF, error-controlled (sim/adaptive.hpp):
+// single support, continuous and sampled, its dense output sampled on the
+// fixed grid t_k = k dt_s.
 //
 // The system is second order in the joints, q'' = a(t, q, q'), with an optional
 // first-order state x' = f(t, q, q', x) beside it (the controller's adaptive
@@ -15,8 +17,8 @@
 
 namespace biped {
 
-// Selected by SimOptions::integrator and WalkOptions::integrator.
-enum class Integrator { Rk4 };
+// Selected by SimOptions::integrator and WalkOptions::integrator (walking: Rk4 only).
+enum class Integrator { Rk4, CvodeBdf };
 const char* to_string(Integrator i);
 bool integrator_from_string(const std::string& s, Integrator& out);
 

@@ -7,6 +7,16 @@
 // evaluate(), integrate(), accept(), advance() and sample() never allocate
 // (tests/test_no_alloc.cpp). Failure reasons are formatted only when a run fails.
 //
+// Under the adaptive integrator (SimOptions::integrator = CvodeBdf,
+// src/sim/stepper_adaptive.cpp) integrate(h) takes CVODE's own steps until
+// t + h is covered and reads the trial state from its dense output. In
+// continuous mode one solution runs from reset() / restart() on (the grid times
+// do not restart it); in sampled mode it restarts at every sample (the held
+// torque jumps there). The limit checks are its root functions: a step that
+// crosses one stops at the root, located to 1e-12 s (event_time()), and
+// accept() fails with the check's status. An Event (walking's touchdown) is one
+// more root function: integrate() stops at its root and accept() moves there.
+//
 // Two clocks: the reference's (step_time(): what the controller sees, 0 at
 // reset() and at every restart()) and the plant's (time(): the true robot's
 // torso mass and disturbance; it runs on across restarts). In single support
@@ -21,6 +31,7 @@
 // true torso mass from a small cache keyed by the exact plant time, reused by
 // the RK4 stages that share it (stages 2 and 3 at t + h/2, stage 4 at
 // t_{n+1} = (n + 1) h and the next step's stage 1).
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -47,8 +58,16 @@ struct StepEvaluation {
 
 class ClosedLoopStepper {
  public:
+  // A root function of the adaptive integrator beside the limits: a root where
+  // value() falls through zero (the swing foot's height at a touchdown).
+  struct Event {
+    virtual ~Event() = default;
+    virtual double value(double t_ref, const Vec5& q, const Vec5& dq) const = 0;
+  };
+
   // Throws std::invalid_argument for an incomplete setup or invalid options.
   ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOptions& opt);
+  ~ClosedLoopStepper();
   ClosedLoopStepper(const ClosedLoopStepper&) = delete;
   ClosedLoopStepper& operator=(const ClosedLoopStepper&) = delete;
 
@@ -81,6 +100,17 @@ class ClosedLoopStepper {
     evaluate();
     return advance(why);
   }
+
+  // The adaptive integrator's: an event to stop at (null: none), set before integrate().
+  void set_event(const Event* e) { event_ = e; }
+  // Whether the last integrate() stopped at the Event's root (trial_q() etc. there, at trial_time()).
+  bool trial_at_event() const { return trial_at_event_; }
+  double trial_time() const { return t_try_; }  // reference time of the last integrate()'s end
+  // Plant time of the limit event or non-finite closed loop that failed the last
+  // integrate() (NaN when none); adaptive integrator only.
+  double event_time() const { return event_t_; }
+  // The adaptive integrator (null under RK4): its stats, dense output and last step.
+  const BdfIntegrator* adaptive_integrator() const;
 
   double time() const { return t0_ + t_ref_; }  // plant time
   double step_time() const { return t_ref_; }   // reference time (since reset() / restart())
@@ -115,8 +145,9 @@ class ClosedLoopStepper {
   // (finite, joints in their ranges, hip above its limit; why says what is
   // wrong), with the sines and cosines of its absolute angles into trig. The
   // check of every accepted step, here and in a batch (sim/batch.hpp).
+  // The time is written with time_digits decimals (12 for a located event).
   static RunStatus check_state(const SimOptions& opt, const Vec5& hip_coef, double t, const Vec5& q, const Vec5& dq,
-                               std::span<const double> x, Trig& trig, std::string& why);
+                               std::span<const double> x, Trig& trig, std::string& why, int time_digits = 6);
 
  private:
   struct PlantTerms {
@@ -147,6 +178,14 @@ class ClosedLoopStepper {
   void sampled_step(double h);
   RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
                   std::string& why) const;
+  // The adaptive integrator's path (src/sim/stepper_adaptive.cpp).
+  struct AdaptiveLoop;  // the closed loop (or the held plant) as its OdeSystem, the limits as its events
+  struct AdaptiveLoopDelete {  // defined where AdaptiveLoop is complete
+    void operator()(AdaptiveLoop* a) const;
+  };
+  void make_adaptive();
+  void adaptive_step(double h);
+  void adaptive_outcome(BdfIntegrator::Result r, double t_ref);
 
   ClosedLoopSetup s_;
   SimOptions opt_;
@@ -172,6 +211,15 @@ class ClosedLoopStepper {
   Rk4Work work_;
   GaitSample ref1_, ref2_;  // a source's references: stage 1, and stages 2..4
   StepEvaluation ev_, ev2_;
+  // The adaptive integrator's state: its solution (continuous: since the last
+  // reset() / restart()), the last integrate()'s failure and event.
+  std::unique_ptr<AdaptiveLoop, AdaptiveLoopDelete> adaptive_;
+  bool adaptive_started_ = false;
+  RunStatus try_status_ = RunStatus::Completed;
+  std::string try_why_;
+  double event_t_ = std::numeric_limits<double>::quiet_NaN();
+  const Event* event_ = nullptr;
+  bool trial_at_event_ = false;
 };
 
 }  // namespace biped
