@@ -140,6 +140,29 @@ TEST(NoAlloc, ClosedLoopStepBothModes) {
   }
 }
 
+// The adaptive integrator allocates its solver at construction; its steps, in
+// both modes (the sampled one restarting CVODE at every sample), allocate nothing.
+TEST(NoAlloc, AdaptiveStepsBothModes) {
+  const Paper p;
+  for (const SimMode mode : {SimMode::Continuous, SimMode::Sampled}) {
+    for (const auto& spec : p.sc.controllers) {
+      const auto c = spec.build();
+      SimOptions opt = p.sc.sim;
+      opt.mode = mode;
+      opt.integrator = Integrator::CvodeBdf;
+      ClosedLoopStepper st({&p.nominal, &p.plant, &p.gait, c.get()}, opt);
+      std::string why;
+      why.reserve(256);
+      ASSERT_EQ(st.reset(initial_state_on_reference(p.gait), why), RunStatus::Completed);
+      ASSERT_EQ(st.step(why), RunStatus::Completed) << why;  // the first step may still allocate (lazily built tables)
+      const long before = allocations();
+      for (int k = 0; k < 100; ++k) ASSERT_EQ(st.step(why), RunStatus::Completed) << why;
+      EXPECT_EQ(allocations() - before, 0) << spec.name << " " << to_string(mode);
+      EXPECT_GT(st.adaptive_integrator()->stats().steps, 0u);
+    }
+  }
+}
+
 // The stepper is what simulate() runs: the same trajectory step by step.
 // A batch (sim/batch.hpp) allocates its lanes' state once per run: the count
 // does not grow with the steps.

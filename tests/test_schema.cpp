@@ -31,12 +31,12 @@ TEST(Schema, EveryLoaderThrowsScenarioError) {
             "campaign.runs: must be an integer in 1..1000000000 (digits only), got 0");
 }
 
-// The integrator is a key of both engines' sections (RK4 the only one so far).
+// The integrator is a key of both engines' sections (walking: RK4 only so far).
 TEST(Schema, IntegratorIsAKeyOfSimAndWalk) {
   EXPECT_EQ(io::scenario_from_yaml(YAML::Load("{sim: {integrator: rk4}}"), "x").sim.integrator, Integrator::Rk4);
   EXPECT_EQ(walk_scenario_from_yaml(YAML::Load("{walk: {integrator: rk4}}"), "x").walk.integrator, Integrator::Rk4);
   EXPECT_EQ(scenario_error_of([] { io::scenario_from_yaml(YAML::Load("{sim: {integrator: euler}}"), "x"); }),
-            "sim.integrator: must be one of rk4, got 'euler'");
+            "sim.integrator: must be 'rk4' or 'cvode_bdf', got 'euler'");
   EXPECT_EQ(scenario_error_of([] { walk_scenario_from_yaml(YAML::Load("{walk: {integrator: rk45}}"), "x"); }),
             "walk.integrator: must be one of rk4, got 'rk45' (did you mean 'rk4'?)");
 }
