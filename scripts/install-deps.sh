@@ -14,7 +14,7 @@ packages=(
   gnuplot-nox          # PNG/SVG/GIF figures (pngcairo, svg, gif terminals)
   libpagmo-dev         # biped tune's optimisers (PSO, CMA-ES, SADE, NSGA-II)
   libsundials-dev      # sim.integrator: cvode_bdf (CVODE's error-controlled BDF; ~550 MB with its MPI/PETSc dependencies)
-  libboost-dev         # Boost.Odeint, the dopri5 candidate of tools/analysis/integrator_choice
+  libboost-dev         # Boost.Odeint, the dopri5 candidate of tools/analysis/integrator_choice.cpp
   clang libclang-rt-14-dev  # sanitizer and fuzzer builds
   # The Python package (python/, docs/PYTHON.md) and its tests and examples
   pybind11-dev python3-dev python3-numpy python3-venv python3-pip python3-setuptools python3-wheel

@@ -12,3 +12,8 @@ add_executable(integrator_choice integrator_choice.cpp)
 target_link_libraries(integrator_choice PRIVATE biped_lib Boost::headers SUNDIALS::cvode_shared
                       SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+
+# docs/RESULTS.md §2f's Phi = 1e-4 row with error control: RK4 at four steps
+# against cvode_bdf at three tolerances, one run of one binary.
+add_executable(phi_h_adaptive phi_h_adaptive.cpp)
+target_link_libraries(phi_h_adaptive PRIVATE biped_lib)
