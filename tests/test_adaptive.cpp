@@ -237,7 +237,7 @@ TEST(Adaptive, NonFiniteClosedLoopLocated) {
 // Sampled mode: the plant under the held torque from sample to sample, the
 // adaptation one Euler step per sample. Against RK4 with 100 substeps (h = 10 us,
 // the same semantics; Phi = 0.2: the stable 1 kHz loop, RESULTS.md §5). Measured
-// 2.4e-9 rad (SMC), 1.2e-8 (CTC): CVODE restarts at every sample, at order 1, and
+// 2.0e-9 rad (SMC), 1.0e-8 (CTC): CVODE restarts at every sample, at order 1, and
 // its local errors (rtol 1e-10) add up over the 600 samples.
 TEST(Adaptive, SampledModeMatchesFineRk4Substeps) {
   for (const char* kind : {"smc", "hybrid_smc", "ctc"}) {

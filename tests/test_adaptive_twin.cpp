@@ -167,7 +167,7 @@ TEST(AdaptiveTwin, ContinuousOnTheThinLayer) {
 }
 
 // Sampled mode at Phi = 0.2 (the 1 kHz loop that is stable, docs/RESULTS.md §5).
-// Measured 2.4e-9 rad (SMC), 1.2e-8 (CTC; RK4 at 100 substeps is as far, to 5 digits:
+// Measured 2.0e-9 rad (SMC), 1.0e-8 (CTC; RK4 at 100 substeps is as far, to 5 digits:
 // tests/test_adaptive.cpp): CVODE restarts at order 1 at every sample and its local errors add up.
 TEST(AdaptiveTwin, SampledOnThePapersPlant) {
   Scenario sc = adaptive(SimMode::Sampled, 0.6);

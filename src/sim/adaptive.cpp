@@ -195,12 +195,6 @@ double BdfIntegrator::last_step() const {
   return h;
 }
 
-double BdfIntegrator::next_step() const {
-  double h = 0.0;
-  CVodeGetCurrentStep(impl_->mem, &h);
-  return h;
-}
-
 double BdfIntegrator::step_start() const { return time() - last_step(); }
 
 const IntegratorStats& BdfIntegrator::stats() const {

@@ -72,7 +72,6 @@ class BdfIntegrator {
   double time() const;        // where the integrator is (the end of its last step)
   double step_start() const;  // the start of its last step
   double last_step() const;   // the size of its last step (0 before the first)
-  double next_step() const;   // the step it would try next
   int root_event() const { return root_; }  // the event of the last Root
   const IntegratorStats& stats() const;
   const std::string& message() const;  // CVODE's last error message
