@@ -234,6 +234,33 @@ TEST(Adaptive, NonFiniteClosedLoopLocated) {
   EXPECT_NE(r.reason.find("non-finite"), std::string::npos) << r.reason;
 }
 
+// A controller's exception inside CVODE's right-hand side reaches simulate()'s
+// caller unchanged (a Python controller's KeyboardInterrupt), not through C frames.
+class ThrowsAfter final : public Controller {
+ public:
+  explicit ThrowsAfter(double t) : t_(t) {}
+  std::string name() const override { return "throws_after"; }
+  int state_size() const override { return 0; }
+  void initial_state(std::span<double>) const override {}
+  void compute(const ControlContext& ctx, std::span<const double>, ControlOutput& out,
+               std::span<double>) const override {
+    if (ctx.t > t_) throw std::domain_error("controller gave up");
+    out.tau_q = Vec5::Zero();
+  }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<ThrowsAfter>(t_); }
+
+ private:
+  double t_;
+};
+
+TEST(Adaptive, AControllersExceptionPropagates) {
+  const Rig rig;
+  const ThrowsAfter c(0.01);
+  EXPECT_THROW(simulate({&rig.nominal, &rig.plant, &rig.gait, &c}, initial_state_on_reference(rig.gait),
+                        bdf(1e-10, 1e-12)),
+               std::domain_error);
+}
+
 // Sampled mode: the plant under the held torque from sample to sample, the
 // adaptation one Euler step per sample. Against RK4 with 100 substeps (h = 10 us,
 // the same semantics; Phi = 0.2: the stable 1 kHz loop, RESULTS.md §5). Measured

@@ -9,7 +9,9 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <exception>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace biped {
@@ -53,6 +55,7 @@ struct BdfIntegrator::Impl {
   IntegratorStats base;            // the solutions before the last start()
   mutable IntegratorStats total;   // what stats() returns
   bool nonfinite = false;          // f was not finite during the last call
+  std::exception_ptr thrown;       // what f or g threw (a Python controller's exception), rethrown by the caller
   std::string message;
 };
 
@@ -60,19 +63,30 @@ namespace {
 
 using Impl = BdfIntegrator::Impl;
 
+// No exception crosses CVODE's C frames: it is kept, CVODE is stopped (-1) and the caller rethrows it.
 int rhs_of(realtype t, N_Vector y, N_Vector dy, void* data) {
   auto* im = static_cast<Impl*>(data);
   const std::span<const double> ys(N_VGetArrayPointer(y), im->n);
   const std::span<double> ds(N_VGetArrayPointer(dy), im->n);
-  if (im->sys.rhs(t, ys, ds)) return 0;
+  try {
+    if (im->sys.rhs(t, ys, ds)) return 0;
+  } catch (...) {
+    im->thrown = std::current_exception();
+    return -1;
+  }
   im->nonfinite = true;
   return 1;  // recoverable: CVODE retries a shorter step
 }
 
 int events_of(realtype t, N_Vector y, realtype* g, void* data) {
   auto* im = static_cast<Impl*>(data);
-  im->sys.event_values(t, std::span<const double>(N_VGetArrayPointer(y), im->n),
-                       std::span<double>(g, im->roots.size()));
+  try {
+    im->sys.event_values(t, std::span<const double>(N_VGetArrayPointer(y), im->n),
+                         std::span<double>(g, im->roots.size()));
+  } catch (...) {
+    im->thrown = std::current_exception();
+    return -1;
+  }
   return 0;
 }
 
@@ -131,6 +145,7 @@ void BdfIntegrator::start(double t0, std::span<const double> y0, double stop_tim
 
 BdfIntegrator::Result BdfIntegrator::finish(int flag, std::span<double> y) {
   Impl& im = *impl_;
+  if (im.thrown) std::rethrow_exception(std::exchange(im.thrown, nullptr));
   const double* v = N_VGetArrayPointer(im.y);
   std::copy(v, v + im.n, y.begin());
   switch (flag) {

@@ -106,7 +106,13 @@ void ClosedLoopStepper::adaptive_step(double h) {
     adaptive_started_ = true;
   }
   double t = target;
-  const BdfIntegrator::Result r = bdf.advance(target, y, t);
+  BdfIntegrator::Result r = BdfIntegrator::Result::Failed;
+  try {
+    r = bdf.advance(target, y, t);
+  } catch (...) {  // the controller threw inside a right-hand side: the next integrate() starts afresh
+    adaptive_started_ = false;
+    throw;
+  }
   AdaptiveLoop::unpack(y, q_try_, dq_try_);
   if (sampled) {
     for (int i = 0; i < nx_; ++i) x_try_[i] = x_[i] + h * k1_[i];  // adaptation: forward Euler per sample

@@ -22,6 +22,7 @@ class OdeSystem {
  public:
   virtual ~OdeSystem() = default;
   // dy = f(t, y); false when it is not finite (the integrator retries a shorter step).
+  // An exception thrown here or in event_values() leaves advance() / step() unchanged.
   virtual bool rhs(double t, std::span<const double> y, std::span<double> dy) = 0;
   // The event functions' values at (t, y), one per event (events() of them).
   virtual int events() const { return 0; }
