@@ -112,3 +112,20 @@ def test_torques_for_refuses_what_is_not_a_number():
 
     with pytest.raises(RuntimeError, match=r"raised ValueError: U_actuated\[1\]: must be a number, got None"):
         biped.run(SHORT, controllers={"c": UsesNone()})
+
+
+def test_the_adaptive_integrator_runs_python_controllers_and_keeps_their_exceptions():
+    """sim.integrator: cvode_bdf calls a Python controller inside CVODE's right-hand side:
+    the same tracking as the built-in law, its work in the metrics, its exceptions unchanged."""
+    sc = {"sim": {"duration_s": 0.1, "integrator": "cvode_bdf"}, "controllers": [{"kind": "ctc"}]}
+    res = biped.run(sc, controllers={"py_ctc": Ctc()})
+    a, b = res.controllers["ctc"], res.controllers["py_ctc"]
+    assert a.metrics["integrator"]["method"] == "cvode_bdf" and a.metrics["integrator"]["steps"] > 0
+    np.testing.assert_allclose(b.metrics["max_abs_error"], a.metrics["max_abs_error"], rtol=1e-6, atol=1e-12)
+
+    class Raises(biped.Controller):
+        def compute(self, t, q, dq, ref):
+            raise ZeroDivisionError("boom")
+
+    with pytest.raises(RuntimeError, match=r"controller 'bad': compute\(\) raised ZeroDivisionError: boom"):
+        biped.run(sc, controllers={"bad": Raises()})
