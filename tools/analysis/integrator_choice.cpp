@@ -1,8 +1,9 @@
 // integrator_choice: the measurement behind sim.integrator's adaptive method
-// (docs/PERFORMANCE.md, "Choosing the adaptive integrator"). The same closed
-// loop (ClosedLoopStepper::derivative: q, dq and the controller's adaptive
-// state, the controller inside every evaluation) integrated by each candidate,
-// sampled on the 1 ms grid from its dense output, against a tight reference:
+// (docs/PERFORMANCE.md, "The adaptive integrator: CVODE's BDF, chosen by
+// measurement"). The same closed loop (ClosedLoopStepper::derivative: q, dq and
+// the controller's adaptive state, the controller inside every evaluation)
+// integrated by each candidate, sampled on the 1 ms grid from its dense output,
+// against a tight reference (Odeint dopri5 at rtol 1e-13, atol 1e-15):
 //   - Boost.Odeint runge_kutta_dopri5 with make_dense_output (controlled, FSAL);
 //   - SUNDIALS CVODE, BDF (dense Newton, difference-quotient Jacobian) and Adams
 //     (fixed-point iteration);
@@ -11,6 +12,8 @@
 // time, max |q - q_ref| over the grid and max |e| per joint.
 //
 //   integrator_choice [phi ...]       (default: 0.1 1e-4)
+// Environment: ONLY=rk4,odeint,bdf,adams,arkode,refcheck (a subset), RTOLS=1e-8,1e-10
+// (the tolerances), ATOLF=1e-2 (atol = ATOLF * rtol).
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
