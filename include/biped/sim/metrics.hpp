@@ -1,8 +1,9 @@
 #pragma once
 // Per-controller metrics of a run (joints 1..4 unless stated), accumulated
 // while the run goes: simulate() feeds a MetricsAccumulator the closed loop at
-// every integration step, so the metrics do not depend on record_every and a
-// run need not record anything to have them.
+// every time of the grid t_k = k dt_s (RK4's steps; under cvode_bdf its dense
+// output there, docs/MODEL.md §7), so the metrics do not depend on record_every
+// and a run need not record anything to have them.
 #include <cstddef>
 
 #include "biped/model/defaults.hpp"
@@ -20,8 +21,8 @@ struct RunMetrics {
   Vec4 rms_error = Vec4::Zero();        // rad
   Vec4 final_abs_error = Vec4::Zero();  // rad, at the last sample
   Vec4 max_abs_torque = Vec4::Zero();   // N m
-  // RMS of the change of torque between consecutive samples (integration
-  // steps) (N m): a chattering measure (zero for a smooth torque sampled finely).
+  // RMS of the change of torque between consecutive samples of the grid (N m):
+  // a chattering measure (zero for a smooth torque sampled finely).
   Vec4 chattering = Vec4::Zero();
   // Integral criteria over the run, summed over joints 1..4 (each sample weighted by
   // its interval, as the time_* metrics): ISE = int sum e^2 dt (rad^2 s), ITAE =
