@@ -95,9 +95,9 @@ struct RunResult {
   RunStatus status = RunStatus::Completed;
   double end_time_s = 0.0;  // time of the last recorded state
   std::string reason;       // empty when Completed
-  std::size_t steps = 0;
+  std::size_t steps = 0;  // grid steps of dt_s (cvode_bdf: its own steps are integrator_stats.steps)
   Trajectory trajectory;
-  RunMetrics metrics;  // of every integration step up to end_time_s, whatever was recorded
+  RunMetrics metrics;  // of every grid sample up to end_time_s, whatever was recorded
   std::vector<double> final_controller_state;  // adaptive state x at end_time_s
   // What integrated the run, the adaptive integrator's work (zero under RK4) and,
   // when a limit event or a non-finite closed loop ended the run, its time, located
