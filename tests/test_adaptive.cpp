@@ -133,8 +133,9 @@ double bisect(double a, double b, G g) {
 // the gait crosses at ~0.24 s at ~3.5 rad/s. The run ends there with the
 // joint-limit status, the last grid sample before it kept, and the event time
 // equal (to 1e-12 s) to a bisection on the dense output of the same tight
-// solution stepped without root functions; against a bisection on a fine RK4
-// (h = 10 us, partial steps from the last grid time) to the solutions' difference.
+// solution stepped without root functions (measured 3e-16 s), and to 1e-12 s of a
+// bisection on a fine RK4 (h = 10 us, partial steps from the grid time before it;
+// measured 4e-14 s: the two solutions agree to ~1e-13 rad there).
 TEST(Adaptive, JointLimitLocatedToAPicosecond) {
   const Rig rig;
   constexpr double kBound = 0.3;
@@ -196,7 +197,7 @@ TEST(Adaptive, JointLimitLocatedToAPicosecond) {
     return kBound - rk.trial_q()[3];
   });
   report("|t_event - t_rk4 10us|, s", std::abs(te - tr));
-  EXPECT_LE(std::abs(te - tr), 1e-10);
+  EXPECT_LE(std::abs(te - tr), 1e-12);
 }
 
 // A controller that turns non-finite at t* (its torque NaN from then on).

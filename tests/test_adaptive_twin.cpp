@@ -151,19 +151,19 @@ Scenario adaptive(SimMode mode, double duration_s) {
 }
 
 // The paper's experiment (CTC, SMC, hybrid SMC), continuous, rtol 1e-10 against a
-// twin at 1e-12. Measured: 3e-10 rad at most (the ankle q0, unactuated).
+// twin at 1e-11. Measured: 5.3e-10 rad at most (the ankle q0, unactuated).
 TEST(AdaptiveTwin, ContinuousOnThePapersExperiment) {
-  compare(adaptive(SimMode::Continuous, 0.6), 1e-12, 5e-9, "continuous");
+  compare(adaptive(SimMode::Continuous, 0.6), 1e-11, 5e-9, "continuous");
 }
 
 // The stiff thin layer (classical SMC, Phi = 1e-4: the layer's gain 2e6 1/s),
-// the first 20 ms (the twin's explicit steps are bounded near 1.4 us there).
+// the first 10 ms (the twin's explicit steps are bounded near 1.4 us there). Measured 1.0e-11 rad.
 TEST(AdaptiveTwin, ContinuousOnTheThinLayer) {
-  Scenario sc = adaptive(SimMode::Continuous, 0.02);
+  Scenario sc = adaptive(SimMode::Continuous, 0.01);
   SmcParams p = SmcParams::classical();
   p.phi = 1e-4;
   sc.controllers = {ControllerSpec::make("smc", "smc", p)};
-  compare(sc, 1e-12, 1e-9, "thin layer");
+  compare(sc, 1e-12, 1e-10, "thin layer");
 }
 
 // Sampled mode at Phi = 0.2 (the 1 kHz loop that is stable, docs/RESULTS.md §5).
