@@ -29,6 +29,10 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   pos("max_step_time_s", max_step_time_s);
   pos("event_tol_s", event_tol_s);
   if (max_steps < 1) out.push_back(fmt::format("{}steps: must be >= 1, got {}", prefix, max_steps));
+  // The walker's touchdown search takes partial fixed steps: the adaptive integrator is single support's for now.
+  if (integrator != Integrator::Rk4)
+    out.push_back(fmt::format("{}integrator: walking integrates with rk4 (cvode_bdf is for single support), got {}",
+                              prefix, to_string(integrator)));
   if (record_every < 1) out.push_back(fmt::format("{}record_every: must be >= 1, got {}", prefix, record_every));
   if (!std::isfinite(min_hip_height_m)) out.push_back(fmt::format("{}min_hip_height_m: must be finite", prefix));
   if (!(scuff_report_m >= 0.0)) out.push_back(fmt::format("{}scuff_report_m: must be >= 0, got {}", prefix, scuff_report_m));

@@ -2,17 +2,17 @@
 // Several robots per step: one controller run on up to eight robots at once,
 // one robot per lane of a 4- or 8-wide vector (numerics/lanes.hpp, batch_width()), the robots
 // differing only in their true plant (a Monte Carlo campaign whose samples
-// randomise the uncertainty alone: campaign/campaign.cpp). Each lane computes
+// randomise the uncertainty alone: src/campaign/lanes.cpp). Each lane computes
 // exactly what simulate() computes for its robot, operation for operation
 // (tests/test_batch.cpp compares every lane with simulate(), bit for bit), and
 // ends when its robot fails, with simulate()'s status and reason, while the
 // other lanes go on.
 //
-// What a batch runs: continuous mode on the clock reference's table, CTC (with
-// or without integral action), the classical and the hybrid SMC (every option
-// of SmcParams); the metrics a campaign row keeps. Anything else (sampled
-// mode, walking, a reference source, other controller kinds, a warm start,
-// stop_on_contact_violation) is simulate()'s: batch_supports() says which.
+// What a batch runs: continuous mode on the clock reference's table with RK4,
+// every controller kind whose lane_law() is not None; the metrics a campaign
+// row keeps. Anything else (sampled mode, the adaptive integrator, walking, a
+// reference source, a warm start, stop_on_contact_violation) is simulate()'s:
+// batch_supports() says which.
 #include <span>
 #include <string>
 
@@ -20,7 +20,7 @@
 
 namespace biped {
 
-// What a campaign row keeps of a run (campaign/campaign.cpp): simulate()'s
+// What a campaign row keeps of a run (src/campaign/sample_rows.hpp): simulate()'s
 // status and reason and these metrics, equal to its RunMetrics' members.
 struct BatchRunResult {
   RunStatus status = RunStatus::Completed;
