@@ -50,6 +50,24 @@ foreach(line IN LISTS BIPED_MODULE_LINES)
   endif()
 endforeach()
 
+# biped view's page: uPlot (third_party/uplot/, vendored by scripts/vendor_uplot.sh)
+# and the page's own template, CSS and scripts (src/view/web/), embedded in the
+# view module as view_assets.cpp, so the CLI needs no file at run time.
+file(GLOB BIPED_VIEW_WEB CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/web/*.js ${CMAKE_CURRENT_SOURCE_DIR}/view/web/*.css
+     ${CMAKE_CURRENT_SOURCE_DIR}/view/web/*.html)
+set(BIPED_VIEW_ASSETS ${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.iife.min.js ${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.min.css
+    ${BIPED_VIEW_WEB})
+string(REPLACE ";" "|" BIPED_VIEW_ASSET_LIST "${BIPED_VIEW_ASSETS}")
+set(BIPED_VIEW_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp)
+add_custom_command(OUTPUT ${BIPED_VIEW_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${BIPED_VIEW_ASSETS_CPP} -DFILES=${BIPED_VIEW_ASSET_LIST}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  DEPENDS ${BIPED_VIEW_ASSETS} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+  COMMENT "Embedding biped view's page files" VERBATIM)
+target_sources(biped_view PRIVATE ${BIPED_VIEW_ASSETS_CPP})
+target_include_directories(biped_view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/view)
+set_source_files_properties(${BIPED_VIEW_ASSETS_CPP} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+
 # pagmo2 is the tune module's alone (its optimisers), linked where it is used.
 target_link_libraries(biped_tune PRIVATE Pagmo::pagmo)
 
