@@ -101,12 +101,19 @@ Json walk_track(const Ctx& c, const fs::path& dir, std::size_t budget, double& m
     tr["ds"] = series(tab.col("double_support"), &rows);
   }
   tr["series"] = s;
-  // The touchdowns: the first sample of every new step (its time is the impact's).
+  // The touchdowns: the first sample of every new step (its time is the impact's), or with
+  // double support the start of the double support that ended the step (the step changes at the lift-off).
   Json impacts = Json::array();
   const auto& step = tab.col("step");
   const auto& t = tab.col("t");
-  for (std::size_t i = 1; i < tab.rows; ++i)
-    if (step[i] != step[i - 1]) impacts.push_back(rounded(t[i], 9));
+  const std::vector<double>* dsc = ds ? &tab.col("double_support") : nullptr;
+  std::size_t ds_start = 0;
+  for (std::size_t i = 1; i < tab.rows; ++i) {
+    if (dsc && (*dsc)[i] != 0 && (*dsc)[i - 1] == 0) ds_start = i;
+    if (step[i] == step[i - 1]) continue;
+    const bool ended_in_ds = dsc && (*dsc)[i - 1] != 0 && ds_start > 0;
+    impacts.push_back(rounded(ended_in_ds ? t[ds_start] : t[i], 9));
+  }
   tr["impacts"] = impacts;
   tr["data"] = decimation_note(link(c, csv), io::display_path(csv.lexically_relative(c.dir)), tab.rows, rows.size(), stride);
   std::error_code ec;

@@ -73,7 +73,11 @@ BV.renderCampaign = function (app, c) {
   sec.appendChild(BV.el("h3", { text: "Metrics" }));
   sec.appendChild(hsec);
   var sel = BV.el("select", { "aria-label": "metric" });
-  S.metrics.forEach(function (m, k) { sel.appendChild(BV.el("option", { value: k, text: m.name + (m.unit ? " (" + m.unit + ")" : "") })); });
+  var unitOf = function (m) { return m.unit && m.unit !== m.name ? " (" + m.unit + ")" : ""; };
+  S.metrics.forEach(function (m, k) { sel.appendChild(BV.el("option", { value: k, text: m.name + unitOf(m) })); });
+  // The first error metric first (a walking set starts with steps, which rarely differ).
+  var firstError = S.metrics.findIndex(function (m) { return /error/.test(m.name); });
+  if (firstError > 0) sel.value = String(firstError);
   var partial = S.shown < S.total;
   hsec.appendChild(BV.el("div", { class: "note" }, "metric ", sel, " \u2014 histograms of the completed runs of " +
     (partial ? "the first " + nShown + " of the " + S.total + " samples (the statistics table: every sample)" : "all " + nShown + " samples") +
@@ -108,7 +112,7 @@ BV.renderCampaign = function (app, c) {
                       paths: uPlot.paths.stepped({ align: 1 }), points: { show: false } });
       });
       hist = BV.makePlot(histBox, { title: info.name + " (completed runs)", height: 260, series: series,
-        scales: { x: { time: false, distr: info.log ? 3 : 1 } }, axes: [{ label: info.name + (info.unit ? " (" + info.unit + ")" : "") },
+        scales: { x: { time: false, distr: info.log ? 3 : 1 } }, axes: [{ label: info.name + unitOf(info) },
         { label: "samples" }], cursor: { drag: { x: false, y: false } } }, data);
       hist.over.addEventListener("click", function () {
         if (hist.cursor.left < 0) return;

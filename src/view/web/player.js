@@ -18,8 +18,8 @@ BV.Player = function (box, o) {
   this.last = null;
 
   this.playBtn = BV.el("button", { text: "\u25B6 play", title: "play / pause (space)", on: { click: function () { self.toggle(); } } });
-  var prev = BV.el("button", { text: "\u23EE", title: "previous impact ([)", on: { click: function () { self.jump(-1); } } });
-  var next = BV.el("button", { text: "\u23ED", title: "next impact (])", on: { click: function () { self.jump(1); } } });
+  var prev = BV.el("button", { text: "\u25C0 impact", title: "previous impact ([)", on: { click: function () { self.jump(-1); } } });
+  var next = BV.el("button", { text: "impact \u25B6", title: "next impact (])", on: { click: function () { self.jump(1); } } });
   this.slider = BV.el("input", { type: "range", min: 0, max: 10000, step: 1, value: 0, "aria-label": "time",
     on: { input: function () { self.pause(); self.set(self.t0 + (self.t1 - self.t0) * self.slider.value / 10000); } } });
   this.speedSel = BV.el("select", { title: "speed", "aria-label": "speed",
@@ -36,6 +36,7 @@ BV.Player = function (box, o) {
       self.pause();
       self.set(self.t0 + (self.t1 - self.t0) * (e.clientX - r.left) / r.width);
     } } });
+  this.impactButtons = [prev, next];
   box.appendChild(BV.el("div", { class: "player" }, this.playBtn, prev, next, this.slider, this.speedSel, this.timeLabel));
   box.appendChild(this.timeline);
   document.addEventListener("keydown", function (e) {
@@ -47,7 +48,15 @@ BV.Player = function (box, o) {
     else if (e.key === "[") self.jump(-1);
   });
   window.addEventListener("resize", function () { self.drawTimeline(); });
+  this.setImpacts(this.impacts, this.spans);
   this.set(this.t0);
+};
+
+BV.Player.prototype.setImpacts = function (impacts, spans) {
+  this.impacts = impacts.slice().sort(function (a, b) { return a - b; });
+  this.spans = spans || [];
+  var none = !this.impacts.length;
+  this.impactButtons.forEach(function (b) { b.hidden = none; });
 };
 
 BV.Player.prototype.set = function (t) {
@@ -69,7 +78,7 @@ BV.Player.prototype.play = function () {
   var self = this;
   if (this.t >= this.t1) this.set(this.t0);
   this.playing = true;
-  this.playBtn.textContent = "\u23F8 pause";
+  this.playBtn.textContent = "\u2016 pause";
   this.last = null;
   var frame = function (now) {
     if (!self.playing) return;

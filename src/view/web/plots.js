@@ -21,8 +21,18 @@ window.addEventListener("resize", function () {
   BV.Plots.all.forEach(function (p) { BV.fitWidth(p.u, p.box, p.height); });
 });
 
-// A uPlot chart in box (its width), remembered for resizing.
+// Tick labels that keep small numbers (uPlot's default shows 1e-4 as "0").
+BV.tickText = function (v) {
+  if (v === 0) return "0";
+  var a = Math.abs(v);
+  if (a < 1e-3 || a >= 1e5) return v.toExponential(1).replace(/\.0e/, "e").replace("e+", "e");
+  return String(Number(v.toPrecision(4)));
+};
+BV.ticks = function (u, splits) { return splits.map(function (v) { return v === null || v === undefined ? "" : BV.tickText(v); }); };
+
+// A uPlot chart in box (its width), remembered for resizing; axes without their own labels get BV.ticks.
 BV.makePlot = function (box, opts, data) {
+  opts.axes = (opts.axes || [{}, {}]).map(function (a) { return a.values ? a : Object.assign({ values: BV.ticks }, a); });
   opts.width = Math.max(260, box.clientWidth - 10);
   opts.height = opts.height || 230;
   var u = new uPlot(opts, data, box);

@@ -12,12 +12,11 @@ BV.Robot = function (canvas, tracks, mu, singleStep) {
   this.singleStep = singleStep;
   this.main = 0;
   this.lastRow = [];
-  // Newtons per metre of arrow: the robot's weight is about its typical stance force.
-  var fmax = 1;
-  tracks.forEach(function (tr) {
-    tr.series.grf_y.forEach(function (v) { if (v !== null && isFinite(v)) fmax = Math.max(fmax, Math.abs(v)); });
-  });
-  this.forceScale = 0.45 / Math.min(fmax, 1500);
+  // Metres of arrow per newton: the typical (median) stance force, about the robot's weight, is 0.35 m long.
+  var fy = tracks[0].series.grf_y.filter(function (v) { return v !== null && isFinite(v); })
+    .map(Math.abs).sort(function (a, b) { return a - b; });
+  this.forceScale = 0.35 / Math.max(1, fy.length ? fy[fy.length >> 1] : 300);
+  this.forceText = [];
 };
 
 // The row shown at time t for track k (the latest at or before t).
@@ -92,6 +91,17 @@ BV.Robot.prototype.draw = function (t) {
   var label = "t = " + t.toFixed(3) + " s   " + (main.step ? "step " + main.step[mi] + "   " : "") + phase;
   ctx.fillText(label, 10, 18);
   ctx.fillText(main.name, 10, 36);
+  if (this.impactNow) {
+    ctx.fillStyle = "#a06400";
+    ctx.font = "bold 13px system-ui, sans-serif";
+    ctx.fillText("impact", 10, 54);
+  }
+  ctx.font = "12px system-ui, sans-serif";
+  this.forceText.forEach(function (f, k) {
+    ctx.fillStyle = f[1] ? "#b42318" : "#1a7f37";
+    var w = ctx.measureText(f[0]).width;
+    ctx.fillText(f[0], size.w - w - 10, 18 + 16 * k);
+  });
   this.lastRow[this.main] = mi;
 };
 
@@ -163,16 +173,16 @@ BV.Robot.prototype.drawForce = function (ctx, foot, fx, fy, label) {
     ctx.closePath();
     ctx.fill();
   }
-  ctx.font = "11px system-ui, sans-serif";
-  ctx.fillText(label + " " + Math.round(fx) + ", " + Math.round(fy) + " N" + (bad ? (fy < 0 ? " (pulls)" : " (slides)") : ""),
-               foot[0] + 8, foot[1] - len - 4);
   ctx.restore();
+  this.forceText.push([label + " = (" + Math.round(fx) + ", " + Math.round(fy) + ") N, |F_x|/F_y " +
+                       (fy > 0 ? (Math.abs(fx) / fy).toFixed(2) : "-") + (bad ? (fy < 0 ? ": the ground pulls" : ": slides") : ""), bad]);
 };
 
 BV.Robot.prototype.drawForces = function (ctx, tr, i, X, Y) {
   this.canvasScale = (X(1) - X(0));
+  this.forceText = [];
   var sf = this.point(tr, "stance_foot", i);
-  this.drawForce(ctx, [X(sf[0]), Y(sf[1])], tr.series.grf_x[i], tr.series.grf_y[i], "F");
+  this.drawForce(ctx, [X(sf[0]), Y(sf[1])], tr.series.grf_x[i], tr.series.grf_y[i], tr.ds && tr.ds[i] ? "F rear" : "F");
   if (tr.ds && tr.ds[i]) {
     var ff = this.point(tr, "swing_foot", i);
     this.drawForce(ctx, [X(ff[0]), Y(ff[1])], tr.series.front_grf_x[i], tr.series.front_grf_y[i], "F front");
@@ -182,16 +192,15 @@ BV.Robot.prototype.drawForces = function (ctx, tr, i, X, Y) {
 // An impact in the last 0.12 s: a ring around the new stance foot.
 BV.Robot.prototype.drawImpact = function (ctx, tr, t, X, Y, i) {
   var imp = tr.impacts || [], k = BV.bsearch(imp, t);
+  this.impactNow = false;
   if (!imp.length || t < imp[k] || t - imp[k] > 0.12) return;
   var sf = this.point(tr, "stance_foot", i), a = 1 - (t - imp[k]) / 0.12;
   ctx.save();
   ctx.strokeStyle = "rgba(230, 159, 0, " + a.toFixed(3) + ")";
   ctx.lineWidth = 3;
   ctx.beginPath(); ctx.arc(X(sf[0]), Y(sf[1]), 10 + 18 * (1 - a), 0, 2 * Math.PI); ctx.stroke();
-  ctx.fillStyle = "rgba(160, 100, 0, " + a.toFixed(3) + ")";
-  ctx.font = "bold 12px system-ui, sans-serif";
-  ctx.fillText("impact", X(sf[0]) - 20, Y(sf[1]) + 26);
   ctx.restore();
+  this.impactNow = true;
 };
 
 BV.pointNames = ["stance_foot", "stance_knee", "hip", "torso_top", "swing_knee", "swing_foot"];

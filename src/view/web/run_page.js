@@ -98,6 +98,32 @@ BV.stepColumns = function (tr, all) {
   });
 };
 
+// The headline metrics: one row per metric, one column per controller.
+BV.metricsByTrack = function (tracks) {
+  var labels = [], cell = {};
+  tracks.forEach(function (tr, k) {
+    tr.metrics.forEach(function (m) {
+      if (labels.indexOf(m[0]) < 0) labels.push(m[0]);
+      cell[m[0] + "\u0000" + k] = m;
+    });
+  });
+  var head = BV.el("tr", {}, BV.el("th", { class: "text", text: "" }));
+  tracks.forEach(function (tr, k) {
+    head.appendChild(BV.el("th", { class: "text" }, BV.el("span", { class: "swatch", style: { background: BV.color(k) } }),
+                           tr.name + (tr.kind !== tr.name ? " (" + tr.kind + ")" : "")));
+  });
+  var body = BV.el("tbody");
+  labels.forEach(function (l) {
+    var tr = BV.el("tr", {}, BV.el("td", { class: "text", text: l }));
+    tracks.forEach(function (_, k) {
+      var m = cell[l + "\u0000" + k];
+      tr.appendChild(BV.el("td", { class: "text " + (m ? m[2] : ""), text: m ? m[1] : "-" }));
+    });
+    body.appendChild(tr);
+  });
+  return BV.el("table", { class: "data metrics-table" }, BV.el("thead", {}, head), body);
+};
+
 BV.renderRun = function (app, d) {
   var R = d.robot, tracks = R.tracks;
   tracks.forEach(function (tr) {
@@ -121,11 +147,9 @@ BV.renderRun = function (app, d) {
     tracks.forEach(function (tr, k) { chooser.appendChild(BV.el("option", { value: k, text: tr.name })); });
     side.appendChild(BV.el("div", {}, "robot in front: ", chooser));
   }
-  tracks.forEach(function (tr, k) {
-    side.appendChild(BV.el("div", { class: "card", style: { marginTop: "6px" } },
-      BV.el("h3", {}, BV.el("span", { class: "swatch", style: { background: BV.color(k) } }), tr.name + " (" + tr.kind + ")"),
-      tr.reason ? BV.el("div", { class: "note", text: tr.reason }) : null,
-      BV.metricsTable(tr.metrics)));
+  side.appendChild(BV.el("div", { class: "card", style: { marginTop: "6px" } }, BV.metricsByTrack(tracks)));
+  tracks.forEach(function (tr) {
+    if (tr.reason) side.appendChild(BV.el("div", { class: "note" }, BV.el("b", { text: tr.name + ": " }), tr.reason));
   });
   stage.appendChild(BV.el("div", { class: "note", text:
     "The robot: " + R.figure + ". Arrows: the ground reaction (" + "green inside the friction cone |F_x| \u2264 \u03BC F_y, " +
@@ -196,8 +220,7 @@ BV.renderRun = function (app, d) {
   };
   var choose = function (k) {
     robot.main = k;
-    player.impacts = tracks[k].impacts.slice();
-    player.spans = tracks[k].spans;
+    player.setImpacts(tracks[k].impacts, tracks[k].spans);
     renderSteps();
     player.set(player.t);
   };

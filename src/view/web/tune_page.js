@@ -11,7 +11,7 @@ BV.objectTable = function (rows, keys, onClick) {
     return { label: label, get: function (r) {
       var v = get(r);
       return typeof v === "boolean" ? (v ? "yes" : "no") : v;
-    }, text: typeof k === "string" && rows.length && typeof rows[0][k] === "string",
+    }, text: typeof k === "string" && rows.length && typeof rows[0][k] === "string", fmt: typeof k === "string" ? undefined : k.fmt,
              cls: function (v) { return v === "no" || (typeof v === "string" && v !== "completed" && label === "status") ? "bad" : ""; } };
   }) });
 };
@@ -130,7 +130,8 @@ BV.renderCompare = function (app, d) {
     };
     var first = C.campaign_rows[0].metrics ? Object.keys(C.campaign_rows[0].metrics)[0] : null;
     var cols = ["scenario", "controller", "metric_set", "runs", "completed",
-      { label: "success", get: function (r) { return r.success ? r.success.fraction : null; } },
+      { label: "success", get: function (r) { return r.success ? r.success.fraction : null; },
+        fmt: function (v) { return v === null || v === undefined ? "-" : (100 * v).toFixed(1) + " %"; } },
       { label: "Wilson 95 % low", get: function (r) { return r.success && r.success.wilson95 ? r.success.wilson95[0] : null; } },
       { label: "Wilson 95 % high", get: function (r) { return r.success && r.success.wilson95 ? r.success.wilson95[1] : null; } }];
     if (first) cols.push(metric(first, "p50"), metric(first, "p95"), metric(first, "max"));
