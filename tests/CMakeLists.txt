@@ -19,3 +19,15 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME docs_check COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/docs_check.py
                                    --biped $<TARGET_FILE:biped>)
 endif()
+
+# biped view's pages in headless Chromium (tests/browser/view_browser.py, a DevTools
+# client over a pipe: the standard library only): every kind of output folder, and
+# the 50-step walk's page measured (< 5 MB, drawn in < 2 s). Skipped (77) without
+# /usr/bin/chromium (scripts/install-deps.sh installs it).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME view_browser COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/view_browser.py
+                                     --biped $<TARGET_FILE:biped> --source ${PROJECT_SOURCE_DIR})
+  add_test(NAME view_browser_walk50 COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/browser/view_browser.py
+                                            --biped $<TARGET_FILE:biped> --source ${PROJECT_SOURCE_DIR} --walk50)
+  set_tests_properties(view_browser view_browser_walk50 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

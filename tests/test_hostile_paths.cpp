@@ -185,6 +185,32 @@ TEST_P(HostilePath, WalkThenAnimate) {
   expect_pngs(dir, {"frame", "limit_cycle"});
 }
 
+// biped view of a walk and of a campaign under the name, the page written beside it and elsewhere.
+TEST_P(HostilePath, View) {
+  const auto w = cli({"walk", "--steps", "2", "--quiet", "--no-plots", "--out=" + out("vwalk"), "--", in("walk")});
+  expect_ok(w);
+  const fs::path dir = out("vwalk");
+  const auto v = cli({"view", "--", dir.string()});
+  expect_ok(v);
+  EXPECT_NE(v.out.find("wrote " + display_path(dir / "view.html")), std::string::npos) << v.out;
+  expect_file(dir / "view.html");
+  const fs::path page = fs::path(out("vpages")) / (name() + ".html");
+  const auto v2 = cli({"view", "--out=" + page.string(), "--", dir.string()});
+  expect_ok(v2);
+  expect_file(page);
+  // The page links run.csv through the hostile folder's name, percent-encoded.
+  const std::string html = slurp(root_ / page);
+  EXPECT_NE(html.find("/run.csv\""), std::string::npos);
+  if (name().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.~") != std::string::npos)
+    EXPECT_EQ(html.find("../" + name() + "vwalk/run.csv"), std::string::npos) << "a raw name in a link";
+
+  const auto m = cli({"mc", "--runs", "2", "--threads", "1", "--no-plots", "--out=" + out("vmc"), "--", in("campaign")});
+  expect_ok(m);
+  const auto vm = cli({"view", "--", out("vmc")});
+  expect_ok(vm);
+  expect_file(fs::path(out("vmc")) / "view.html");
+}
+
 TEST_P(HostilePath, WalkCompareBlend) {
   const auto w = cli({"walk", "--steps", "2", "--quiet", "--compare-blend", "0.4", "--out=" + out("blend"), "--",
                       in("walk")});
@@ -264,7 +290,8 @@ TEST_P(HostilePath, MissingInputsAreNamed) {
     std::vector<std::string> args;
     fs::path named;
   } cases[] = {{{"plot", "--", missing.string()}, missing},
-               {{"animate", "--", missing.string()}, missing}};
+               {{"animate", "--", missing.string()}, missing},
+               {{"view", "--", missing.string()}, missing}};
   for (const auto& c : cases) {
     const auto r = cli(c.args);
     EXPECT_EQ(r.code, 2) << c.args[0] << ": " << r.err;

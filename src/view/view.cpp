@@ -35,7 +35,11 @@ Json kind_data(const Ctx& c) {
   switch (o.kind) {
     case io::FolderKind::Run:
       if (!walk_folders(c.dir).empty()) return walk_data(c);
-      if (fs::exists(c.dir / "summary.json", ec)) return run_data(c);
+      if (fs::exists(c.dir / "summary.json", ec)) {
+        if (const Json s = read_summary(c.dir / "summary.json"); s.contains("tracking") && s.contains("steps"))
+          throw ViewError(io::display_path(c.dir / "run.csv") + ": missing (a walk's summary.json without its samples)");
+        return run_data(c);
+      }
       throw ViewError(fmt::format("{}: holds {} but no summary.json nor run.csv (an unfinished run?): nothing to view",
                                   shown, o.description()));
     case io::FolderKind::Campaign: {
