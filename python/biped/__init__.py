@@ -25,11 +25,12 @@ from ._biped import (
 from ._controller import Controller
 from ._mc import mc
 from ._result import Result, table as _table
+from ._view import View
 
 __version__ = _biped.__version__
 
 __all__ = [
-    "Controller", "ControllerResult", "Model", "Reference", "Result", "Scenario", "ScenarioError",
+    "Controller", "ControllerResult", "Model", "Reference", "Result", "Scenario", "ScenarioError", "View",
     "controller_kinds", "load_scenario", "mc", "run", "to_absolute", "to_relative", "__version__",
 ]
 

@@ -84,6 +84,14 @@ class Result:
     controllers: Dict[str, ControllerResult]
     summary: Optional[Dict[str, Any]]
     wall_time_s: Optional[float]
+    def save(self, folder: Union[str, PathLike]) -> Union[str, PathLike]: ...
+    def view(self, folder: Optional[Union[str, PathLike]] = None, height: int = 900) -> View: ...
+
+class View:
+    path: str
+    html: str
+    height: int
+    def _repr_html_(self) -> str: ...
 
 ControllerEntry = Union[str, Tuple[str, Mapping[str, Any]], Mapping[str, Any], Controller]
 

@@ -1,6 +1,7 @@
 """biped.Result: what biped.run returns."""
 import csv
 import io
+import os
 
 import numpy as np
 
@@ -49,6 +50,20 @@ class Result:
         self.controllers = dict(raw["controllers"])
         self.summary = raw.get("summary")
         self.wall_time_s = raw.get("wall_time_s")
+        self._write = raw.get("write")
+
+    def save(self, folder):
+        """Writes the files ``biped run`` (single step) or ``biped walk --out`` (walking)
+        writes: the CSVs, summary.json, scenario.resolved.yaml. Returns the folder."""
+        self._write(os.fspath(folder))
+        return folder
+
+    def view(self, folder=None, height=900):
+        """The page of ``biped view`` for this result (a biped.View): shown inline in
+        Jupyter (an <iframe>); its files and view.html are written into ``folder``
+        (default: a new temporary folder), which ``View.path`` names."""
+        from ._view import view
+        return view(self._write, folder, height)
 
     def __repr__(self):
         return f"<biped.Result {self.name}: {', '.join(self.controllers)}>"

@@ -1,6 +1,7 @@
 // The extension module biped._biped; the package biped (python/biped/) is its public face.
 #include "bindings.hpp"
 #include "python_controller.hpp"
+#include "view_bindings.hpp"
 
 PYBIND11_MODULE(_biped, m) {
   namespace pb = biped::py_bind;
@@ -13,6 +14,7 @@ PYBIND11_MODULE(_biped, m) {
   pb::bind_python_reference(m);
   pb::bind_run(m);
   pb::bind_mc(m);
+  pb::bind_view(m);
   m.def("_short_repr", [](const pybind11::handle& v) { return pb::short_repr(v); },
         "repr() cut for a message (the helper every message of the package uses).");
 }

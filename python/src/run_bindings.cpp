@@ -14,6 +14,7 @@
 #include "interrupt.hpp"
 #include "py_scenario.hpp"
 #include "python_controller.hpp"
+#include "view_bindings.hpp"
 
 namespace biped::py_bind {
 namespace {
@@ -178,10 +179,12 @@ py::dict run(const PyScenario& ps, const py::object& controllers) {
     out["summary"] = to_python(io::summary_json(*all));
     out["wall_time_s"] = all->wall_time_s;
     out["name"] = sc.name;
+    out["write"] = single_step_writer(all, sc);
   } else {
     WalkScenario sc = ps.walking();
     for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source())) sc.controllers.push_back(std::move(c));
     if (const auto pr = sc.problems(); !pr.empty()) throw io::ScenarioError(ps.source(), pr);
+    std::vector<WalkPart> walks;
     for (std::size_t i = 0; i < sc.controllers.size(); ++i) {
       WalkScenario one = sc.only(i);
       std::atomic<bool> stop{false};
@@ -189,8 +192,10 @@ py::dict run(const PyScenario& ps, const py::object& controllers) {
       const auto w = run_interruptible(stop, any_python(one.controllers),
                                        [&] { return std::make_shared<WalkRun>(run_walk(one)); });
       results[py::str(one.controllers.front().name)] = walk_result(one, w);
+      walks.emplace_back(one, w);
     }
     out["name"] = sc.name;
+    out["write"] = walk_writer(std::move(walks));
   }
   out["controllers"] = results;
   out["walking"] = ps.kind() == ScenarioKind::Walking;
