@@ -24,6 +24,6 @@
   }
   document.getElementById("foot").appendChild(BV.el("div", { class: "note", text:
     "uPlot 1.6.32 (MIT, Leon Sorokin) draws the plots. Keys: space play/pause, \u2190 \u2192 step, [ ] previous/next impact." }));
-  BV.readyAt = performance.now();  // ms since the navigation started: the page is drawn
+  BV.readyAt = BV.timing.drawn = performance.now();  // ms since the navigation started: the page is drawn
   BV.ready = true;
 })();

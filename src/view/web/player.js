@@ -47,7 +47,9 @@ BV.Player = function (box, o) {
     else if (e.key === "]") self.jump(1);
     else if (e.key === "[") self.jump(-1);
   });
-  window.addEventListener("resize", function () { self.drawTimeline(); });
+  var again = function () { self.timelineWidth = undefined; self.drawTimeline(); };
+  if (window.ResizeObserver) new ResizeObserver(again).observe(this.timeline);
+  else window.addEventListener("resize", again);
   this.setImpacts(this.impacts, this.spans);
   this.set(this.t0);
 };
@@ -103,7 +105,9 @@ BV.Player.prototype.jump = function (dir) {
 };
 
 BV.Player.prototype.drawTimeline = function () {
-  var c = this.timeline, r = window.devicePixelRatio || 1, w = Math.max(100, c.clientWidth), h = 16;
+  var c = this.timeline, r = window.devicePixelRatio || 1, h = 16;
+  if (this.timelineWidth === undefined) this.timelineWidth = c.clientWidth;  // again on a resize only
+  var w = Math.max(100, this.timelineWidth);
   if (c.width !== Math.round(w * r)) { c.width = Math.round(w * r); c.height = Math.round(h * r); }
   var ctx = c.getContext("2d"), self = this;
   var X = function (t) { return (t - self.t0) / (self.t1 - self.t0) * w; };

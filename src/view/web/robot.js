@@ -22,9 +22,20 @@ BV.Robot = function (canvas, tracks, mu, singleStep) {
 // The row shown at time t for track k (the latest at or before t).
 BV.Robot.prototype.row = function (k, t) { return BV.bsearch(this.tracks[k].t, t); };
 
+// The canvas's CSS size is read once and again only when it changes (a ResizeObserver):
+// reading it at every frame would force a layout of the whole page per frame.
 BV.Robot.prototype.resize = function () {
-  var c = this.canvas, r = window.devicePixelRatio || 1;
-  var w = Math.max(200, c.clientWidth), h = Math.max(150, c.clientHeight);
+  var self = this, c = this.canvas, r = window.devicePixelRatio || 1;
+  if (!this.cssSize) {
+    this.cssSize = { w: c.clientWidth, h: c.clientHeight };
+    if (window.ResizeObserver)
+      new ResizeObserver(function () {
+        self.cssSize = { w: c.clientWidth, h: c.clientHeight };
+        if (self.lastT !== undefined) self.draw(self.lastT);
+      }).observe(c);
+    else window.addEventListener("resize", function () { self.cssSize = null; });
+  }
+  var w = Math.max(200, this.cssSize.w), h = Math.max(150, this.cssSize.h);
   if (c.width !== Math.round(w * r) || c.height !== Math.round(h * r)) {
     c.width = Math.round(w * r);
     c.height = Math.round(h * r);
@@ -43,6 +54,7 @@ BV.Robot.prototype.violated = function (fx, fy) {
 };
 
 BV.Robot.prototype.draw = function (t) {
+  this.lastT = t;
   var self = this, size = this.resize(), ctx = this.canvas.getContext("2d");
   var main = this.tracks[this.main], mi = this.row(this.main, t);
   var hip = this.point(main, "hip", mi);
@@ -70,13 +82,13 @@ BV.Robot.prototype.draw = function (t) {
 
   // Footprints of the chosen track: where its stance foot has been, up to now.
   ctx.fillStyle = "rgba(180, 35, 24, 0.55)";
-  var sf = main.pos.stance_foot[0], last = null;
-  for (var i = 0; i <= mi; i++) {
-    if (last === null || Math.abs(sf[i] - last) > 1e-6) {
-      last = sf[i];
-      ctx.fillRect(X(last) - 7, groundY - 2, 14, 4);
-    }
+  if (!main.prints) {  // [first row, x] of every place the stance foot was planted
+    var sf = main.pos.stance_foot[0], last = null;
+    main.prints = [];
+    for (var i = 0; i < sf.length; i++)
+      if (last === null || Math.abs(sf[i] - last) > 1e-6) main.prints.push([i, last = sf[i]]);
   }
+  main.prints.forEach(function (p) { if (p[0] <= mi) ctx.fillRect(X(p[1]) - 7, groundY - 2, 14, 4); });
 
   // The others faint, then the chosen one.
   this.tracks.forEach(function (tr, k) { if (k !== self.main) self.drawRobot(ctx, tr, self.row(k, t), X, Y, k, 0.25); });

@@ -14,7 +14,10 @@ BV.showError = function (msg) {
 window.addEventListener("error", function (e) { BV.showError("error: " + (e.message || e.error)); });
 window.addEventListener("unhandledrejection", function (e) { BV.showError("error: " + e.reason); });
 
+// When the page's script started, read its data and was drawn (ms since navigation; the test reports them).
+BV.timing = { start: performance.now() };
 BV.data = JSON.parse(document.getElementById("biped-data").textContent);
+BV.timing.parsed = performance.now();
 
 // el("div", {class: "x", text: "t", on: {click: f}, style: {...}, attrs}, child, ...): children are
 // nodes or strings (strings become text nodes).
