@@ -159,6 +159,27 @@ TEST_F(CliView, TruncatedOrEditedCsvIsNamedWithItsLine) {
   refused(cli({"view", "w"}), "w/run.csv: missing", dir_ / "w");
 }
 
+// A sample rerun into DIR/sample_K (the command the page shows) is linked from the campaign's page.
+TEST_F(CliView, ACampaignLinksTheRunsOfItsSamples) {
+  const std::string file = (kSource / "scenarios/paper_mc.yaml").string();
+  ok(cli({"mc", file, "--runs", "3", "--threads", "1", "--out", "mc", "--no-plots"}));
+  ok(cli({"view", "mc"}));
+  auto c = data_of(slurp(dir_ / "mc/view.html"))["campaign"];
+  EXPECT_TRUE(c["sample_runs"].empty());
+  std::string cmd = c["command"];
+  cmd.replace(cmd.find("{K}"), 3, "1");
+  EXPECT_EQ(cmd.rfind("biped mc " + file + " --runs 3 --seed 1 --sample 1 --out ", 0), 0u) << cmd;
+  EXPECT_NE(cmd.find("/mc/sample_{K}"), std::string::npos) << cmd;
+  ok(cli({"mc", file, "--runs", "3", "--sample", "1", "--out", "mc/sample_1", "--no-plots"}));
+  ok(cli({"view", "mc"}));
+  EXPECT_EQ(data_of(slurp(dir_ / "mc/view.html"))["campaign"]["sample_runs"]["1"], "./sample_1/");
+  ok(cli({"view", "mc/sample_1"}));
+  ok(cli({"view", "mc"}));
+  c = data_of(slurp(dir_ / "mc/view.html"))["campaign"];
+  EXPECT_EQ(c["sample_runs"]["1"], "./sample_1/view.html");
+  EXPECT_EQ(data_of(slurp(dir_ / "mc/sample_1/view.html"))["kind"], "run");
+}
+
 TEST_F(CliView, UnfinishedCampaignIsRefusedWithItsResume) {
   ok(cli({"mc", (kSource / "scenarios/paper_mc.yaml").string(), "--runs", "2", "--threads", "1", "--out", "mc",
           "--no-plots"}));

@@ -38,6 +38,8 @@ std::string link(const Ctx& c, const fs::path& target) {
       out += hex[ch & 15];
     }
   }
+  std::error_code ec;
+  if (fs::is_directory(target, ec) && out.back() != '/') out += '/';  // a folder's listing, not a file
   return out;
 }
 

@@ -26,6 +26,12 @@ BV.binEdges = function (all, log, n) {
   return edges;
 };
 
+// A fraction as a percentage with the digits that tell 99.96 % from 100 %.
+BV.percent = function (v) {
+  var p = 100 * v, d = p > 99 && p < 100 ? 2 : p > 0 && p < 1 ? 2 : 1;
+  return p.toFixed(d);
+};
+
 BV.renderCampaign = function (app, c) {
   var S = c.samples, ctrls = S.controllers, nShown = S.shown;
   var sec = BV.section(app, "Campaign " + c.name);
@@ -50,7 +56,7 @@ BV.renderCampaign = function (app, c) {
     { label: "success", get: function (r) { return r.fraction; }, fmt: function (v, r) {
       return v === null || v === undefined ? "-" : (100 * v).toFixed(1) + " % (" + r.count + ")"; } },
     { label: "Wilson 95 %", get: function (r) { return r.lo; }, fmt: function (v, r) {
-      return v === null ? "-" : (100 * r.lo).toFixed(1) + " \u2013 " + (100 * r.hi).toFixed(1) + " %"; } },
+      return v === null ? "-" : BV.percent(r.lo) + " \u2013 " + BV.percent(r.hi) + " %"; } },
     { label: "contact valid", get: function (r) { return r.contact; }, fmt: function (v) {
       return v === null || v === undefined ? "-" : (100 * v).toFixed(1) + " %"; } }] });
   row.appendChild(BV.el("div", {}, st.el, BV.el("div", { class: "note", text:

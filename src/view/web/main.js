@@ -23,7 +23,7 @@
     BV.showError("error: " + (e && e.stack ? e.stack : e));
   }
   document.getElementById("foot").appendChild(BV.el("div", { class: "note", text:
-    "uPlot 1.6.32 (MIT, Leon Sorokin) draws the plots. Keys: space play/pause, \u2190 \u2192 step, [ ] previous/next impact." }));
+    "uPlot 1.6.32 (MIT, Leon Sorokin) draws the plots." + (BV.player ? " Keys: space play/pause, \u2190 \u2192 step, [ ] previous/next impact." : "") }));
   BV.readyAt = BV.timing.drawn = performance.now();  // ms since the navigation started: the page is drawn
   BV.ready = true;
 })();
