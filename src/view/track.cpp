@@ -21,7 +21,10 @@ std::string num_text(const Json& v, const char* unit) {
   if (v.is_number()) return fmt::format("{:.4g}{}", v.get<double>(), unit);
   if (v.is_array()) {
     std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : " ") + (x.is_number() ? fmt::format("{:.3g}", x.get<double>()) : "-");
+    for (const auto& x : v) {
+      if (!s.empty()) s += ' ';
+      s += x.is_number() ? fmt::format("{:.3g}", x.get<double>()) : std::string("-");
+    }
     return s + unit;
   }
   return "-";
