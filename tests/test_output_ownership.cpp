@@ -78,6 +78,7 @@ TEST_F(OutputOwnership, AnotherCommandInTheSameFolderReplacesTheRun) {
 
   ASSERT_EQ(cli({"walk", walk, "--steps", "2", "--quiet", "--out", "dir"}).code, 0);
   ASSERT_EQ(cli({"animate", "dir"}).code, 0);
+  ASSERT_EQ(cli({"view", "dir"}).code, 0);
   EXPECT_FALSE(exists("dir/before")) << "before/ held only biped's files";
   EXPECT_FALSE(exists("dir/after/run.csv"));
   EXPECT_TRUE(exists("dir/after/mine.txt"));
@@ -86,7 +87,8 @@ TEST_F(OutputOwnership, AnotherCommandInTheSameFolderReplacesTheRun) {
 
   // A single-support run there: the walk's files and animate's drawings go.
   ASSERT_EQ(cli({"run", "one.yaml", "--no-plots", "--out", "dir"}).code, 0);
-  for (const char* f : {"dir/run.csv", "dir/steps.csv", "dir/walk.gif", "dir/anim_frames.dat", "dir/limit_cycle.png"})
+  for (const char* f : {"dir/run.csv", "dir/steps.csv", "dir/walk.gif", "dir/anim_frames.dat", "dir/limit_cycle.png",
+                        "dir/view.html"})
     EXPECT_FALSE(exists(f)) << f;
   EXPECT_TRUE(exists("dir/ctc.csv"));
   EXPECT_TRUE(exists("dir/after/mine.txt"));
