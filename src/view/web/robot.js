@@ -120,9 +120,10 @@ BV.Robot.prototype.draw = function (t) {
 BV.Robot.prototype.drawRobot = function (ctx, tr, i, X, Y, k, alpha) {
   var self = this, color = BV.color(k);
   var P = function (n) { var p = self.point(tr, n, i); return [X(p[0]), Y(p[1])]; };
+  // A sample whose state was not finite has no figure (its points are null in the data).
+  if (BV.pointNames.some(function (n) { var p = self.point(tr, n, i); return p[0] === null || p[1] === null; })) return;
   var pts = {};
   BV.pointNames.forEach(function (n) { pts[n] = P(n); });
-  if (pts.hip[0] === null || !isFinite(pts.hip[0])) return;
   ctx.save();
   ctx.globalAlpha = alpha;
   ctx.lineCap = "round";
