@@ -174,10 +174,38 @@ TEST(Batch, LanesFailAtTheirOwnTimes) {
   EXPECT_LT(at_start, 4);
 }
 
+// Sampled mode (the torque held over each controller sample, the plant's RK4 in
+// substeps, the adaptation by forward Euler): every kind, limits, a robot that fails.
+TEST(Batch, SampledModeLanesAreSimulateOfTheirRobots) {
+  std::vector<UncertaintyLaw> v = laws(4);
+  v[3].disturbance[1].amplitude = 30000.0;  // leaves a joint range
+  Fixture f(0.15, v);
+  f.sc.sim.mode = SimMode::Sampled;
+  f.sc.sim.dt_s = 1e-3;
+  f.sc.sim.substeps = 7;
+  ASSERT_TRUE(f.sc.sim.problems("sim.").empty());
+  std::vector<BatchRunResult> r = f.compare(ComputedTorqueController(CtcParams{}), "sampled ctc");
+  EXPECT_EQ(r[0].status, RunStatus::Completed);
+  EXPECT_EQ(r[3].status, RunStatus::JointLimit);
+  CtcParams pid;
+  pid.ki = Vec4::Constant(3000.0);
+  f.compare(ComputedTorqueController(pid), "sampled ctc with integral");
+  f.compare(SlidingModeController(SmcParams::classical(), "smc"), "sampled smc");
+  f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "sampled hybrid_smc");
+  f.compare(SuperTwistingController(SuperTwistingParams{}, "super_twisting"), "sampled super_twisting");
+  f.compare(AdaptiveSmcController(AdaptiveSmcParams{}, "adaptive_smc"), "sampled adaptive_smc");
+  f.sc.sim.torque_limit = Vec4(30.0, 8.0, 20.0, 5.0);
+  f.sc.sim.substeps = 1;
+  f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "sampled hybrid_smc, limits, 1 substep");
+}
+
 TEST(Batch, WhatItDoesNotRun) {
   SimOptions sampled;
   sampled.mode = SimMode::Sampled;
-  EXPECT_FALSE(batch_supports(ComputedTorqueController(CtcParams{}), sampled));
+  EXPECT_TRUE(batch_supports(ComputedTorqueController(CtcParams{}), sampled));
+  SimOptions adaptive;
+  adaptive.integrator = Integrator::CvodeBdf;
+  EXPECT_FALSE(batch_supports(ComputedTorqueController(CtcParams{}), adaptive));
   SimOptions stop;
   stop.stop_on_contact_violation = true;
   EXPECT_FALSE(batch_supports(ComputedTorqueController(CtcParams{}), stop));
@@ -229,6 +257,26 @@ TEST(Batch, CampaignRowsEqualTheOneRobotPath) {
   EXPECT_EQ(campaign::run_campaign(k, ro).in_lanes, batch_enabled());
   for (std::uint64_t i = 0; i < ro.runs; ++i) one_csv += campaign::samples_csv_row(campaign::run_sample(k, i));
   EXPECT_EQ(lanes_csv, one_csv);
+}
+
+// The sampled-mode campaign of the matched CTC (1 kHz, what the fair tuning runs): rows equal run_sample's.
+TEST(Batch, SampledCampaignRowsEqualTheOneRobotPath) {
+  YAML::Node root =
+      YAML::LoadFile((std::filesystem::path(BIPED_SOURCE_DIR) / "scenarios/paper_mc_sampled_matched.yaml").string());
+  root["sim"]["duration_s"] = 0.05;
+  const campaign::Campaign c = campaign::campaign_from_yaml(root, "paper_mc_sampled_matched (short)");
+  ASSERT_EQ(c.base.sim.mode, SimMode::Sampled);
+  EXPECT_EQ(campaign::runs_in_lanes(c), batch_enabled());
+  for (const unsigned threads : {1u, 2u}) {
+    campaign::RunOptions ro;
+    ro.runs = 9;
+    ro.threads = threads;
+    std::string lanes_csv, one_csv;
+    ro.on_row = [&](const campaign::SampleRow& r) { lanes_csv += campaign::samples_csv_row(r); };
+    EXPECT_EQ(campaign::run_campaign(c, ro).in_lanes, batch_enabled());
+    for (std::uint64_t i = 0; i < ro.runs; ++i) one_csv += campaign::samples_csv_row(campaign::run_sample(c, i));
+    EXPECT_EQ(lanes_csv, one_csv) << threads << " threads";
+  }
 }
 
 TEST(Batch, CampaignsThatDrawMoreThanTheUncertaintyRunOneRobotAtATime) {

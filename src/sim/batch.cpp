@@ -1,4 +1,4 @@
-// The closed loop of up to four robots per step, one per lane (sim/batch.hpp).
+// The closed loop of up to eight robots per step, one per lane (sim/batch.hpp).
 // Every function below is the lane form of the one-robot code it names, the
 // same IEEE operations in the same order, so each lane rounds as simulate()
 // does. This file is compiled with -ffp-contract=off (no fused multiply-add in
@@ -49,9 +49,9 @@ BatchRunResult batch_result_of(const RunResult& r) {
 }
 
 bool batch_supports(const Controller& controller, const SimOptions& opt) {
-  // The lanes take RK4's fixed steps: an adaptive integrator's run is simulate()'s, one robot at a time.
-  if (opt.mode != SimMode::Continuous || opt.stop_on_contact_violation || opt.integrator != Integrator::Rk4)
-    return false;
+  // The lanes take RK4's fixed steps, in continuous and sampled mode: an
+  // adaptive integrator's run is simulate()'s, one robot at a time.
+  if (opt.stop_on_contact_violation || opt.integrator != Integrator::Rk4) return false;
   return controller.lane_law() != LaneLaw::None;  // the kind's declared capability (control/laws.hpp)
 }
 
@@ -113,7 +113,7 @@ void simulate_batch(const Model& nominal, const ReferenceTable& table, const Con
   const auto pr = opt.problems("sim.");
   if (!pr.empty()) throw std::invalid_argument("invalid simulation options: " + pr.front());
   const auto n_steps = static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s));
-  if (!table.serves(opt.dt_s, n_steps, true)) throw std::invalid_argument("simulate_batch: the table does not serve the run");
+  if (!table.serves(opt.dt_s, n_steps, opt.mode == SimMode::Continuous)) throw std::invalid_argument("simulate_batch: the table does not serve the run");
 #if BIPED_HAVE_V3_PATH
   if (active_vector_path() == VectorPath::X86_64_V4) {
     w8::Batch b;

@@ -26,6 +26,12 @@ struct LaneInertial {  // Model::Inertial
 struct LaneTrig {
   D s[5], c[5];
 };
+// A five-vector of lanes (a joint per element), what rk4_step_of (sim/integrator.hpp) steps.
+struct V5 {
+  D v[5];
+  BIPED_KERNEL D& operator[](int i) { return v[i]; }
+  BIPED_KERNEL const D& operator[](int i) const { return v[i]; }
+};
 
 // Row or column j of a lane matrix (M: LaneMat5, const or not), indexed as st_times wants.
 template <typename M>
@@ -267,6 +273,25 @@ struct alignas(kLaneAlign) Batch {
   LaneController ctrl;
 };
 
+// true_acceleration (closed_loop.cpp): H theta_dd = T^T (tau_q - d) - B - G, q_dd = T theta_dd.
+BIPED_KERNEL void true_acceleration(const BasicSpdFactor<D>& true_mass, const LaneDynamics& truth, const D* tau,
+                                    const D* disturbance, D* ddq) {
+  D a[5], t[5], rhs[5], thdd[5];
+  for (int i = 0; i < 5; ++i) a[i] = tau[i] - disturbance[i];
+  t[0] = a[0] + a[1];
+  t[1] = a[2] - a[1];
+  t[2] = a[3] - a[2];
+  t[3] = a[3] + a[4];
+  t[4] = -a[4];
+  for (int i = 0; i < 5; ++i) rhs[i] = t[i] - truth.B[i] - truth.G[i];
+  true_mass.solve(rhs, thdd);
+  ddq[0] = thdd[0];
+  ddq[1] = thdd[0] - thdd[1];
+  ddq[2] = thdd[1] - thdd[2];
+  ddq[3] = thdd[2] + thdd[3];
+  ddq[4] = thdd[3] - thdd[4];
+}
+
 // One closed-loop evaluation (ClosedLoopStepper::evaluate_at): the nominal
 // and true dynamics, the controller, the torque limits and the true
 // acceleration ddq; tau the applied torque.
@@ -286,21 +311,18 @@ BIPED_KERNEL void evaluate_at(const Batch& b, const PlantLanes& pt, const GaitSa
     D& u = tau[l + 1];
     u = ((u > lim) | (u < -lim)) ? (u > lim ? lanes::splat<D>(lim) : lanes::splat<D>(-lim)) : u;
   }
-  // true_acceleration (closed_loop.cpp): H theta_dd = T^T (tau_q - d) - B - G, q_dd = T theta_dd.
-  D a[5], t[5], rhs[5], thdd[5];
-  for (int i = 0; i < 5; ++i) a[i] = tau[i] - pt.disturbance[i];
-  t[0] = a[0] + a[1];
-  t[1] = a[2] - a[1];
-  t[2] = a[3] - a[2];
-  t[3] = a[3] + a[4];
-  t[4] = -a[4];
-  for (int i = 0; i < 5; ++i) rhs[i] = t[i] - truth.B[i] - truth.G[i];
-  true_mass.solve(rhs, thdd);
-  ddq[0] = thdd[0];
-  ddq[1] = thdd[0] - thdd[1];
-  ddq[2] = thdd[1] - thdd[2];
-  ddq[3] = thdd[2] + thdd[3];
-  ddq[4] = thdd[3] - thdd[4];
+  true_acceleration(true_mass, truth, tau, pt.disturbance, ddq);
+}
+
+// The true acceleration under a held torque tau (ClosedLoopStepper::held_acceleration, sampled mode).
+BIPED_KERNEL void held_acceleration(const Batch& b, const PlantLanes& pt, const LaneTrig& trig, const D* dq,
+                                    const D* tau, D* ddq) {
+  D dth[5];
+  absolute_of(dq, dth);
+  const auto sp = dynamics_kernel::state_products<D>(trig.s, trig.c, dth);
+  LaneDynamics truth;
+  dynamics_kernel::fill_dynamics(pt.k, b.robots.gravity, sp, truth);
+  true_acceleration(BasicSpdFactor<D>(truth.H), truth, tau, pt.disturbance, ddq);
 }
 
 // ground_reaction (sim/contact.cpp) of every lane: F = M (a_com + g), a_com =
@@ -426,7 +448,50 @@ BIPED_KERNEL lanes::Mask<D> check_lanes(const Batch& b, double t, const D* q, co
   return fail;
 }
 
-// simulate() for every lane, on the grid of the table (continuous mode).
+// Stages 2..4 of the continuous closed loop (continuous_step's Rhs): each
+// stage's sines and cosines when its position is known, then the controller
+// and the true plant at the stage's time and reference.
+struct LoopStages {
+  const Batch& b;
+  const PlantLanes &mid, &end;
+  const GaitSample &ref_mid, &ref_end;
+  LaneTrig trig[3];
+  BIPED_KERNEL void position(int k, const V5& qk) {
+    D th[5];
+    absolute_of(qk.v, th);
+    trig_of(th, trig[k - 2]);
+  }
+  BIPED_KERNEL V5 stage(int k, const V5& qk, const V5& vk, const D* xk, D* fk) {
+    V5 a;
+    D tau_k[5];
+    evaluate_at(b, k == 4 ? end : mid, k == 4 ? ref_end : ref_mid, trig[k - 2], qk.v, vk.v, xk, fk, a.v, tau_k);
+    return a;
+  }
+};
+
+// Stages 2..4 of a sampled-mode substep (sampled_step's Rhs): the true plant under the held torque.
+struct HeldStages {
+  BIPED_KERNEL HeldStages(const Batch& batch, const D* u, double t_mid, double t_end) : b(batch), tau(u) {
+    plant_terms(b.robots, t_mid, mid);
+    plant_terms(b.robots, t_end, end);
+  }
+  const Batch& b;
+  const D* tau;
+  PlantLanes mid, end;
+  LaneTrig trig[3];
+  BIPED_KERNEL void position(int k, const V5& qk) {
+    D th[5];
+    absolute_of(qk.v, th);
+    trig_of(th, trig[k - 2]);
+  }
+  BIPED_KERNEL V5 stage(int k, const V5& /*q_k*/, const V5& vk, const D* /*x_k*/, D* /*f_k*/) {
+    V5 a;
+    held_acceleration(b, k == 4 ? end : mid, trig[k - 2], vk.v, tau, a.v);
+    return a;
+  }
+};
+
+// simulate() for every lane, on the grid of the table (continuous and sampled mode).
 BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRunResult* out) {
   const SimOptions& opt = *b.opt;
   const ReferenceTable& table = *b.table;
@@ -446,7 +511,7 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
     b.ctrl.c->initial_state(x_init);
     for (std::size_t i = 0; i < nxs; ++i) x[i] = lanes::splat<D>(x_init[i]);
   }
-  D q[5], dq[5];
+  V5 q, dq;
   for (int i = 0; i < 5; ++i) {
     q[i] = lanes::splat<D>(x0.q[i]);
     dq[i] = lanes::splat<D>(x0.dq[i]);
@@ -454,7 +519,7 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
   RunStatus status[kL] = {};
   std::string why[kL];
   LaneTrig trig;
-  lanes::Mask<D> done = check_lanes(b, 0.0, q, dq, x, nxs, trig, status, why);
+  lanes::Mask<D> done = check_lanes(b, 0.0, q.v, dq.v, x, nxs, trig, status, why);
   for (int l = 0; l < kL; ++l)
     if (done[l]) why[l] = "initial state: " + why[l];
   LaneMetrics m;
@@ -463,62 +528,69 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
   PlantLanes* pt_now = &terms[0];
   PlantLanes* pt_end = &terms[1];
   plant_terms(b.robots, 0.0, *pt_now);
-  D a1[5], tau[5], ddq_stage[5];
+  V5 a1;
+  D tau[5];
   for (std::size_t n = 0; n <= n_steps; ++n) {
     const auto live = ~done;
     if (!lanes::any(live)) break;
     const double t = static_cast<double>(n) * h;
     const GaitSample& ref1 = table.start(n);
     // Stage 1, also the sample at t.
-    evaluate_at(b, *pt_now, ref1, trig, q, dq, x, k1, a1, tau);
+    evaluate_at(b, *pt_now, ref1, trig, q.v, dq.v, x, k1, a1.v, tau);
     {
       D dth[5], ddth[5], fx, fy;
-      absolute_of(dq, dth);
-      absolute_of(a1, ddth);
+      absolute_of(dq.v, dth);
+      absolute_of(a1.v, ddth);
       ground_reaction(pt_now->k, b.robots.gravity, trig, dth, ddth, fx, fy);
-      add_sample(m, live, ref1, q, tau, fx, fy, opt.contact.mu);
+      add_sample(m, live, ref1, q.v, tau, fx, fy, opt.contact.mu);
     }
     if (n == n_steps) break;
-    // rk4_step (sim/integrator.hpp) with the closed loop as its right-hand side (continuous_step).
-    const double t_mid = t + 0.5 * h, t_end = static_cast<double>(n + 1) * h;
-    plant_terms(b.robots, t_mid, pt_mid);
-    plant_terms(b.robots, t_end, *pt_end);
-    const GaitSample& ref_mid = table.midpoint(n);
-    const GaitSample& ref_end = table.start(n + 1);
-    D q2[5], v2[5], q3[5], v3[5], q4[5], v4[5], a2[5], a3[5], a4[5], th[5];
-    LaneTrig trig2, trig3, trig4;
-    for (std::size_t i = 0; i < nxs; ++i) xt[i] = x[i] + 0.5 * h * k1[i];
-    for (int i = 0; i < 5; ++i) {
-      q2[i] = q[i] + 0.5 * h * dq[i];
-      v2[i] = dq[i] + 0.5 * h * a1[i];
+    const double t_end = static_cast<double>(n + 1) * h;
+    V5 q_try, dq_try;
+    if (opt.mode == SimMode::Continuous) {
+      // rk4_step_of (sim/integrator.hpp) with the closed loop as its right-hand side (continuous_step).
+      plant_terms(b.robots, t + 0.5 * h, pt_mid);
+      plant_terms(b.robots, t_end, *pt_end);
+      LoopStages rhs{b, pt_mid, *pt_end, table.midpoint(n), table.start(n + 1), {}};
+      rk4_step_of(rhs, h, q, dq, a1, x, k1, nxs, xt, k2, k3, k4, q_try, dq_try, x_try);
+    } else {
+      // sampled_step (closed_loop.cpp): the torque held over the sample, the
+      // plant's RK4 in substeps, the adaptation by one forward-Euler step.
+      // The plant's terms are a function of the time alone: a substep starting
+      // where the last one ended (or at the sample) reuses them.
+      const double hs = h / opt.substeps;
+      q_try = q;
+      dq_try = dq;
+      PlantLanes pt_sub;
+      double t_sub = t;  // the time of pt_sub's terms
+      pt_sub = *pt_now;
+      for (int k = 0; k < opt.substeps; ++k) {
+        const double ts = t + k * hs;
+        LaneTrig trig_s;
+        {
+          D th[5];
+          absolute_of(q_try.v, th);
+          trig_of(th, trig_s);
+        }
+        if (ts != t_sub) plant_terms(b.robots, ts, pt_sub);
+        V5 a_s;
+        held_acceleration(b, pt_sub, trig_s, dq_try.v, tau, a_s.v);
+        HeldStages rhs(b, tau, ts + 0.5 * hs, ts + hs);
+        rk4_step_of(rhs, hs, q_try, dq_try, a_s, static_cast<const D*>(nullptr), static_cast<const D*>(nullptr),
+                    std::size_t{0}, xt, k2, k3, k4, q_try, dq_try, static_cast<D*>(nullptr));
+        pt_sub = rhs.end;
+        t_sub = ts + hs;
+      }
+      // pt_end: the next sample's terms, as continuous mode leaves them.
+      if (t_sub == t_end) *pt_end = pt_sub;
+      else plant_terms(b.robots, t_end, *pt_end);
+      for (std::size_t i = 0; i < nxs; ++i) x_try[i] = x[i] + h * k1[i];
     }
-    for (int i = 0; i < 5; ++i) q3[i] = q[i] + 0.5 * h * v2[i];
-    absolute_of(q2, th);
-    trig_of(th, trig2);
-    absolute_of(q3, th);
-    trig_of(th, trig3);
-    evaluate_at(b, pt_mid, ref_mid, trig2, q2, v2, xt, k2, a2, ddq_stage);
-    for (std::size_t i = 0; i < nxs; ++i) xt[i] = x[i] + 0.5 * h * k2[i];
-    for (int i = 0; i < 5; ++i) v3[i] = dq[i] + 0.5 * h * a2[i];
-    for (int i = 0; i < 5; ++i) q4[i] = q[i] + h * v3[i];
-    absolute_of(q4, th);
-    trig_of(th, trig4);
-    evaluate_at(b, pt_mid, ref_mid, trig3, q3, v3, xt, k3, a3, ddq_stage);
-    for (std::size_t i = 0; i < nxs; ++i) xt[i] = x[i] + h * k3[i];
-    for (int i = 0; i < 5; ++i) v4[i] = dq[i] + h * a3[i];
-    evaluate_at(b, *pt_end, ref_end, trig4, q4, v4, xt, k4, a4, ddq_stage);
-    D q_try[5], dq_try[5];
-    for (int i = 0; i < 5; ++i) {
-      q_try[i] = q[i] + (h / 6.0) * (dq[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
-      dq_try[i] = dq[i] + (h / 6.0) * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
-    }
-    for (std::size_t i = 0; i < nxs; ++i)
-      x_try[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     // accept(): the new state's check (its trig is the next stage 1's).
     RunStatus st_new[kL] = {};
     std::string why_new[kL];
     LaneTrig trig_new;
-    const auto fail = check_lanes(b, t_end, q_try, dq_try, x_try, nxs, trig_new, st_new, why_new) & live;
+    const auto fail = check_lanes(b, t_end, q_try.v, dq_try.v, x_try, nxs, trig_new, st_new, why_new) & live;
     for (int l = 0; l < kL; ++l)
       if (fail[l]) {
         status[l] = st_new[l];

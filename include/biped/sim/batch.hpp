@@ -8,11 +8,11 @@
 // ends when its robot fails, with simulate()'s status and reason, while the
 // other lanes go on.
 //
-// What a batch runs: continuous mode on the clock reference's table with RK4,
-// every controller kind whose lane_law() is not None; the metrics a campaign
-// row keeps. Anything else (sampled mode, the adaptive integrator, walking, a
-// reference source, a warm start, stop_on_contact_violation) is simulate()'s:
-// batch_supports() says which.
+// What a batch runs: continuous and sampled mode on the clock reference's
+// table with RK4, every controller kind whose lane_law() is not None; the
+// metrics a campaign row keeps. Anything else (the adaptive integrator,
+// walking, a reference source, a warm start, stop_on_contact_violation) is
+// simulate()'s: batch_supports() says which.
 #include <span>
 #include <string>
 
