@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstdint>
 #include <filesystem>
+#include <tuple>
 
 #include "biped/campaign/campaign.hpp"
 #include "biped/control/adaptive_smc.hpp"
@@ -22,17 +23,40 @@ namespace {
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
+void expect_same_bits(const Vec4& a, const Vec4& b, const char* name) {
+  for (int j = 0; j < 4; ++j) EXPECT_EQ(bits(a[j]), bits(b[j])) << name << "[" << j << "]";
+}
+
+// Everything a lane reports: status, reason, end time, steps and every metric, bit for bit.
 void expect_same(const BatchRunResult& scalar, const BatchRunResult& lane, const std::string& what) {
   SCOPED_TRACE(what);
   EXPECT_EQ(scalar.status, lane.status);
   EXPECT_EQ(scalar.reason, lane.reason);
-  for (int j = 0; j < 4; ++j) {
-    EXPECT_EQ(bits(scalar.max_abs_error[j]), bits(lane.max_abs_error[j])) << j;
-    EXPECT_EQ(bits(scalar.rms_error[j]), bits(lane.rms_error[j])) << j;
-    EXPECT_EQ(bits(scalar.max_abs_torque[j]), bits(lane.max_abs_torque[j])) << j;
-  }
-  EXPECT_EQ(bits(scalar.ankle_drift), bits(lane.ankle_drift));
-  EXPECT_EQ(scalar.contact_valid, lane.contact_valid);
+  EXPECT_EQ(bits(scalar.end_time_s), bits(lane.end_time_s));
+  EXPECT_EQ(scalar.steps, lane.steps);
+  const RunMetrics &a = scalar.metrics, &b = lane.metrics;
+  expect_same_bits(a.max_abs_error, b.max_abs_error, "max_abs_error");
+  expect_same_bits(a.rms_error, b.rms_error, "rms_error");
+  expect_same_bits(a.final_abs_error, b.final_abs_error, "final_abs_error");
+  expect_same_bits(a.max_abs_torque, b.max_abs_torque, "max_abs_torque");
+  expect_same_bits(a.chattering, b.chattering, "chattering");
+  expect_same_bits(a.observer_correlation, b.observer_correlation, "observer_correlation");
+  expect_same_bits(a.observer_explained, b.observer_explained, "observer_explained");
+  expect_same_bits(a.max_abs_upsilon, b.max_abs_upsilon, "max_abs_upsilon");
+  expect_same_bits(a.time_saturated, b.time_saturated, "time_saturated");
+  for (const auto& [name, x, y] : {std::tuple{"ise", a.ise, b.ise}, {"itae", a.itae, b.itae},
+                                   {"energy_J", a.energy_J, b.energy_J}, {"ankle_drift", a.ankle_drift, b.ankle_drift},
+                                   {"final_ankle_drift", a.final_ankle_drift, b.final_ankle_drift},
+                                   {"min_normal_force", a.min_normal_force, b.min_normal_force},
+                                   {"max_friction_ratio", a.max_friction_ratio, b.max_friction_ratio},
+                                   {"time_normal_violated", a.time_normal_violated, b.time_normal_violated},
+                                   {"time_friction_violated", a.time_friction_violated, b.time_friction_violated},
+                                   {"first_contact_violation_t", a.first_contact_violation_t,
+                                    b.first_contact_violation_t},
+                                   {"min_swing_foot_height", a.min_swing_foot_height, b.min_swing_foot_height}})
+    EXPECT_EQ(bits(x), bits(y)) << name;
+  EXPECT_EQ(a.contact_valid, b.contact_valid);
+  EXPECT_EQ(a.swing_foot_clear, b.swing_foot_clear);
 }
 
 // The paper's uncertainty with robot i's own factors and disturbance.
@@ -124,7 +148,7 @@ TEST(Batch, LanesWithRotorsAreSimulateOfTheirRobots) {
   f.compare(ComputedTorqueController(CtcParams{}), "ctc, rotors");
   const Fixture rigid(0.12, laws(4));
   const auto without = rigid.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc");
-  EXPECT_NE(bits(with[0].max_abs_torque[0]), bits(without[0].max_abs_torque[0]));  // the rotors matter
+  EXPECT_NE(bits(with[0].metrics.max_abs_torque[0]), bits(without[0].metrics.max_abs_torque[0]));  // the rotors matter
 }
 
 TEST(Batch, FewerRobotsThanLanes) {

@@ -175,4 +175,34 @@ TEST(VectorPath, EightLanesGiveTheRowsOfFourAndOfOneRobot) {
   fs::remove_all(root);
 }
 
+// biped tune's candidates run their robots in lanes (the fair tuning's sampled
+// mode included): history.csv, best.yaml and summary.json's cost equal the
+// one-robot path's, at 4 lanes and at 8 where the CPU has AVX-512.
+TEST(VectorPath, TuneHistoryIsTheSameInLanesAndOneRobotAtATime) {
+  const fs::path root = fs::temp_directory_path() / ("biped_tune_lanes_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const std::string file = std::string(BIPED_SOURCE_DIR) + "/scenarios/tune_fair_smc.yaml";
+  const std::vector<std::string> args = {"tune", file, "--budget", "32", "--threads", "2", "--out"};
+  std::vector<const char*> paths = {"x86-64-v3"};
+  if (biped::select_vector_path(VectorPath::X86_64_V4)) paths.push_back("x86-64-v4");
+  biped::select_vector_path(VectorPath::X86_64_V3);
+  for (const char* path : paths) {
+    auto a = args;
+    a.push_back((root / path).string());
+    ASSERT_EQ(run_cli(path, a), 0);
+  }
+  ::setenv("BIPED_BATCH", "off", 1);
+  auto a = args;
+  a.push_back((root / "one").string());
+  ASSERT_EQ(run_cli("x86-64-v3", a), 0);
+  ::unsetenv("BIPED_BATCH");
+  const std::string one = slurp(root / "one" / "history.csv");
+  EXPECT_GT(one.size(), 1000u);
+  for (const char* path : paths) {
+    EXPECT_TRUE(slurp(root / path / "history.csv") == one) << path << ": history.csv differs from one robot at a time";
+    EXPECT_TRUE(slurp(root / path / "best.yaml") == slurp(root / "one" / "best.yaml")) << path;
+  }
+  fs::remove_all(root);
+}
+
 }  // namespace

@@ -54,19 +54,17 @@ bool runs_in_lanes(const Campaign& c) {
   return true;
 }
 
-namespace detail {
-
-void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
-                      LaneShared& shared, std::span<SampleRow> rows) {
+void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                          LaneShared& shared, std::span<LaneSample> out) {
   const auto kLanes = static_cast<std::size_t>(batch_width());
-  if (index.size() > kLanes || rows.size() < index.size())
-    throw std::invalid_argument("samples_in_lanes: at most batch_width() samples, a row for each");
-  // The samples that are valid scenarios run in lanes; any other is run_sample's (its row says why).
+  if (index.size() > kLanes || out.size() < index.size())
+    throw std::invalid_argument("run_samples_in_lanes: at most batch_width() samples, a result for each");
+  // The samples that are valid scenarios run in lanes.
   std::vector<Scenario> sc;
-  std::vector<std::size_t> at;  // rows[at[i]] is lane i's
+  std::vector<std::size_t> at;  // out[at[i]] is lane i's
   sc.reserve(kLanes);
   for (std::size_t i = 0; i < index.size(); ++i) {
-    bool in_lanes = false;
+    out[i] = LaneSample{};
     try {
       std::vector<SampledValue> values;
       Scenario s = sample_scenario(c, index[i], &values);
@@ -76,15 +74,12 @@ void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, R
       const bool valid = sc.empty() ? s.problems().empty()
                                     : s.uncertainty.problems().empty() && (TruePlant(s.model, s.uncertainty), true);
       if (valid) {
-        rows[i] = empty_row(c, index[i]);
-        for (const auto& v : values) rows[i].values.push_back(v.value);
+        out[i].values = std::move(values);
         sc.push_back(std::move(s));
         at.push_back(i);
-        in_lanes = true;
       }
     } catch (const std::exception&) {
     }
-    if (!in_lanes) rows[i] = run_sample(c, index[i], &cache);
   }
   if (sc.empty()) return;
   try {
@@ -105,15 +100,35 @@ void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, R
     for (const auto& s : sc) plants.emplace_back(s.model, s.uncertainty);
     std::vector<const TruePlant*> pp;
     for (const auto& p : plants) pp.push_back(&p);
+    for (const std::size_t i : at) out[i].runs.resize(shared.controllers.size());
     BatchRunResult res[kMaxBatchWidth];
     for (std::size_t k = 0; k < shared.controllers.size(); ++k) {
       simulate_batch(*shared.nominal, table, *shared.controllers[k], pp, shared.x0, s0.sim,
                      std::span<BatchRunResult>(res, pp.size()));
-      for (std::size_t i = 0; i < pp.size(); ++i) controller_row(res[i], rows[at[i]].controllers[k]);
+      for (std::size_t i = 0; i < pp.size(); ++i) out[at[i]].runs[k] = std::move(res[i]);
     }
+    for (const std::size_t i : at) out[i].in_lanes = true;
   } catch (const std::exception&) {
     // What the one-robot path makes of them (its status and reason).
-    for (const std::size_t i : at) rows[i] = run_sample(c, index[i], &cache);
+    for (const std::size_t i : at) out[i] = LaneSample{};
+  }
+}
+
+namespace detail {
+
+void samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                      LaneShared& shared, std::span<SampleRow> rows) {
+  LaneSample runs[kMaxBatchWidth];
+  if (rows.size() < index.size()) throw std::invalid_argument("samples_in_lanes: a row for each sample");
+  run_samples_in_lanes(c, index, cache, shared, std::span<LaneSample>(runs, index.size()));
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    if (!runs[i].in_lanes) {
+      rows[i] = run_sample(c, index[i], &cache);
+      continue;
+    }
+    rows[i] = empty_row(c, index[i]);
+    for (const auto& v : runs[i].values) rows[i].values.push_back(v.value);
+    for (std::size_t k = 0; k < runs[i].runs.size(); ++k) controller_row(runs[i].runs[k], rows[i].controllers[k]);
   }
 }
 }  // namespace detail

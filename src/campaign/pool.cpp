@@ -40,7 +40,6 @@
 
 namespace biped::campaign {
 
-using detail::LaneShared;
 using detail::samples_in_lanes;
 
 bool parse_shard(const std::string& text, Shard& out) {

@@ -21,13 +21,14 @@ inline std::string one_line(std::string s) {
 inline void controller_row(const BatchRunResult& r, ControllerRow& cr) {
   cr.status = to_string(r.status);
   cr.reason = one_line(r.reason);
+  const RunMetrics& m = r.metrics;
   for (int j = 0; j < 4; ++j) {
-    cr.metrics[j] = r.max_abs_error[j];
-    cr.metrics[4 + j] = r.rms_error[j];
-    cr.metrics[8 + j] = r.max_abs_torque[j];
+    cr.metrics[j] = m.max_abs_error[j];
+    cr.metrics[4 + j] = m.rms_error[j];
+    cr.metrics[8 + j] = m.max_abs_torque[j];
   }
-  cr.metrics[12] = r.ankle_drift;
-  cr.contact_valid = r.contact_valid;
+  cr.metrics[12] = m.ankle_drift;
+  cr.contact_valid = m.contact_valid;
 }
 
 inline SampleRow empty_row(const Campaign& c, std::uint64_t index) {
@@ -37,16 +38,6 @@ inline SampleRow empty_row(const Campaign& c, std::uint64_t index) {
   for (auto& cr : row.controllers) cr.metrics.assign(c.metrics().size(), 0.0);
   return row;
 }
-
-// What the groups of a lane campaign share, as they differ only in the true
-// robot: the nominal model, the gait, the initial state and the controllers,
-// built from the first valid sample (one per worker, like the ReferenceCache).
-struct LaneShared {
-  std::unique_ptr<Model> nominal;
-  std::unique_ptr<ClockGait> gait;
-  InitialState x0;
-  std::vector<std::unique_ptr<Controller>> controllers;
-};
 
 // Runs up to batch_width() samples (positions `index`) in lanes into rows: a
 // sample that is not a valid scenario gets run_sample's row (lanes.cpp).

@@ -40,11 +40,9 @@ BatchRunResult batch_result_of(const RunResult& r) {
   BatchRunResult b;
   b.status = r.status;
   b.reason = r.reason;
-  b.max_abs_error = r.metrics.max_abs_error;
-  b.rms_error = r.metrics.rms_error;
-  b.max_abs_torque = r.metrics.max_abs_torque;
-  b.ankle_drift = r.metrics.ankle_drift;
-  b.contact_valid = r.metrics.contact_valid;
+  b.end_time_s = r.end_time_s;
+  b.steps = r.steps;
+  b.metrics = r.metrics;
   return b;
 }
 

@@ -95,7 +95,7 @@ BIPED_KERNEL void position_from(const D* coef, const LaneTrig& t, D& x, D& y) {
 struct alignas(kLaneAlign) Robots {
   int n = 0;  // lanes in use; the others repeat the last robot
   const TruePlant* plant[kL] = {};
-  D hip_coef[5];
+  D hip_coef[5], foot_coef[5];
   D amp[5], omega[5], phase[5];
   double gravity = 0.0;
   // TruePlant::inertial_at: k0 + (m3(t) - m3_base) dk, m3(t) = m3_base (1 + a sin(2 pi t / P)).
@@ -196,14 +196,13 @@ BIPED_KERNEL void wnn_outputs(const SlidingModeController& ctl, const SmcParams&
 
 // SlidingModeController::compute: the surface and the law of control/laws.hpp, the network wnn_outputs.
 BIPED_KERNEL void smc_compute(const SlidingModeController& ctl, const GaitSample& r, const D* q, const D* dq,
-                              const D* x, D* Ua, D* dx) {
+                              const D* x, D* Ua, D* dx, D* ups_hat) {
   const SmcParams& p = ctl.params();
   const int eh = ctl.e_hat_offset();
   D e[4], de[4], s[4], ddqd[4];
   laws::tracking_errors(q, dq, r, e, de);
   laws::sliding_surface(p.lambda1, p.lambda2, e, de, x, s);
   for (int l = 0; l < 4; ++l) ddqd[l] = lanes::splat<D>(r.ddq[l + 1]);
-  D ups_hat[4] = {};
   if (p.observer) {
     const WaveletBank& bank = ctl.bank();
     const int inputs = bank.inputs();
@@ -239,19 +238,30 @@ BIPED_KERNEL void smc_compute(const SlidingModeController& ctl, const GaitSample
   laws::smc(p.lambda1, p.lambda2, p.k, p.phi, p.compensator, p.lambda_e, eh, r, e, de, s, ups_hat, x, Ua, dx, e_hat);
 }
 
+// What a law gives beside the torque (ControlOutput's U and upsilon_hat): the
+// commanded accelerations, for the true Upsilon = ddq - U of the metrics, and the observer's estimate.
+struct LaneControlOut {
+  D U[5];
+  D ups_hat[4];
+};
+
 // The controller's law for every lane (its kind's, control/laws.hpp), then the ankle row's closure (eq. 14).
 BIPED_KERNEL void control_lanes(const LaneController& c, const GaitSample& r, const D* q, const D* dq,
-                                const LaneDynamics& n, const D* x, D* tau, D* dx) {
+                                const LaneDynamics& n, const D* x, D* tau, D* dx, LaneControlOut& out) {
   D Ua[4], s[4], k_used[4];
+  for (int l = 0; l < 4; ++l) out.ups_hat[l] = lanes::splat<D>(0.0);
   switch (c.law) {
     case LaneLaw::Ctc:
       laws::ctc(static_cast<const ComputedTorqueController*>(c.c)->params(), c.integral, q, dq, r, x, Ua, dx);
       break;
-    case LaneLaw::Smc: smc_compute(*static_cast<const SlidingModeController*>(c.c), r, q, dq, x, Ua, dx); break;
+    case LaneLaw::Smc:
+      smc_compute(*static_cast<const SlidingModeController*>(c.c), r, q, dq, x, Ua, dx, out.ups_hat);
+      break;
     case LaneLaw::SuperTwisting: {
       const auto& st = *static_cast<const SuperTwistingController*>(c.c);
       laws::super_twisting(st.params().lambda1, st.params().lambda2, st.k1(), st.k2(), st.params().k3, q, dq, r, x, Ua,
                            dx, s);
+      for (int l = 0; l < 4; ++l) out.ups_hat[l] = -x[4 + l];  // v -> -Upsilon on the sliding surface
       break;
     }
     case LaneLaw::AdaptiveSmc: {
@@ -261,8 +271,7 @@ BIPED_KERNEL void control_lanes(const LaneController& c, const GaitSample& r, co
     }
     case LaneLaw::None: break;
   }
-  D U[5];
-  laws::close_unactuated_row_of(n, Ua, U, tau);
+  laws::close_unactuated_row_of(n, Ua, out.U, tau);
 }
 
 struct alignas(kLaneAlign) Batch {
@@ -295,8 +304,14 @@ BIPED_KERNEL void true_acceleration(const BasicSpdFactor<D>& true_mass, const La
 // One closed-loop evaluation (ClosedLoopStepper::evaluate_at): the nominal
 // and true dynamics, the controller, the torque limits and the true
 // acceleration ddq; tau the applied torque.
+// What a stage-1 evaluation gives the metrics beside ddq and tau.
+struct LaneEvaluation {
+  LaneControlOut control;
+  lanes::Mask<D> saturated[4];  // u_{l+1} was clipped
+};
+
 BIPED_KERNEL void evaluate_at(const Batch& b, const PlantLanes& pt, const GaitSample& ref, const LaneTrig& trig,
-                              const D* q, const D* dq, const D* x, D* dx, D* ddq, D* tau) {
+                              const D* q, const D* dq, const D* x, D* dx, D* ddq, D* tau, LaneEvaluation& ev) {
   D dth[5];
   absolute_of(dq, dth);
   const auto sp = dynamics_kernel::state_products<D>(trig.s, trig.c, dth);
@@ -305,11 +320,12 @@ BIPED_KERNEL void evaluate_at(const Batch& b, const PlantLanes& pt, const GaitSa
   dynamics_kernel::fill_dynamics(pt.k, b.robots.gravity, sp, truth);
   to_relative(nom_abs, nom);
   const BasicSpdFactor<D> true_mass(truth.H);
-  control_lanes(b.ctrl, ref, q, dq, nom, x, tau, dx);
+  control_lanes(b.ctrl, ref, q, dq, nom, x, tau, dx, ev.control);
   for (int l = 0; l < 4; ++l) {
     const double lim = b.opt->torque_limit[l];
     D& u = tau[l + 1];
-    u = ((u > lim) | (u < -lim)) ? (u > lim ? lanes::splat<D>(lim) : lanes::splat<D>(-lim)) : u;
+    ev.saturated[l] = (u > lim) | (u < -lim);
+    u = ev.saturated[l] ? (u > lim ? lanes::splat<D>(lim) : lanes::splat<D>(-lim)) : u;
   }
   true_acceleration(true_mass, truth, tau, pt.disturbance, ddq);
 }
@@ -349,41 +365,6 @@ BIPED_KERNEL void ground_reaction(const LaneInertial& k, double g, const LaneTri
   }
   fx = k.total_mass * ((p0 + r0) + 0.0);
   fy = k.total_mass * ((p1 + r1) + g);
-}
-
-// The metrics a campaign row keeps (MetricsAccumulator::add / result()).
-struct LaneMetrics {
-  D max_abs_error[4] = {}, sum_e2[4] = {}, max_abs_torque[4] = {};
-  D ankle_drift = {};
-  lanes::Mask<D> contact_violated = {};
-  std::size_t n[kL] = {};
-};
-
-BIPED_KERNEL void add_sample(LaneMetrics& m, lanes::Mask<D> live, const GaitSample& ref, const D* q, const D* tau,
-                             D fx, D fy, double mu) {
-  for (int l = 0; l < 4; ++l) {
-    const D e = q[l + 1] - ref.q[l + 1];
-    m.max_abs_error[l] = lanes::select(live, lanes::max(m.max_abs_error[l], lanes::abs(e)), m.max_abs_error[l]);
-    m.sum_e2[l] = lanes::select(live, m.sum_e2[l] + e * e, m.sum_e2[l]);
-    m.max_abs_torque[l] = lanes::select(live, lanes::max(m.max_abs_torque[l], lanes::abs(tau[l + 1])), m.max_abs_torque[l]);
-  }
-  m.ankle_drift = lanes::select(live, lanes::max(m.ankle_drift, lanes::abs(q[0] - ref.q[0])), m.ankle_drift);
-  // check_contact: F_y < 0, or F_y > 0 and |F_x| / F_y > mu.
-  const auto violated = (fy < 0.0) | ((fy > 0.0) & (lanes::abs(fx) / fy > mu));
-  m.contact_violated = m.contact_violated | (violated & live);
-  for (int l = 0; l < kL; ++l)
-    if (live[l]) ++m.n[l];
-}
-
-void finish_lane(const LaneMetrics& m, int l, BatchRunResult& r) {
-  const double n = static_cast<double>(m.n[l]);
-  for (int j = 0; j < 4; ++j) {
-    r.max_abs_error[j] = m.max_abs_error[j][l];
-    r.rms_error[j] = std::sqrt(m.sum_e2[j][l] / n);
-    r.max_abs_torque[j] = m.max_abs_torque[j][l];
-  }
-  r.ankle_drift = m.ankle_drift[l];
-  r.contact_valid = m.contact_violated[l] == 0;
 }
 
 // n lanes of controller state for each of the run's seven arrays (x, the
@@ -464,7 +445,8 @@ struct LoopStages {
   BIPED_KERNEL V5 stage(int k, const V5& qk, const V5& vk, const D* xk, D* fk) {
     V5 a;
     D tau_k[5];
-    evaluate_at(b, k == 4 ? end : mid, k == 4 ? ref_end : ref_mid, trig[k - 2], qk.v, vk.v, xk, fk, a.v, tau_k);
+    LaneEvaluation ev;
+    evaluate_at(b, k == 4 ? end : mid, k == 4 ? ref_end : ref_mid, trig[k - 2], qk.v, vk.v, xk, fk, a.v, tau_k, ev);
     return a;
   }
 };
@@ -522,7 +504,7 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
   lanes::Mask<D> done = check_lanes(b, 0.0, q.v, dq.v, x, nxs, trig, status, why);
   for (int l = 0; l < kL; ++l)
     if (done[l]) why[l] = "initial state: " + why[l];
-  LaneMetrics m;
+  MetricsCore<D> m;
   // The terms at the step's start and end swap places as the step is accepted.
   PlantLanes terms[2], pt_mid;
   PlantLanes* pt_now = &terms[0];
@@ -536,13 +518,18 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
     const double t = static_cast<double>(n) * h;
     const GaitSample& ref1 = table.start(n);
     // Stage 1, also the sample at t.
-    evaluate_at(b, *pt_now, ref1, trig, q.v, dq.v, x, k1, a1.v, tau);
+    LaneEvaluation ev;
+    evaluate_at(b, *pt_now, ref1, trig, q.v, dq.v, x, k1, a1.v, tau, ev);
     {
-      D dth[5], ddth[5], fx, fy;
+      // ClosedLoopStepper::sample() and the accumulator's add.
+      D dth[5], ddth[5], fx, fy, foot_x, foot_y, upsilon[5];
       absolute_of(dq.v, dth);
       absolute_of(a1.v, ddth);
       ground_reaction(pt_now->k, b.robots.gravity, trig, dth, ddth, fx, fy);
-      add_sample(m, live, ref1, q.v, tau, fx, fy, opt.contact.mu);
+      position_from(b.robots.foot_coef, trig, foot_x, foot_y);
+      for (int i = 0; i < 5; ++i) upsilon[i] = a1[i] - ev.control.U[i];
+      m.add(live, t, q.v, ref1.q.data(), dq.v, tau, upsilon, ev.control.ups_hat, fx, fy, foot_y, ev.saturated,
+            opt.contact.mu);
     }
     if (n == n_steps) break;
     const double t_end = static_cast<double>(n + 1) * h;
@@ -618,16 +605,10 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
     BatchRunResult& r = out[l];
     r.status = status[l];
     r.reason = why[l];
-    if (m.n[l] == 0) {
-      const RunMetrics u = undefined_metrics();
-      r.max_abs_error = u.max_abs_error;
-      r.rms_error = u.rms_error;
-      r.max_abs_torque = u.max_abs_torque;
-      r.ankle_drift = u.ankle_drift;
-      r.contact_valid = u.contact_valid;
-    } else {
-      finish_lane(m, l, r);
-    }
+    const MetricsCore<double> ml = lane_of(m, l);
+    r.metrics = metrics_of(ml, opt.contact);
+    r.end_time_s = ml.n > 0.0 ? ml.last_t : 0.0;
+    r.steps = ml.n > 0.0 ? static_cast<std::size_t>(ml.n) - 1 : 0;
   }
 }
 
@@ -665,8 +646,10 @@ void fill_batch(Batch& b, const Model& nominal, const ReferenceTable& table, con
     b.robots.time_varying[l] = p->law().time_varying() ? -1 : 0;
     b.robots.period[l] = p->law().torso_mass_period_s;
     const Vec5 hip = p->model_at_zero().point_coefficients(Point::Hip);
+    const Vec5 foot = p->model_at_zero().point_coefficients(Point::SwingFoot);
     for (int i = 0; i < 5; ++i) {
       b.robots.hip_coef[i][l] = hip[i];
+      b.robots.foot_coef[i][l] = foot[i];
       const Sinusoid& s = p->law().disturbance[static_cast<std::size_t>(i)];
       b.robots.amp[i][l] = s.amplitude;
       b.robots.omega[i][l] = s.omega_radps;

@@ -10,6 +10,7 @@
 
 #include "biped/scenario/describe.hpp"
 #include "biped/scenario/set.hpp"
+#include "biped/sim/batch.hpp"
 
 namespace biped::tune {
 
@@ -17,15 +18,15 @@ namespace {
 
 double worst_or_joint(const Vec4& v, int joint) { return joint < 0 ? v.maxCoeff() : v[joint]; }
 
-// A robot's run, its constraints checked in the order a reader would look.
-RobotRun robot_run(const ControllerRun& run, const Constraints& c, std::uint64_t k) {
+// A robot's run (one robot's or its lane's: the same bits), its constraints
+// checked in the order a reader would look.
+RobotRun robot_run(const BatchRunResult& run, const Constraints& c, std::uint64_t k) {
   RobotRun r;
   r.metrics = run.metrics;
-  r.completed = run.result.ok();
+  r.completed = run.ok();
   const RunMetrics& m = run.metrics;
   if (!r.completed)
-    r.why = fmt::format("robot {}: {} at t = {:.4g} s ({})", k, to_string(run.result.status), run.result.end_time_s,
-                        run.result.reason);
+    r.why = fmt::format("robot {}: {} at t = {:.4g} s ({})", k, to_string(run.status), run.end_time_s, run.reason);
   else if (c.contact_valid && !m.contact_valid)
     r.why = fmt::format("robot {}: stance contact violated first at t = {:.4g} s", k, m.first_contact_violation_t);
   else if (!(m.max_abs_torque.maxCoeff() <= c.max_torque_Nm))
@@ -95,14 +96,36 @@ Evaluation Evaluator::evaluate(const std::vector<double>& x, std::vector<RobotRu
   std::atomic<std::uint64_t> next{0};
   std::exception_ptr error;
   std::atomic<bool> failed{false};
+  // The robots of a campaign that runs in lanes (sim/batch.hpp) are taken
+  // batch_width() at a time; a robot that cannot (its scenario is not valid)
+  // and every robot of any other campaign is run alone, which gives the same bits.
+  const bool in_lanes = campaign::runs_in_lanes(c);
+  const std::uint64_t group = in_lanes ? static_cast<std::uint64_t>(batch_width()) : 1;
   auto work = [&] {
     ReferenceCache cache;
+    campaign::LaneShared shared;
+    campaign::LaneSample lane[kMaxBatchWidth];
+    std::uint64_t index[kMaxBatchWidth];
+    const auto one_robot = [&](std::uint64_t k) {
+      Scenario sc = campaign::sample_scenario(c, k);
+      sc.sim.record = false;
+      const ScenarioResult res = run_scenario(sc, &cache);
+      runs[k] = robot_run(batch_result_of(res.runs.front().result), s.constraints, k);
+    };
     try {
-      for (std::uint64_t k; !failed.load() && (k = next.fetch_add(1)) < n;) {
-        Scenario sc = campaign::sample_scenario(c, k);
-        sc.sim.record = false;
-        const ScenarioResult res = run_scenario(sc, &cache);
-        runs[k] = robot_run(res.runs.front(), s.constraints, k);
+      for (std::uint64_t k; !failed.load() && (k = next.fetch_add(group)) < n;) {
+        if (!in_lanes) {
+          one_robot(k);
+          continue;
+        }
+        const auto m = static_cast<std::size_t>(std::min(group, n - k));
+        for (std::size_t i = 0; i < m; ++i) index[i] = k + i;
+        campaign::run_samples_in_lanes(c, std::span<const std::uint64_t>(index, m), cache, shared,
+                                       std::span<campaign::LaneSample>(lane, m));
+        for (std::size_t i = 0; i < m; ++i) {
+          if (lane[i].in_lanes) runs[k + i] = robot_run(lane[i].runs.front(), s.constraints, k + i);
+          else one_robot(k + i);
+        }
       }
     } catch (...) {
       if (!failed.exchange(true)) error = std::current_exception();

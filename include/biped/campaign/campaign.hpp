@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <span>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -22,6 +23,7 @@
 #include "biped/campaign/metric_set.hpp"
 #include "biped/scenario/schema_doc.hpp"
 #include "biped/scenario/walk_scenario.hpp"
+#include "biped/sim/batch.hpp"
 #include "biped/sim/scenario.hpp"
 
 namespace biped::campaign {
@@ -83,6 +85,29 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
 // uncertainty.* values (they share gait, nominal model, options and
 // controllers), one trial, every controller one a batch runs, batch_enabled().
 bool runs_in_lanes(const Campaign& c);
+
+// What the groups of a lane campaign share, as they differ only in the true
+// robot: the nominal model, the gait, the initial state and the controllers,
+// built from the first valid sample (one per worker, like the ReferenceCache).
+struct LaneShared {
+  std::unique_ptr<Model> nominal;
+  std::unique_ptr<ClockGait> gait;
+  InitialState x0;
+  std::vector<std::unique_ptr<Controller>> controllers;
+};
+
+// One sample of a group run in lanes: whether it ran there (a valid scenario;
+// any other is run_sample's, which says why), its drawn values and one run per
+// controller (simulate()'s bit for bit: status, reason, every metric).
+struct LaneSample {
+  bool in_lanes = false;
+  std::vector<SampledValue> values;
+  std::vector<BatchRunResult> runs;
+};
+// Runs samples `index` (at most batch_width()) of a campaign for which
+// runs_in_lanes(c) is true, each controller on all of them at once, into out.
+void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> index, ReferenceCache& cache,
+                          LaneShared& shared, std::span<LaneSample> out);
 
 struct Shard {
   std::uint64_t i = 0, n = 1;  // samples with index % n == i

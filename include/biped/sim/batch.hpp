@@ -20,14 +20,16 @@
 
 namespace biped {
 
-// What a campaign row keeps of a run (src/campaign/sample_rows.hpp): simulate()'s
-// status and reason and these metrics, equal to its RunMetrics' members.
+// What a run in lanes gives: simulate()'s status, reason, last sample's time
+// and step, and every metric (RunMetrics: the accumulator of
+// sim/metrics_core.hpp, written once for both paths).
 struct BatchRunResult {
   RunStatus status = RunStatus::Completed;
   std::string reason;
-  Vec4 max_abs_error = Vec4::Zero(), rms_error = Vec4::Zero(), max_abs_torque = Vec4::Zero();
-  double ankle_drift = 0.0;
-  bool contact_valid = false;
+  double end_time_s = 0.0;
+  std::size_t steps = 0;
+  RunMetrics metrics;
+  bool ok() const { return status == RunStatus::Completed; }
 };
 
 // The same members of a simulate() result (what the scalar path reports).

@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "biped/model/defaults.hpp"
+#include "biped/sim/metrics_core.hpp"
 #include "biped/sim/trajectory.hpp"
 
 namespace biped {
@@ -53,36 +54,27 @@ struct RunMetrics {
   Vec4 time_saturated = Vec4::Zero();  // s spent at the torque limit, per joint
 };
 
-// The metrics of the samples added so far, in order. A sample's time weight
-// (for the time_* metrics) is the interval to the next sample; the last one
-// gets the interval before it (0 when it is the only one). Fed the rows of a
+// The metrics of the samples added so far, in order (sim/metrics_core.hpp:
+// each sample's time weight is the interval to the next one; the last one gets
+// the interval before it, 0 when it is the only one). Fed the rows of a
 // trajectory it gives exactly what compute_metrics() gives (it is what
 // compute_metrics() runs). Never allocates.
 class MetricsAccumulator {
  public:
-  explicit MetricsAccumulator(const ContactLimits& contact = {});
+  explicit MetricsAccumulator(const ContactLimits& contact = {}) : contact_(contact) {}
   void add(const Sample& s);
-  std::size_t samples() const { return n_; }
+  std::size_t samples() const { return static_cast<std::size_t>(core_.n); }
   // undefined_metrics() when no sample was added.
   RunMetrics result() const;
 
  private:
-  // The previous sample's time-weighted terms, now that its interval dt is known.
-  static void add_interval(RunMetrics& m, double dt, bool normal_bad, bool friction_bad, unsigned saturated);
-
   ContactLimits contact_;
-  RunMetrics m_;
-  std::size_t n_ = 0;
-  Vec4 sum_e2_ = Vec4::Zero(), sum_du2_ = Vec4::Zero();
-  Vec4 su_ = Vec4::Zero(), sh_ = Vec4::Zero(), suu_ = Vec4::Zero(), shh_ = Vec4::Zero(), suh_ = Vec4::Zero(),
-       sres_ = Vec4::Zero();
-  // The last sample: what the next one (or result()) still needs of it.
-  Vec5 last_tau_ = Vec5::Zero();
-  double last_e2_ = 0.0, last_te_ = 0.0, last_power_ = 0.0;  // the last sample's integrands
-  double last_t_ = 0.0, last_dt_ = 0.0;
-  bool last_normal_bad_ = false, last_friction_bad_ = false;
-  unsigned last_saturated_ = 0;
+  MetricsCore<double> core_;
 };
+
+// The metrics of what an accumulator took (undefined_metrics() when nothing):
+// one robot's, or one lane's (lane_of, sim/metrics_core.hpp).
+RunMetrics metrics_of(const MetricsCore<double>& m, const ContactLimits& contact);
 
 // A run with no sample (it failed at t = 0) has no metrics: every value is NaN
 // (null in JSON) and contact_valid is false, never a perfect-looking 0.
