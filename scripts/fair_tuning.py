@@ -153,10 +153,11 @@ def seeds_lost_table(rows, controllers):
 
 
 def validation_table(rows, controllers):
-    table = ["| controller | completed, contact valid (95 % CI) | within 150 N m | max error p50 | p95 | worst | peak torque p95 | worst |",
-             "|---|---|---|---|---|---|---|---|"]
+    table = ["| controller | completed, contact valid (95 % CI) | within 150 N m | max error p50 | p95 | worst | peak torque p95 | worst "
+             "| chattering p50 | p95 (N m) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for c in controllers:
-        err, tq, ok, within = [], [], 0, 0
+        err, tq, ch, ok, within = [], [], [], 0, 0
         for r in rows:
             if r[f"{c}.status"] != "completed":
                 continue
@@ -164,13 +165,17 @@ def validation_table(rows, controllers):
             t = max(float(r[f"{c}.max_abs_torque[{j}]"]) for j in range(4))
             err.append(e)
             tq.append(t)
+            # The worst joint's chattering (RMS torque change per 1 ms sample), over the completed runs.
+            ch.append(max(float(r[f"{c}.chattering[{j}]"]) for j in range(4)))
             ok += r[f"{c}.contact_valid"] == "1"
             within += r[f"{c}.contact_valid"] == "1" and t <= TORQUE_LIMIT
         err.sort()
         tq.sort()
+        ch.sort()
         lo, hi = wilson(ok, len(rows))
         table.append(f"| {c} | {ok}/{len(rows)} ({lo:.3f}-{hi:.3f}) | {within}/{len(rows)} | {g(percentile(err, .5))} | "
-                     f"{g(percentile(err, .95))} | {g(err[-1] if err else None)} | {g(percentile(tq, .95))} | {g(tq[-1] if tq else None)} |")
+                     f"{g(percentile(err, .95))} | {g(err[-1] if err else None)} | {g(percentile(tq, .95))} | {g(tq[-1] if tq else None)} "
+                     f"| {g(percentile(ch, .5))} | {g(percentile(ch, .95))} |")
     return "\n".join(table)
 
 

@@ -4,7 +4,7 @@
 # the same budget on the same 32 robots (scenarios/tune_fair_*.yaml) for three
 # optimiser seeds, by NSGA-II for the error-chattering front, then the seed-1
 # gains of each rerun on 1000 robots none of them was tuned on (campaign seed 2).
-#   bash scripts/fair_tuning.sh [OUT]      (default out/fair_tuning; 3 min 49 s on this 2-core VM)
+#   bash scripts/fair_tuning.sh [OUT]      (default out/fair_tuning; 40 s on this 2-core VM)
 # FAIR_BUDGET, FAIR_NSGA2_BUDGET and FAIR_VALIDATION_RUNS (default 200, 400, 1000)
 # shrink it for a quick check. Needs the Release CLI (make run builds it) and
 # /usr/bin/python3 (standard library only). Any step that fails or is

@@ -232,7 +232,10 @@ TEST(CampaignStream, ReaderNamesFileLineAndColumn) {
             file + ":2: column 1 ('index'): not a sample index (an integer in 0..2^64-1): '99999999999999999999'");
   EXPECT_EQ(read_all(header + with_field(1, "inf")), file + ":2: column 2 ('a.b'): a sampled value must be a finite number, got 'inf'");
   EXPECT_EQ(read_all(header + with_field(1, " 2")), file + ":2: column 2 ('a.b'): not a number: ' 2'");
-  EXPECT_EQ(read_all(header + with_field(16, "2")), file + ":2: column 17 ('ctc.contact_valid'): must be 0 or 1, got '2'");
+  // The contact column follows the metrics: index, a.b, ctc.status, then the metrics.
+  const std::size_t contact = 3 + metric_names().size();
+  EXPECT_EQ(read_all(header + with_field(contact, "2")),
+            file + ":2: column " + std::to_string(contact + 1) + " ('ctc.contact_valid'): must be 0 or 1, got '2'");
   // A failed run's metrics are NaN by design, and not an error.
   EXPECT_EQ(read_all(header + with_field(3, "nan").replace(good.find("completed"), 9, "fell")), "(no exception)");
   // A cut last line: an error for a finished file, dropped for a resumed one.

@@ -13,13 +13,16 @@ MetricSet make(MetricSetKind kind, std::vector<MetricInfo> metrics) {
 }  // namespace
 
 const MetricSet& metric_set(MetricSetKind kind) {
-  // Single support: the columns of Table 2 and the torque they cost (docs/MONTE_CARLO.md).
+  // Single support: the columns of Table 2, the torque they cost, how much it
+  // chatters and the actuators' work (docs/MONTE_CARLO.md).
   static const MetricSet single = [] {
     std::vector<MetricInfo> m;
     for (int j = 0; j < 4; ++j) m.push_back({fmt::format("max_abs_error[{}]", j), "rad", true});
     for (int j = 0; j < 4; ++j) m.push_back({fmt::format("rms_error[{}]", j), "rad", true});
     for (int j = 0; j < 4; ++j) m.push_back({fmt::format("max_abs_torque[{}]", j), "N m", false});
     m.push_back({"ankle_drift", "rad", true});
+    for (int j = 0; j < 4; ++j) m.push_back({fmt::format("chattering[{}]", j), "N m", true});
+    m.push_back({"energy_J", "J", false});
     return make(MetricSetKind::SingleStep, std::move(m));
   }();
   // Walking: how far and how fast, what the stance contact needed, and the tracking

@@ -28,6 +28,8 @@ inline void controller_row(const BatchRunResult& r, ControllerRow& cr) {
     cr.metrics[8 + j] = m.max_abs_torque[j];
   }
   cr.metrics[12] = m.ankle_drift;
+  for (int j = 0; j < 4; ++j) cr.metrics[13 + j] = m.chattering[j];
+  cr.metrics[17] = m.energy_J;
   cr.contact_valid = m.contact_valid;
 }
 
