@@ -553,15 +553,16 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
       pt_sub = *pt_now;
       for (int k = 0; k < opt.substeps; ++k) {
         const double ts = t + k * hs;
-        LaneTrig trig_s;
-        {
+        // The first substep starts at the sample, whose acceleration under tau stage 1 has.
+        V5 a_s = a1;
+        if (k > 0) {
+          LaneTrig trig_s;
           D th[5];
           absolute_of(q_try.v, th);
           trig_of(th, trig_s);
+          if (ts != t_sub) plant_terms(b.robots, ts, pt_sub);
+          held_acceleration(b, pt_sub, trig_s, dq_try.v, tau, a_s.v);
         }
-        if (ts != t_sub) plant_terms(b.robots, ts, pt_sub);
-        V5 a_s;
-        held_acceleration(b, pt_sub, trig_s, dq_try.v, tau, a_s.v);
         HeldStages rhs(b, tau, ts + 0.5 * hs, ts + hs);
         rk4_step_of(rhs, hs, q_try, dq_try, a_s, static_cast<const D*>(nullptr), static_cast<const D*>(nullptr),
                     std::size_t{0}, xt, k2, k3, k4, q_try, dq_try, static_cast<D*>(nullptr));

@@ -278,7 +278,8 @@ void ClosedLoopStepper::sampled_step(double h) {
   dq_try_ = dq_;
   for (int k = 0; k < opt_.substeps; ++k) {
     const double ts = t + k * hs;
-    const Vec5 a1 = held_acceleration(ts, Trig::of(absolute_of(q_try_)), dq_try_, tau);
+    // The first substep starts at the sample, whose acceleration under tau the evaluation has.
+    const Vec5 a1 = k == 0 ? ev_.ddq : held_acceleration(ts, Trig::of(absolute_of(q_try_)), dq_try_, tau);
     Rhs rhs(*this, tau, ts + 0.5 * hs, ts + hs);
     rk4_step(rhs, hs, q_try_, dq_try_, a1, {}, {}, work_, q_try_, dq_try_, {});
   }
