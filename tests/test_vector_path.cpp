@@ -198,6 +198,10 @@ TEST(VectorPath, TuneHistoryIsTheSameInLanesAndOneRobotAtATime) {
   ::unsetenv("BIPED_BATCH");
   const std::string one = slurp(root / "one" / "history.csv");
   EXPECT_GT(one.size(), 1000u);
+  EXPECT_NE(slurp(root / "one" / "summary.json").find("\"engine\": \"one_robot\""), std::string::npos);
+  EXPECT_NE(slurp(root / "one" / "summary.json").find("\"lanes\": 1"), std::string::npos);
+  EXPECT_NE(slurp(root / "x86-64-v3" / "summary.json").find("\"engine\": \"lanes4\""), std::string::npos);
+  EXPECT_NE(slurp(root / "x86-64-v3" / "summary.json").find("\"lanes\": 4"), std::string::npos);
   for (const char* path : paths) {
     EXPECT_TRUE(slurp(root / path / "history.csv") == one) << path << ": history.csv differs from one robot at a time";
     EXPECT_TRUE(slurp(root / path / "best.yaml") == slurp(root / "one" / "best.yaml")) << path;

@@ -1,5 +1,7 @@
 #include "biped/scenario/results.hpp"
 
+#include "biped/sim/batch.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -85,7 +87,10 @@ std::string compiler_text() {
 
 nlohmann::ordered_json build_info() {
   return {{"version", BIPED_VERSION},       {"git_revision", BIPED_GIT_REVISION}, {"build_type", BIPED_BUILD_TYPE},
-          {"compiler", compiler_text()}, {"vector_path", vector_path()}};
+          {"compiler", compiler_text()}, {"vector_path", vector_path()},
+          // Robots per step where a campaign or a tuning can take them several at a
+          // time (sim/batch.hpp): batch_width(), 1 under BIPED_BATCH=off or without the lanes' build.
+          {"lanes", batch_enabled() ? batch_width() : 1}};
 }
 
 

@@ -181,6 +181,8 @@ nlohmann::ordered_json summary_json(const TuneProblem& p, const TuneResult& r, c
   t["evaluations"] = r.history.size();
   t["status"] = r.interrupted ? "interrupted" : r.converged ? "converged" : "complete";
   t["threads"] = m.threads;
+  // How each candidate's robots ran: lanes4 / lanes8 (robots per step, sim/batch.hpp) or one_robot.
+  t["engine"] = campaign::runs_in_lanes(p.campaign) ? fmt::format("lanes{}", batch_width()) : "one_robot";
   t["wall_time_s"] = m.wall_time_s;
   nlohmann::ordered_json objs = nlohmann::ordered_json::array();
   for (const auto& o : s.objectives) objs.push_back(o.text());
