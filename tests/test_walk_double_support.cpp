@@ -4,6 +4,8 @@
 // transitions (two-foot touchdown, rear-foot lift-off) at every step.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <random>
 #include <yaml-cpp/yaml.h>
 
@@ -318,6 +320,43 @@ TEST(DoubleSupportWalk, ExactContactLiftsTheRearFootWhoseReLandingWouldSlide) {
 }
 
 // Without a fraction nothing changes: the walk and its tables are today's.
+// walk.torque_limit saturates the applied torque in single and double support
+// (every recorded row's u within its limit, in both phases), and the default
+// (infinite) limits are the walk without them.
+TEST(DoubleSupportWalk, TorqueLimitsHoldInBothPhases) {
+  WalkScenario sc = ds_walk(3);
+  sc.walk.record_every = 1;
+  const WalkRun free = run_walk(sc);
+  ASSERT_EQ(free.result.status, WalkStatus::Completed) << free.result.reason;
+  Vec4 peak_ss = Vec4::Zero(), peak_ds = Vec4::Zero();
+  for (const WalkRow& w : free.result.rows)
+    for (int l = 0; l < 4; ++l) (w.double_support ? peak_ds : peak_ss)[l] = std::max((w.double_support ? peak_ds : peak_ss)[l], std::abs(w.u[l]));
+  ASSERT_GT(peak_ds.maxCoeff(), 0.0);
+  // A limit on the swing knee (q4) at 0.8 of its peak in both phases; the others
+  // free (the walk still completes: on the stance joints or the swing hip such a
+  // limit makes this robot fall or land sliding).
+  Vec4 limit = Vec4::Constant(std::numeric_limits<double>::infinity());
+  limit[3] = 0.8 * std::min(peak_ss[3], peak_ds[3]);
+  WalkScenario lim = sc;
+  lim.walk.torque_limit = limit;
+  const WalkRun limited = run_walk(lim);
+  ASSERT_EQ(limited.result.status, WalkStatus::Completed) << limited.result.reason;
+  int at_limit_ss = 0, at_limit_ds = 0;
+  for (const WalkRow& w : limited.result.rows)
+    for (int l = 0; l < 4; ++l) {
+      EXPECT_LE(std::abs(w.u[l]), limit[l]) << "t = " << w.t << " joint " << l + 1;
+      if (std::abs(w.u[l]) == limit[l]) ++(w.double_support ? at_limit_ds : at_limit_ss);
+    }
+  EXPECT_GT(at_limit_ss, 0);
+  EXPECT_GT(at_limit_ds, 0);
+  // Infinite limits: bit for bit the walk without the key.
+  WalkScenario inf = sc;
+  inf.walk.torque_limit.setConstant(std::numeric_limits<double>::infinity());
+  const WalkRun same = run_walk(inf);
+  ASSERT_EQ(same.result.rows.size(), free.result.rows.size());
+  for (std::size_t i = 0; i < free.result.rows.size(); ++i) ASSERT_EQ(same.result.rows[i].q, free.result.rows[i].q) << i;
+}
+
 TEST(DoubleSupportWalk, ZeroFractionIsTheWalkWithoutIt) {
   WalkScenario a = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk.yaml");
   a.walk.max_steps = 2;

@@ -201,6 +201,12 @@ void describe(Visitor& v, WalkOptions& o) {
   v.number({"double_support_pull_tol_Ns", "N s",
             "double support: the largest rear-foot touchdown impulse accepted outside the friction cone (0 = strict)"},
            o.double_support_pull_tol_Ns, at_least(0.0));
+  Range torque = above(0.0);
+  torque.allow_inf = true;
+  torque.note = " (use .inf for none)";
+  v.numbers({"torque_limit", "N m", "actuator limits |u_l|, q1..q4, in single and double support; the applied torque "
+                                    "is saturated"},
+            o.torque_limit.data(), 4, true, torque);
 }
 
 void describe(Visitor& v, Scenario& sc) {

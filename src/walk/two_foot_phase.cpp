@@ -2,6 +2,8 @@
 // lift-off (docs/WALKING.md, "Double support" and "Exact contact"): the
 // touchdown's two contact cases, the double support, the micro-flights of a foot
 // that the rigid impact lifts and its re-landing, and the lift-off.
+#include <algorithm>
+
 #include "walker_impl.hpp"
 
 namespace biped {
@@ -37,6 +39,7 @@ void Walker::Impl::ds_evaluate(double t_ds, const Vec5& q, const Vec5& dq, std::
   const ControlContext ctx{t_ds, &qr, &dqr, &e.ref, &nom};
   s.controller->compute(ctx, x, e.control, dx);
   e.tau_q = double_support_torque(*s.nominal, qr, dqr, nom, e.control.U).tau_q;
+  for (int l = 0; l < 4; ++l) e.tau_q[l + 1] = std::clamp(e.tau_q[l + 1], -o.torque_limit[l], o.torque_limit[l]);
   const double t = ds_t0 + t_ds;
   const Vec5 tau_theta = torque_to_absolute(e.tau_q - s.plant->disturbance(t));  // rear labels
   std::optional<Model> varying;

@@ -40,6 +40,10 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
     out.push_back(fmt::format("{}scuff_fall_m: must be >= scuff_report_m, got {}", prefix, scuff_fall_m));
   if (!std::isfinite(double_support_pull_tol_Ns) || double_support_pull_tol_Ns < 0.0)
     out.push_back(fmt::format("{}double_support_pull_tol_Ns: must be >= 0, got {}", prefix, double_support_pull_tol_Ns));
+  for (int l = 0; l < 4; ++l)
+    if (!(torque_limit[l] > 0.0))
+      out.push_back(fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l,
+                                torque_limit[l]));
   if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
     out.push_back(fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix,
                               post_impact_blend_tau));
@@ -216,6 +220,7 @@ SimOptions stepper_options(const WalkOptions& o) {
   so.limits.upper.setConstant(std::numeric_limits<double>::infinity());
   so.min_hip_height_m = -std::numeric_limits<double>::infinity();
   so.contact.mu = o.mu;
+  so.torque_limit = o.torque_limit;
   so.record = false;
   return so;
 }

@@ -22,6 +22,7 @@
 // step that never ends, a non-finite state, or (optionally) a stance-contact
 // violation. What was recorded is kept.
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -68,6 +69,9 @@ struct WalkOptions {
   // (N s) a two-foot touchdown may carry outside the friction cone or pulling and
   // still keep the rear foot down (model/double_support.hpp); 0 = strict.
   double double_support_pull_tol_Ns = 0.0;
+  // Actuator limits |u_l| <= torque_limit_l (N m, q1..q4), in single and double
+  // support: the applied torque is saturated, as SimOptions::torque_limit; infinite by default.
+  Vec4 torque_limit = Vec4::Constant(std::numeric_limits<double>::infinity());
   // Stop token, read once per integration step: once true, the walk throws StopRequested (sim/closed_loop.hpp).
   const std::atomic<bool>* stop = nullptr;
   std::vector<std::string> problems(const std::string& prefix = "") const;
