@@ -306,14 +306,14 @@ TEST(CampaignStream, CampaignSectionNamesTheKeyAsWritten) {
     return std::vector<std::string>{};
   };
   EXPECT_EQ(problems("campaign: {Runs: 5, seed: 1}\n"),
-            std::vector<std::string>{"campaign.Runs: unknown key (did you mean 'runs'?) (expected runs, seed), got 5"});
+            std::vector<std::string>{"campaign.Runs: unknown key (did you mean 'runs'?) (expected runs, seed, sweep), got 5"});
   EXPECT_EQ(problems("campaign: {runs: 5, sed: 1}\n"),
-            std::vector<std::string>{"campaign.sed: unknown key (did you mean 'seed'?) (expected runs, seed), got 1"});
+            std::vector<std::string>{"campaign.sed: unknown key (did you mean 'seed'?) (expected runs, seed, sweep), got 1"});
   EXPECT_EQ(problems("campaign: {runs: 5, runs: 6}\n"), std::vector<std::string>{"campaign.runs: duplicate key"});
   EXPECT_EQ(problems("campaign: {runs: 1e9}\n"),
             std::vector<std::string>{"campaign.runs: must be an integer in 1..1000000000 (digits only), got 1e9"});
   EXPECT_EQ(problems("campaign: {runs: 1000000001}\n").size(), 1u);
   EXPECT_TRUE(problems("campaign: {runs: 1000000000}\n").empty());
   EXPECT_EQ(problems("campaign: {runs: 2, [a]: 1}\n"),
-            std::vector<std::string>{"campaign.[a]: unknown key (expected runs, seed), got 1"});
+            std::vector<std::string>{"campaign.[a]: unknown key (expected runs, seed, sweep), got 1"});
 }

@@ -158,7 +158,12 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
     nfig = campaign::render_campaign_figures(dir, meta.value_paths.size(), c.controllers, c.metrics(),
                                              [](const std::string& w) { std::cerr << "biped mc: warning: " << w << "\n"; })
                .size();
+  if (plots && summary.contains("sweep"))
+    nfig += campaign::render_fragility_figure(dir, summary["sweep"], [](const std::string& w) {
+              std::cerr << "biped mc: warning: " << w << "\n";
+            }).size();
   std::cout << campaign::statistics_table_text(summary["statistics"]);
+  if (summary.contains("sweep")) std::cout << "\n" << campaign::sweep_table_text(summary["sweep"]);
   print_failures(summary["statistics"]);
   const std::uint64_t this_session = run.done - ro.skip;
   std::cout << fmt::format(
@@ -179,13 +184,18 @@ int run_mc(const McOpts& o) {
   campaign::Campaign c = campaign::load_campaign_file(o.file);  // CampaignError: exit 2
   if (!o.seed.empty()) c.seed = parse_count("--seed", o.seed, 0, UINT64_MAX);
   const std::uint64_t runs = o.runs.empty() ? c.runs : parse_count("--runs", o.runs, 1, campaign::kMaxRuns);
-  if (!o.sample.empty()) return run_one_sample(c, o, parse_count("--sample", o.sample, 0, runs - 1));
+  if (!o.sample.empty())
+    return run_one_sample(c, o, parse_count("--sample", o.sample, 0, campaign::sample_count(c, runs) - 1));
   campaign::RunOptions ro;
   ro.runs = runs;
   if (!campaign::parse_shard(o.shard, ro.shard))
     throw std::invalid_argument("--shard: must be i/N with 0 <= i < N (digits only), got '" + o.shard + "'");
-  if (ro.shard.size(runs) == 0)
-    throw std::invalid_argument(fmt::format("--shard {}: holds no sample of a campaign of {} runs (i must be < runs)", o.shard, runs));
+  if (ro.shard.size(campaign::sample_count(c, runs)) == 0)
+    throw std::invalid_argument(
+        c.sweep.active()
+            ? fmt::format("--shard {}: holds no sample of a sweep of {} samples (i must be < samples)", o.shard,
+                          campaign::sample_count(c, runs))
+            : fmt::format("--shard {}: holds no sample of a campaign of {} runs (i must be < runs)", o.shard, runs));
   ro.threads = thread_count(o.threads);
   const std::string name = campaign::campaign_name(c);
   const fs::path dir = o.out.empty() ? fs::path("out") / (name + "_mc") : fs::path(o.out);

@@ -7,6 +7,7 @@
 // recomputed from the merged file exactly as that run gives it. Exit 2 on
 // mismatched or malformed inputs (the message names the file, line and column).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <iostream>
@@ -66,6 +67,7 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
     meta.shard = "merged";
     meta.value_paths = s.value_paths;
     meta.value_distributions = s.value_distributions;
+    meta.sweep = {s.sweep_key, s.sweep_values};
   } else {
     auto differ = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b)
@@ -74,6 +76,8 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
     differ("campaign.file_sha256 (the campaign file's content)", sha, meta.file_sha256);
     differ("campaign.seed", std::to_string(seed), std::to_string(meta.seed));
     differ("campaign.runs", std::to_string(runs), std::to_string(meta.runs));
+    differ("sweep.values", fmt::format("{}", fmt::join(s.sweep_values, ",")),
+           fmt::format("{}", fmt::join(meta.sweep.values, ",")));
   }
   meta.wall_time_s += wall;  // total over shards
   return shard;
@@ -115,6 +119,11 @@ std::vector<ShardInput> open_shards(const MergeOpts& o, campaign::CampaignMeta& 
   return in;
 }
 
+// The campaign's samples: its runs, times a sweep's values (campaign.hpp, Sweep).
+std::uint64_t sample_total(const campaign::CampaignMeta& meta) {
+  return meta.sweep.active() ? meta.runs * meta.sweep.values.size() : meta.runs;
+}
+
 // The rows of all shards in index order into out; each shard must hold exactly
 // its own samples i, i+N, ... in order. Returns the rows written.
 std::uint64_t merge_rows(std::vector<ShardInput>& in, const campaign::CampaignMeta& meta, campaign::FileAppender& out) {
@@ -135,10 +144,11 @@ std::uint64_t merge_rows(std::vector<ShardInput>& in, const campaign::CampaignMe
     ++written;
     next->advance();
   }
+  const std::uint64_t total = sample_total(meta);
   for (const auto& s : in)
-    if (s.count != s.shard.size(meta.runs))
-      throw std::invalid_argument(fmt::format("{}/samples.csv: {} samples, shard {} of a {}-run campaign has {}", s.dir,
-                                              s.count, s.shard.text(), meta.runs, s.shard.size(meta.runs)));
+    if (s.count != s.shard.size(total))
+      throw std::invalid_argument(fmt::format("{}/samples.csv: {} samples, shard {} of a {}-sample campaign has {}", s.dir,
+                                              s.count, s.shard.text(), total, s.shard.size(total)));
   return written;
 }
 
@@ -168,11 +178,12 @@ int run_merge(const MergeOpts& o) {
     meta.value_distributions.assign(meta.value_paths.size(), "");
   }
   meta.samples_done = rows;
-  meta.samples_total = meta.runs;
+  meta.samples_total = sample_total(meta);
   // Shards missing: a labelled preview, not the campaign's result.
-  meta.status = rows == meta.runs ? "complete" : "partial";
-  if (rows != meta.runs)
-    std::cerr << fmt::format("biped mc-merge: warning: {} of the campaign's {} samples present (status partial)\n", rows, meta.runs);
+  meta.status = rows == meta.samples_total ? "complete" : "partial";
+  if (rows != meta.samples_total)
+    std::cerr << fmt::format("biped mc-merge: warning: {} of the campaign's {} samples present (status partial)\n", rows,
+                             meta.samples_total);
   const std::vector<std::string> controllers = in.front().rows->controllers();
   const campaign::MetricSet& metrics = in.front().rows->metrics();
   in.clear();
@@ -182,7 +193,12 @@ int run_merge(const MergeOpts& o) {
     nfig = campaign::render_campaign_figures(dir, meta.value_paths.size(), controllers, metrics,
                                              [](const std::string& w) { std::cerr << "biped mc-merge: warning: " << w << "\n"; })
                .size();
+  if (o.plots && summary.contains("sweep"))
+    nfig += campaign::render_fragility_figure(dir, summary["sweep"], [](const std::string& w) {
+              std::cerr << "biped mc-merge: warning: " << w << "\n";
+            }).size();
   std::cout << campaign::statistics_table_text(summary["statistics"]);
+  if (summary.contains("sweep")) std::cout << "\n" << campaign::sweep_table_text(summary["sweep"]);
   std::cout << fmt::format("\nmerged {} samples from {} shards into {}/ ({} figures)\n", rows, o.dirs.size(), io::display_path(dir), nfig);
   return kExitOk;
 }

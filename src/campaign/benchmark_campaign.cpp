@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "biped/campaign/campaign.hpp"
 #include "biped/io/gnuplot.hpp"
 #include "biped/io/output.hpp"
 
@@ -53,6 +54,10 @@ std::vector<CampaignBenchmarkRow> campaign_benchmark_rows(const nlohmann::ordere
     if (s.at("fraction").is_number()) r.success_fraction = s.at("fraction");
     if (s.at("wilson95").is_array()) r.wilson_lo = s["wilson95"][0], r.wilson_hi = s["wilson95"][1];
     r.metrics = c.at("metrics");
+    if (summary.contains("sweep") && summary["sweep"]["controllers"].contains(name)) {
+      r.sweep_key = summary["sweep"]["key"];
+      r.sweep = summary["sweep"]["controllers"][name];
+    }
     rows.push_back(std::move(r));
   }
   return rows;
@@ -83,6 +88,15 @@ std::string campaign_benchmark_markdown(const std::vector<CampaignBenchmarkRow>&
     }
     if (!body.empty()) s += (s.empty() ? "" : "\n") + head + "\n" + rule + "\n" + body;
   }
+  std::string margins;
+  for (const auto& r : rows)
+    if (!r.sweep_key.empty())
+      margins += fmt::format("| {} | {} | `{}` | {} |\n", r.scenario, r.controller, r.sweep_key, margin_text(r.sweep));
+  if (!margins.empty())
+    s += (s.empty() ? "" : "\n") + std::string("| scenario | controller | swept key | robustness margin: largest value "
+                                                 "with >= 95 % success (rate [Wilson 95 %]) |\n|---|---|---|---|\n") +
+         margins + "\nThe success and metric columns above pool every value of a sweep; its per-value rows are in "
+                   "the campaign's summary.json (sweep) and figures/fragility.png.\n";
   if (!s.empty())
     s += "\nA run succeeds when it completes (every step of a walk) with the stance contact valid throughout; the "
          "interval is Wilson's score interval at 95 %. Distributions are over the completed runs (every metric of "
@@ -92,17 +106,25 @@ std::string campaign_benchmark_markdown(const std::vector<CampaignBenchmarkRow>&
 
 nlohmann::ordered_json campaign_benchmark_json(const std::vector<CampaignBenchmarkRow>& rows) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (const auto& r : rows)
-    a.push_back({{"scenario", r.scenario},
-                 {"file", r.file},
-                 {"controller", r.controller},
-                 {"metric_set", r.metric_set},
-                 {"samples_dir", r.samples_dir},
-                 {"runs", r.runs},
-                 {"seed", r.seed},
-                 {"completed", r.completed},
-                 {"success", {{"count", r.successes}, {"fraction", r.success_fraction}, {"wilson95", {r.wilson_lo, r.wilson_hi}}}},
-                 {"metrics", r.metrics}});
+  for (const auto& r : rows) {
+    nlohmann::ordered_json e = {
+        {"scenario", r.scenario},
+        {"file", r.file},
+        {"controller", r.controller},
+        {"metric_set", r.metric_set},
+        {"samples_dir", r.samples_dir},
+        {"runs", r.runs},
+        {"seed", r.seed},
+        {"completed", r.completed},
+        {"success", {{"count", r.successes}, {"fraction", r.success_fraction}, {"wilson95", {r.wilson_lo, r.wilson_hi}}}},
+        {"metrics", r.metrics}};
+    if (!r.sweep_key.empty())
+      e["sweep"] = {{"key", r.sweep_key},
+                    {"margin", r.sweep["margin"]},
+                    {"first_failing", r.sweep["first_failing"]},
+                    {"margin_wilson_lower", r.sweep["margin_wilson_lower"]}};
+    a.push_back(std::move(e));
+  }
   return a;
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 
 #include "biped/campaign/campaign.hpp"
 #include "biped/io/gnuplot.hpp"
@@ -58,6 +60,79 @@ std::vector<std::filesystem::path> render_campaign_figures(const std::filesystem
     }
     out.push_back(fig / (stem + ".png"));
   }
+  return out;
+}
+
+namespace {
+// Values that span two decades or more, all positive, are drawn on a log axis (encoder counts, noise levels).
+bool log_x(const nlohmann::ordered_json& values) {
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i].get<double>();
+    if (!(v > 0)) return false;
+    lo = i ? std::min(lo, v) : v;
+    hi = i ? std::max(hi, v) : v;
+  }
+  return hi >= 100 * lo;
+}
+}  // namespace
+
+std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem::path& dir,
+                                                           const nlohmann::ordered_json& sweep,
+                                                           const std::function<void(const std::string&)>& warn) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> out;
+  if (!io::gnuplot::available()) {
+    warn("gnuplot not found on PATH: no fragility curve (install gnuplot-nox)");
+    return out;
+  }
+  const fs::path fig = dir / "figures";
+  io::record_outputs(dir, {"figures/fragility.dat", "figures/fragility.gp", "figures/fragility.png"}, "figures/");
+  io::prepare_output_dir(fig);
+  // fragility.dat: the swept value, then per controller the success rate and its Wilson interval.
+  const auto& ctrls = sweep["controllers"];
+  std::string dat = "# value";
+  for (const auto& [name, e] : ctrls.items()) dat += fmt::format(" {0}_rate {0}_lo {0}_hi", name);
+  dat += "\n";
+  const std::size_t nv = sweep["values"].size();
+  for (std::size_t i = 0; i < nv; ++i) {
+    bool first = true;
+    for (const auto& [name, e] : ctrls.items()) {
+      const auto& pv = e["per_value"][i];
+      if (first) dat += fmt::format("{:.17g}", pv["value"].get<double>());
+      first = false;
+      const auto& w = pv["success_wilson95"];
+      const auto& rate = pv["success_rate"];
+      dat += fmt::format(" {} {:.17g} {:.17g}", rate.is_number() ? fmt::format("{:.17g}", rate.get<double>()) : "NaN",
+                         w[0].get<double>(), w[1].get<double>());
+    }
+    dat += "\n";
+  }
+  io::write_file_atomic(fig / "fragility.dat", dat);
+  const std::string key = sweep["key"].get<std::string>();
+  std::string gp = fmt::format(
+      "# Fragility curve: success rate (completed, contact valid) against {} per controller, Wilson 95% intervals.\n"
+      "set terminal pngcairo size 900,600 noenhanced\nset output 'fragility.png'\nset grid\nset key bottom left\n"
+      "set title {}\nset xlabel {}\nset ylabel 'success rate'\nset yrange [-0.02:1.02]\n"
+      "set arrow from graph 0, first {} to graph 1, first {} nohead dashtype 2\n{}plot ",
+      key, io::gnuplot::quote(fmt::format("Fragility: success against {}", key)), io::gnuplot::quote(key),
+      kMarginSuccess, kMarginSuccess, log_x(sweep["values"]) ? "set logscale x\n" : "");
+  std::size_t k = 0;
+  for (const auto& [name, e] : ctrls.items()) {
+    const std::size_t col = 2 + 3 * k;
+    gp += fmt::format("{}'fragility.dat' using 1:{}:{}:{} with yerrorlines title {}", k ? ", " : "", col, col + 1,
+                      col + 2, io::gnuplot::quote(name));
+    ++k;
+  }
+  gp += "\n";
+  io::write_file_atomic(fig / "fragility.gp", gp);
+  const io::gnuplot::Run r = io::gnuplot::run_script(fig, "fragility.gp");
+  if (!r.ok() || !fs::exists(fig / "fragility.png")) {
+    warn(fmt::format("gnuplot failed on {} (exit status {}){}", io::display_path(fig / "fragility.gp"), r.exit_code,
+                     r.output.empty() ? "" : ": " + r.output));
+    return out;
+  }
+  out.push_back(fig / "fragility.png");
   return out;
 }
 

@@ -178,46 +178,6 @@ void replace(YAML::Node n, const std::vector<Distribution>& dists, std::size_t& 
 CampaignError::CampaignError(std::string source, std::vector<std::string> problems)
     : io::ScenarioError(std::move(source), std::move(problems), 0, "campaign") {}
 
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-SampleRng::SampleRng(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t s = seed;
-  const std::uint64_t a = splitmix64(s);
-  std::uint64_t t = a ^ (index * 0xD1B54A32D192ED03ull + 0x8CB92BA72F3D8DD7ull);
-  const std::uint64_t b = splitmix64(t);
-  gen_.seed(b ^ splitmix64(t));
-}
-
-double SampleRng::uniform01() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
-
-double SampleRng::uniform(double a, double b) {
-  if (a == b) return a;
-  const double x = a + (b - a) * uniform01();
-  return x < b ? x : a;  // guard the rounding up to b
-}
-
-double SampleRng::normal(double mean, double std) {
-  double z;
-  if (have_spare_) {
-    have_spare_ = false;
-    z = spare_;
-  } else {
-    const double u1 = 1.0 - uniform01();  // (0, 1]
-    const double u2 = uniform01();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double th = 2.0 * std::numbers::pi * u2;
-    z = r * std::cos(th);
-    spare_ = r * std::sin(th);
-    have_spare_ = true;
-  }
-  return mean + std * z;
-}
-
 double Distribution::draw(SampleRng& rng) const {
   return kind == DistKind::Uniform ? rng.uniform(a, b) : rng.normal(a, b);
 }

@@ -43,7 +43,7 @@ using detail::controller_row;
 using detail::empty_row;
 
 bool runs_in_lanes(const Campaign& c) {
-  if (c.walking || !batch_enabled()) return false;
+  if (c.walking || !batch_enabled() || c.sweep.active()) return false;  // a sweep's samples run one robot at a time
   // The samples of a batch share everything but the true robot: only the uncertainty may be drawn.
   for (const auto& d : c.dists)
     if (d.path.rfind("uncertainty.", 0) != 0) return false;

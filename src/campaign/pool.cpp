@@ -68,7 +68,7 @@ void keep_buffers_in_heap() {
 CampaignRun run_campaign(const Campaign& c, const RunOptions& opt) {
   const std::uint64_t runs = opt.runs ? opt.runs : c.runs;
   CampaignRun out;
-  out.total = opt.shard.size(runs);
+  out.total = opt.shard.size(sample_count(c, runs));
   const std::uint64_t first = std::min(opt.skip, out.total);
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

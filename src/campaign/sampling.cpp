@@ -91,11 +91,20 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
 
 Scenario sample_scenario(const Campaign& c, std::uint64_t index, std::vector<SampledValue>* values) {
   if (c.walking) throw std::logic_error("sample_scenario: a walking campaign (sample_walk_scenario)");
+  // A sweep's sample: robot index / V at value index % V (campaign.hpp, Sweep).
+  const std::uint64_t nv = c.sweep.values.size();
+  const std::uint64_t robot = c.sweep.active() ? index / nv : index;
   // The draws in document order, then each set by its path on a copy of the parsed base.
-  const std::vector<SampledValue> drawn = draws(c, index, values);
+  const std::vector<SampledValue> drawn = draws(c, robot, values);
   Scenario sc = c.base;
   const auto body = [&](schema::Visitor& v) { schema::describe(v, sc); };
   std::vector<std::string> problems;
+  if (c.sweep.active()) {
+    const double value = c.sweep.values[index % nv];
+    if (values) values->insert(values->begin(), SampledValue{c.sweep.key, value});
+    if (const std::string problem = set_sweep_value(body, c.sweep.key, value); !problem.empty())
+      problems.push_back(fmt::format("campaign.sweep ({} = {}): {}", c.sweep.key, value, problem));
+  }
   for (const auto& [path, value] : drawn) {
     const std::string problem = schema::set_number(body, path, value);
     if (!problem.empty()) {
@@ -109,6 +118,10 @@ Scenario sample_scenario(const Campaign& c, std::uint64_t index, std::vector<Sam
         sc.uncertainty.torso_mass_period_s = value;
     }
   }
+  // Sample k's noise streams (sim/sensing.hpp): its own seed, from the campaign's, k and the file's sensing.seed
+  // (set only where sensors or motors run, so a sample of a campaign without them is what it always was).
+  if (sc.sim.sensing.active() || sc.sim.actuation.active())
+    sc.sim.noise_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot), c.base.sim.noise_seed);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
   io::check_scenario(sc, c.tree, source);
@@ -117,6 +130,7 @@ Scenario sample_scenario(const Campaign& c, std::uint64_t index, std::vector<Sam
 
 std::vector<std::string> value_paths(const Campaign& c) {
   std::vector<std::string> p;
+  if (c.sweep.active()) p.push_back(c.sweep.key);
   for (const auto& d : c.dists) p.push_back(d.path);
   return p;
 }
@@ -165,7 +179,7 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
     if (c.walking) {
       run_walk_sample(c, index, values, row);
       if (row.values.size() != c.dists.size()) row.values.resize(c.dists.size(), std::nan(""));
-      return row;
+      return row;  // (walking campaigns have no sweep)
     }
     Scenario sc = sample_scenario(c, index, &values);
     sc.sim.record = false;  // a sample keeps its metrics (streamed), not its trajectory
@@ -181,7 +195,8 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
   } catch (const std::exception& e) {
     fail_all("error", e.what());
   }
-  if (row.values.size() != c.dists.size()) row.values.resize(c.dists.size(), std::nan(""));
+  const std::size_t nvalues = value_paths(c).size();
+  if (row.values.size() != nvalues) row.values.resize(nvalues, std::nan(""));
   return row;
 }
 

@@ -101,6 +101,7 @@ void clear_campaign_outputs(const std::filesystem::path& dir) {
   for (const MetricSetKind kind : {MetricSetKind::SingleStep, MetricSetKind::Walking})
     for (const std::string& name : metric_set(kind).names)  // the figures' names (campaign_figures.cpp)
       for (const char* ext : {".png", ".svg", ".gp"}) files.push_back(dir / "figures" / (figure_stem(name) + ext));
+  for (const char* f : {"fragility.dat", "fragility.gp", "fragility.png"}) files.push_back(dir / "figures" / f);
   for (const auto& f : files) {
     std::error_code ec;
     fs::remove(f, ec);
@@ -179,8 +180,11 @@ nlohmann::ordered_json finish_campaign_dir(const std::filesystem::path& dir, con
                                            std::size_t controller_count) {
   const auto partial = dir / kPartialSamplesFile, samples = dir / kSamplesFile;
   const auto statistics = summary_statistics_csv(partial);
+  nlohmann::ordered_json sweep;
+  if (meta.sweep.active()) sweep = sweep_statistics_csv(partial, meta.sweep);
   if (::rename(partial.c_str(), samples.c_str()) != 0) throw io::OutputError(samples, "cannot rename the finished rows into place", errno);
-  const auto summary = campaign_summary_json(meta, controller_count, statistics);
+  auto summary = campaign_summary_json(meta, controller_count, statistics);
+  if (meta.sweep.active()) summary["sweep"] = sweep;
   io::write_file_atomic(dir / kSummaryFile, io::json_text(summary) + "\n");
   return summary;
 }
@@ -193,9 +197,11 @@ CampaignMeta campaign_meta(const Campaign& c, const std::string& file, const std
   meta.runs = runs;
   meta.seed = c.seed;
   meta.shard = shard.text();
-  meta.samples_total = shard.size(runs);
+  meta.samples_total = shard.size(sample_count(c, runs));
   meta.value_paths = value_paths(c);
+  if (c.sweep.active()) meta.value_distributions.push_back(fmt::format("sweep of {} values", c.sweep.values.size()));
   for (const auto& d : c.dists) meta.value_distributions.push_back(d.describe());
+  meta.sweep = c.sweep;
   return meta;
 }
 

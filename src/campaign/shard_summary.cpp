@@ -40,6 +40,19 @@ ShardSummary shard_summary_from_json(const std::string& text, const std::string&
       s.value_distributions.push_back(text_of("distribution"));
     }
   }
+  if (j.contains("sweep")) {
+    s.sweep_key = json_string(j, "sweep.key", source);
+    const auto& v = j["sweep"].contains("values") ? j["sweep"]["values"] : nlohmann::ordered_json();
+    if (!v.is_array() || v.empty())
+      throw std::invalid_argument(fmt::format("{}: sweep.values: must be a non-empty list of numbers, got {}", source,
+                                              io::json_text(v, -1).substr(0, 60)));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_number())
+        throw std::invalid_argument(fmt::format("{}: sweep.values[{}]: must be a number, got {}", source, i,
+                                                io::json_text(v[i], -1).substr(0, 60)));
+      s.sweep_values.push_back(v[i].get<double>());
+    }
+  }
   return s;
 }
 

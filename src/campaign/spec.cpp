@@ -74,9 +74,47 @@ bool within_one_edit(const std::string& a, const std::string& b) {
 std::string campaign_key_hint(const std::string& key) {
   std::string low = key;
   for (auto& ch : low) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  for (const char* known : {"runs", "seed"})
+  for (const char* known : {"runs", "seed", "sweep"})
     if (within_one_edit(low, known)) return fmt::format(" (did you mean '{}'?)", known);
   return "";
+}
+
+// campaign.sweep: {key: PATH, values: [v0, v1, ...]}: the key a path, the values
+// 1..kMaxSweepValues distinct finite numbers (each checked by the scenario's schema later).
+void parse_sweep(const YAML::Node& n, Sweep& out, std::vector<std::string>& pr) {
+  if (!n.IsMap()) {
+    pr.push_back("campaign.sweep: must be a map {key: PATH, values: [...]}, got " + node_text(n));
+    return;
+  }
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string k = it->first.IsScalar() ? it->first.Scalar() : node_text(it->first);
+    if (k != "key" && k != "values")
+      pr.push_back(fmt::format("campaign.sweep.{}: unknown key (expected key, values), got {}", k, node_text(it->second)));
+  }
+  const YAML::Node key = n["key"], values = n["values"];
+  if (!key || !key.IsScalar() || key.Scalar().empty())
+    pr.push_back("campaign.sweep.key: required, the path of a number of the scenario (e.g. sensing.delay_s), got " +
+                 node_text(key));
+  else
+    out.key = key.Scalar();
+  if (!values || !values.IsSequence() || values.size() < 1 || values.size() > kMaxSweepValues) {
+    pr.push_back(fmt::format("campaign.sweep.values: required, a list of 1..{} numbers, got {}", kMaxSweepValues,
+                             node_text(values)));
+    return;
+  }
+  std::vector<double> v;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    double x = 0.0;
+    if (!values[i].IsScalar() || !io::yaml::is_plain_scalar(values[i]) || !io::yaml::parse_number(values[i].Scalar(), x) ||
+        !std::isfinite(x)) {
+      pr.push_back(fmt::format("campaign.sweep.values[{}]: must be a finite number, got {}", i, node_text(values[i])));
+      continue;
+    }
+    if (std::find(v.begin(), v.end(), x) != v.end())
+      pr.push_back(fmt::format("campaign.sweep.values[{}]: duplicate value {}", i, node_text(values[i])));
+    v.push_back(x);
+  }
+  out.values = v;
 }
 
 }  // namespace
@@ -89,6 +127,10 @@ std::string campaign_schema_markdown() {
        "samples of the campaign (`biped mc --runs` overrides it)"},
       {"seed", "integer", "", "(required)", "0..2^64-1, digits only",
        "sample k's draws come from a generator seeded from (seed, k) alone"},
+      {"sweep", "{key: PATH, values: [...]}", "", "none",
+       fmt::format("a number's path (a list's: every element) and 1..{} distinct finite values", kMaxSweepValues),
+       "the campaign's robots at each value (common random numbers): runs x values samples, per-value success, "
+       "margins and the fragility curve (docs/MONTE_CARLO.md, Sweeps)"},
   };
   const std::vector<schema::KeyDoc> dists = {
       {"uniform", "[a, b]", "the key's", "", "two finite numbers, a <= b (a == b: the constant a)", "uniform on [a, b)"},
@@ -132,9 +174,11 @@ Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source) {
         if (!parse_u64(it->second, c.seed))
           pr.push_back("campaign.seed: must be an integer in 0..18446744073709551615 (digits only), got " +
                        node_text(it->second));
+      } else if (k == "sweep") {
+        parse_sweep(it->second, c.sweep, pr);
       } else {
-        pr.push_back(fmt::format("campaign.{}: unknown key{} (expected runs, seed), got {}", k, campaign_key_hint(k),
-                                 node_text(it->second)));
+        pr.push_back(fmt::format("campaign.{}: unknown key{} (expected runs, seed, sweep), got {}", k,
+                                 campaign_key_hint(k), node_text(it->second)));
       }
     }
   }
@@ -158,6 +202,7 @@ Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     pr.push_back(std::string("sample 0: ") + e.what());
   }
+  if (pr.empty() && c.sweep.active()) detail::check_sweep(c, pr);
   if (!pr.empty()) throw CampaignError(source, pr);
   return c;
 }

@@ -169,6 +169,49 @@ void describe(Visitor& v, SimOptions& s) {
          s.stop_on_contact_violation);
 }
 
+void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed) {
+  v.numbers({"counts_per_rev", "1/rev", "encoder counts per revolution, q0..q4: q_m = delta round(q / delta), delta = "
+                                        "2 pi / counts (0 = exact)"},
+            s.counts_per_rev.data(), 5, true, at_least(0.0, 1e12));
+  v.numbers({"q_noise_std_rad", "rad", "standard deviation of the white noise on each measured q (one draw per sample)"},
+            s.q_noise_std_rad.data(), 5, true, at_least(0.0, 10.0));
+  v.numbers({"dq_noise_std_radps", "rad/s", "standard deviation of the white noise on each measured dq"},
+            s.dq_noise_std_radps.data(), 5, true, at_least(0.0, 1000.0));
+  enumeration(v, {"dq_source", "",
+                  "measured: dq from a velocity sensor (delayed, noisy); difference: the backward difference of the "
+                  "measured q through a first-order low-pass (dq_cutoff_hz)"},
+              s.dq_source, {to_string(VelocitySource::Measured), to_string(VelocitySource::Difference)});
+  Range cutoff = above(0.0);
+  cutoff.allow_inf = true;
+  cutoff.note = " (.inf: the raw difference)";
+  v.number({"dq_cutoff_hz", "Hz", "difference: cut-off f_c of y_k = y_k-1 + (1 - exp(-2 pi f_c h)) (dq_raw - y_k-1)"},
+           s.dq_cutoff_hz, cutoff);
+  v.number({"delay_s", "s", "pure delay of every measured signal, a whole multiple of sim.dt_s (the sensors report "
+                            "the initial state before it)"},
+           s.delay_s, at_least(0.0, 1.0));
+  v.u64({"seed", "", "seed of every noise stream (sensing and actuation; a campaign sample derives its own from it, "
+                     "the campaign seed and the sample's index)"},
+        seed);
+}
+
+void describe(Visitor& v, ActuationOptions& a) {
+  Range rate = above(0.0);
+  rate.allow_inf = true;
+  rate.note = " (use .inf for none)";
+  v.numbers({"rate_limit_Nmps", "N m/s", "torque rate limit per joint q1..q4: |u_k - u_k-1| <= r dt_s"},
+            a.rate_limit_Nmps.data(), 4, true, rate);
+  v.numbers({"time_constant_s", "s", "first-order motor T dtau/dt = u - tau per joint, solved exactly over the "
+                                     "sample (0 = ideal; cut-off 1 / (2 pi T))"},
+            a.time_constant_s.data(), 4, true, at_least(0.0, 10.0));
+  v.numbers({"coulomb_Nm", "N m", "Coulomb joint friction -F_c sign(dq) on q1..q4 (the plant's, any mode)"},
+            a.coulomb_Nm.data(), 4, true, at_least(0.0, 1000.0));
+  v.numbers({"viscous_Nms", "N m s/rad", "viscous joint friction -b dq on q1..q4 (the plant's, any mode)"},
+            a.viscous_Nms.data(), 4, true, at_least(0.0, 1000.0));
+  v.numbers({"torque_noise_std_Nm", "N m", "standard deviation of the white noise added to each command (one draw "
+                                           "per sample)"},
+            a.torque_noise_std_Nm.data(), 4, true, at_least(0.0, 1000.0));
+}
+
 void describe(Visitor& v, WalkOptions& o) {
   v.integer({"steps", "", "number of steps"}, o.max_steps, 1, kMaxWalkStepCount);
   v.number({"max_time_s", "s", "the walk ends (status time_limit) at this time"}, o.max_time_s, above(0.0));
@@ -227,6 +270,15 @@ void describe(Visitor& v, Scenario& sc) {
     i.numbers({"dq_offset", "rad/s", "dq(0) = dq_d(0) + dq_offset"}, sc.initial_dq_offset.data(), 5, false, finite());
   });
   v.section({"sim", "", "integration, duration, limits, contact"}, [&](Visitor& s) { describe(s, sc.sim); });
+  // Written out only when set, so the resolved dump of an exact-sensing run is what it always was.
+  v.section({"sensing", "",
+             "what the controller sees: encoders, noise, velocity estimate, delay (sampled mode; docs/MODEL.md §7)",
+             sc.sim.sensing.active() || sc.sim.noise_seed != SimOptions{}.noise_seed},
+            [&](Visitor& s) { describe(s, sc.sim.sensing, sc.sim.noise_seed); });
+  v.section({"actuation", "",
+             "what the motors deliver: rate limit, bandwidth, joint friction, torque noise (docs/MODEL.md §7)",
+             sc.sim.actuation.active()},
+            [&](Visitor& a) { describe(a, sc.sim.actuation); });
   v.integer({"trials", "", "repetitions of the step, each controller keeping its adaptive state"}, sc.trials, 1,
             kMaxTrials);
   v.controllers({"controllers", "", "the controllers, each run on the same plant (default: the paper's three)"},

@@ -60,6 +60,8 @@ std::vector<std::string> SimOptions::problems(const std::string& prefix) const {
                                 torque_limit[l]));
   if (!std::isfinite(contact.mu) || !(contact.mu > 0.0))
     out.push_back(fmt::format("{}contact.mu: must be > 0, got {}", prefix, contact.mu));
+  const auto sp = sensing_problems(sensing, actuation, dt_s, mode == SimMode::Sampled, integrator == Integrator::Rk4);
+  out.insert(out.end(), sp.begin(), sp.end());
   for (int i = 0; i < 5; ++i)
     if (!(limits.lower[i] < limits.upper[i]))
       out.push_back(fmt::format("{}limits[{}]: need lower < upper, got [{}, {}]", prefix, i, limits.lower[i],
@@ -139,6 +141,12 @@ ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOpti
     ev_.ref = &table_->start(0);
   }
   if (opt_.integrator != Integrator::Rk4) make_adaptive();
+  if (opt_.sensing.active()) sensors_.emplace(opt_.sensing, opt_.dt_s, opt_.noise_seed);
+  ActuationOptions motors = opt_.actuation;  // friction is the plant's (friction_); the rest the motors'
+  motors.coulomb_Nm.setZero();
+  motors.viscous_Nms.setZero();
+  if (motors.active()) actuators_.emplace(motors, opt_.dt_s, opt_.noise_seed);
+  friction_ = opt_.actuation.friction();
 }
 
 const ClosedLoopStepper::PlantTerms& ClosedLoopStepper::plant_at(double t) {
@@ -172,6 +180,8 @@ RunStatus ClosedLoopStepper::restart(const InitialState& x0, double plant_time, 
   adaptive_started_ = false;  // the adaptive integrator's solution starts again here
   q_ = x0.q;
   dq_ = x0.dq;
+  if (sensors_) sensors_->reset(x0.q, x0.dq);
+  if (actuators_) actuators_->reset();
   return check(plant_time, q_, dq_, x_, trig_, why);
 }
 
@@ -199,6 +209,11 @@ void ClosedLoopStepper::evaluate_at(double t_ref, const GaitSample& ref, const T
   const SpdFactor true_mass(ev.truth.H);  // independent of the controller: overlaps its compute
   const ControlContext ctx{t_ref, &q, &dq, &ref, &ev.nominal};
   s_.controller->compute(ctx, x, ev.control, dx);
+  saturate(ev);
+  ev.ddq = true_acceleration(true_mass, ev.truth, joint_torque(ev.control.tau_q, dq), pt.disturbance);
+}
+
+void ClosedLoopStepper::saturate(StepEvaluation& ev) const {
   ev.saturated = 0;
   for (int l = 0; l < 4; ++l) {
     const double lim = opt_.torque_limit[l];
@@ -208,13 +223,41 @@ void ClosedLoopStepper::evaluate_at(double t_ref, const GaitSample& ref, const T
       ev.saturated |= 1u << l;
     }
   }
-  ev.ddq = true_acceleration(true_mass, ev.truth, ev.control.tau_q, pt.disturbance);
+}
+
+Vec5 ClosedLoopStepper::joint_torque(const Vec5& tau, const Vec5& dq) const {
+  if (!friction_) return tau;
+  return tau + friction_torque(opt_.actuation, dq);
+}
+
+// The controller at the sensors' (q, dq) with its nominal model there; the
+// motors' torque at the sample's start and the true robot's acceleration under
+// it at the true state (sim/sensing.hpp).
+void ClosedLoopStepper::evaluate_sensed(double t_ref, const GaitSample& ref) {
+  const double t = t0_ + t_ref;
+  ev_.t = t;
+  ev_.ref = &ref;
+  const PlantTerms& pt = plant_at(t);
+  q_m_ = q_;
+  dq_m_ = dq_;
+  if (sensors_) sensors_->measure(q_, dq_, q_m_, dq_m_);
+  dynamics(pt, Trig::of(absolute_of(q_m_)), dq_m_, ev2_, true);  // the nominal model where the controller thinks it is
+  ev_.nominal = ev2_.nominal;
+  dynamics(pt, ev_.trig, dq_, ev_, false);  // the true robot where it is
+  const ControlContext ctx{t_ref, &q_m_, &dq_m_, &ref, &ev_.nominal};
+  s_.controller->compute(ctx, x_, ev_.control, k1_);
+  saturate(ev_);
+  if (actuators_) {
+    actuators_->command(ev_.control.tau_q);
+    ev_.control.tau_q = actuators_->torque_at(0.0);  // what the motors deliver at t_k (the recorded torque)
+  }
+  ev_.ddq = true_acceleration(SpdFactor(ev_.truth.H), ev_.truth, joint_torque(ev_.control.tau_q, dq_), pt.disturbance);
 }
 
 Vec5 ClosedLoopStepper::held_acceleration(double t, const Trig& trig, const Vec5& dq, const Vec5& tau) {
   const PlantTerms& pt = plant_at(t);
   dynamics(pt, trig, dq, ev2_, false);  // the held torque needs no nominal model
-  return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, tau, pt.disturbance);
+  return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, joint_torque(tau, dq), pt.disturbance);
 }
 
 Vec5 ClosedLoopStepper::derivative(double t_ref, const Vec5& q, const Vec5& dq, std::span<const double> x,
@@ -232,7 +275,8 @@ void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
   const double t = t_ref_;
   const GaitSample& ref = table_ && on_grid_ ? table_->start(n_) : source_at(t, q_, dq_, ref1_);
-  evaluate_at(t, ref, ev_.trig, q_, dq_, x_, ev_, k1_);
+  if (sensors_ || actuators_) evaluate_sensed(t, ref);
+  else evaluate_at(t, ref, ev_.trig, q_, dq_, x_, ev_, k1_);
   ev_.inertial = plant_at(t0_ + t).inertial;  // for ground_reaction()
 }
 
@@ -260,26 +304,38 @@ void ClosedLoopStepper::continuous_step(double h, double t_end, const RefAt& ref
 // Zero-order hold of tau over the sample; plant RK4 with substeps; the
 // adaptation by one forward-Euler step of the sample.
 void ClosedLoopStepper::sampled_step(double h) {
+  if (actuators_) {  // the motors' torque at each stage's time since the sample's start
+    const Actuators& m = *actuators_;
+    const double t_k = t0_ + t_ref_;
+    return sampled_step_with(h, [&m, t_k](double t) { return m.torque_at(t - t_k); });
+  }
   const Vec5 tau = ev_.control.tau_q;
+  sampled_step_with(h, [&tau](double) -> const Vec5& { return tau; });
+}
+
+// tau_at(t): the plant's torque at plant time t inside the sample.
+template <typename TauAt>
+void ClosedLoopStepper::sampled_step_with(double h, const TauAt& tau_at) {
   const double hs = h / opt_.substeps;
   const double t = t0_ + t_ref_;
   struct Rhs {
-    Rhs(ClosedLoopStepper& s, const Vec5& u, double tm, double te) : st(s), tau(u), t_mid(tm), t_end(te) {}
+    Rhs(ClosedLoopStepper& s, const TauAt& u, double tm, double te) : st(s), tau_at(u), t_mid(tm), t_end(te) {}
     ClosedLoopStepper& st;
-    const Vec5& tau;
+    const TauAt& tau_at;
     double t_mid, t_end;
     Trig trig[3];
     void position(int k, const Vec5& q) { trig[k - 2] = Trig::of(absolute_of(q)); }
     Vec5 stage(int k, const Vec5&, const Vec5& v, std::span<const double>, std::span<double>) {
-      return st.held_acceleration(k == 4 ? t_end : t_mid, trig[k - 2], v, tau);
+      const double ts = k == 4 ? t_end : t_mid;
+      return st.held_acceleration(ts, trig[k - 2], v, tau_at(ts));
     }
   };
   q_try_ = q_;
   dq_try_ = dq_;
   for (int k = 0; k < opt_.substeps; ++k) {
     const double ts = t + k * hs;
-    const Vec5 a1 = held_acceleration(ts, Trig::of(absolute_of(q_try_)), dq_try_, tau);
-    Rhs rhs(*this, tau, ts + 0.5 * hs, ts + hs);
+    const Vec5 a1 = held_acceleration(ts, Trig::of(absolute_of(q_try_)), dq_try_, tau_at(ts));
+    Rhs rhs(*this, tau_at, ts + 0.5 * hs, ts + hs);
     rk4_step(rhs, hs, q_try_, dq_try_, a1, {}, {}, work_, q_try_, dq_try_, {});
   }
   for (int i = 0; i < nx_; ++i) x_try_[i] = x_[i] + h * k1_[i];  // adaptation: forward Euler per sample

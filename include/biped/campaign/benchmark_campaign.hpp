@@ -18,13 +18,16 @@ struct CampaignBenchmarkRow {
   std::uint64_t runs = 0, seed = 0, completed = 0, successes = 0;
   double success_fraction = 0, wilson_lo = 0, wilson_hi = 1;
   nlohmann::ordered_json metrics;  // summary.json's statistics.controllers.<c>.metrics
+  // A sweep's (summary.json's sweep): the key, and this controller's margin, first failing value and per-value rows.
+  std::string sweep_key;
+  nlohmann::ordered_json sweep;  // sweep.controllers.<c>; null without a sweep
 };
 
 // The rows of a campaign summary.json (campaign_summary_json); samples_dir: where it is.
 std::vector<CampaignBenchmarkRow> campaign_benchmark_rows(const nlohmann::ordered_json& summary,
                                                           const std::string& scenario, const std::string& file,
                                                           const std::string& samples_dir);
-// One table per metric set present (single step, walking).
+// One table per metric set present (single step, walking), then the sweeps' robustness margins.
 std::string campaign_benchmark_markdown(const std::vector<CampaignBenchmarkRow>& rows);
 nlohmann::ordered_json campaign_benchmark_json(const std::vector<CampaignBenchmarkRow>& rows);  // an array
 // DIR/campaign_success.dat, .gp and .png: each row's success fraction with its

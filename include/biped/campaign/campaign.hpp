@@ -26,6 +26,18 @@
 
 namespace biped::campaign {
 
+// A sweep (`campaign.sweep: {key, values}`, src/campaign/sweep.cpp): the
+// campaign's robots at each value of one number of the scenario. Sample i is
+// robot k = i / V (its draws and noise streams those of sample k of the campaign
+// without the sweep: common random numbers across the values) at value
+// values[i % V]; a sweep of `runs` robots has runs * V samples.
+struct Sweep {
+  std::string key;  // a number's path (sensing.delay_s), or a list's: every element set (sensing.counts_per_rev)
+  std::vector<double> values;  // in the order of the file: the mildest first (the margin walks them in order)
+  bool active() const { return !values.empty(); }
+};
+inline constexpr std::size_t kMaxSweepValues = 100;
+
 // A campaign samples a single-step scenario or, when the tree is a walking
 // scenario (scenario/walk_scenario.hpp), a walk: each sample walks every
 // controller on the same sampled robot.
@@ -39,6 +51,7 @@ struct Campaign {
   std::uint64_t runs = 100;
   std::uint64_t seed = 1;
   std::vector<std::string> controllers;  // names, from sample 0
+  Sweep sweep;
   const MetricSet& metrics() const { return metric_set(walking ? MetricSetKind::Walking : MetricSetKind::SingleStep); }
 };
 
@@ -223,7 +236,31 @@ struct SamplesTable {
 // The whole file in memory (tests and small files; campaigns stream).
 SamplesTable read_samples_csv(const std::filesystem::path& path);
 
+// samples.csv's value columns: the sweep's key (when there is one), then each distribution's path.
 std::vector<std::string> value_paths(const Campaign& c);
+// The samples of a campaign of `runs` robots: runs, times the sweep's values.
+std::uint64_t sample_count(const Campaign& c, std::uint64_t runs);
+// Sets the sweep's key to value in the scenario described by body ("" when set,
+// else the problem): a number, or every element of a list of numbers.
+std::string set_sweep_value(const schema::Body& body, const std::string& key, double value);
+// Per sweep value (samples.csv's first value column) and controller: runs,
+// completed runs, successes, the success rate with its Wilson 95% interval and the p50/p95 of
+// every metric over the completed runs, in the file's order of the values
+// (the mildest first); per controller the robustness margin (the last value v
+// of that order such that the success rate is >= 95% at v and at every value
+// before it; null when the first value fails), with its interval, the first
+// failing value, and the same margin on the Wilson lower bound.
+nlohmann::ordered_json sweep_statistics_csv(const std::filesystem::path& samples_csv, const Sweep& sweep);
+inline constexpr double kMarginSuccess = 0.95;
+// The sweep's text table (biped mc): per controller and value the success rate,
+// its interval and the p50 / p95 of the worst joint's max |e|; the margin.
+std::string sweep_table_text(const nlohmann::ordered_json& sweep);
+// One controller's margin in words ("0.002 (97.0% [93.2, 98.7]), first below at 0.003").
+std::string margin_text(const nlohmann::ordered_json& controller_sweep);
+namespace detail {
+// The sweep's checks once the base is parsed (campaign_from_yaml): "campaign.sweep...: ..." into pr.
+void check_sweep(const Campaign& c, std::vector<std::string>& pr);
+}  // namespace detail
 
 // SHA-256 of a file's bytes, lower-case hex (what sha256sum prints). Throws
 // std::invalid_argument when the file cannot be read.
@@ -245,6 +282,7 @@ struct CampaignMeta {
   std::string engine = "one_robot";
   double wall_time_s = 0.0;  // over every session of a resumed campaign
   std::vector<std::string> value_paths, value_distributions;  // path and describe(), in order
+  Sweep sweep;  // summary.json's `sweep` (sweep_statistics_csv) when active
 };
 // {"campaign": {...meta, runs_per_s ...}, "build": io::build_info(), "statistics": statistics}
 nlohmann::ordered_json campaign_summary_json(const CampaignMeta& meta, std::size_t controller_count,

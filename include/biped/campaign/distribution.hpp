@@ -1,10 +1,8 @@
 #pragma once
 // Distributions in campaign files (docs/MONTE_CARLO.md): any numeric scalar of a
 // scenario file may instead be `{uniform: [a, b]}` or `{normal: {mean: m, std: s}}`.
-// Draws are portable: std::mt19937_64 (fully specified by the standard) seeded
-// from a splitmix64 of (campaign seed, sample index), a uniform from its top 53
-// bits and a Box-Muller normal -- no std:: distributions, whose output differs
-// between standard libraries.
+// Draws are portable: sample k's come from numerics::StreamRng(campaign seed, k)
+// (numerics/random.hpp).
 #include <cstdint>
 #include <random>
 #include <stdexcept>
@@ -13,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "biped/io/yaml_read.hpp"
+#include "biped/numerics/random.hpp"
 
 namespace biped::campaign {
 
@@ -23,21 +22,10 @@ class CampaignError : public io::ScenarioError {
   CampaignError(std::string source, std::vector<std::string> problems);
 };
 
-std::uint64_t splitmix64(std::uint64_t& state);
+using numerics::splitmix64;
 
 // The generator of one sample: a function of (seed, index) alone.
-class SampleRng {
- public:
-  SampleRng(std::uint64_t seed, std::uint64_t index);
-  double uniform01();                      // [0, 1), 53 bits
-  double uniform(double a, double b);      // [a, b); a when a == b
-  double normal(double mean, double std);  // Box-Muller
-
- private:
-  std::mt19937_64 gen_;
-  bool have_spare_ = false;
-  double spare_ = 0.0;
-};
+using SampleRng = numerics::StreamRng;
 
 enum class DistKind { Uniform, Normal };
 

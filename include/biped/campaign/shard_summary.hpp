@@ -1,7 +1,7 @@
 #pragma once
 // What `biped mc-merge` reads from a shard's summary.json: the campaign's status,
-// shard, file (name, path, content hash), runs, seed, wall time and
-// distributions. Strict and bounded like every input (a regular file of at most
+// shard, file (name, path, content hash), runs, seed, wall time,
+// distributions and sweep. Strict and bounded like every input (a regular file of at most
 // 1 MiB): a missing key or one of the wrong type is an error naming the file,
 // the key and the value, never a JSON library exception.
 #include <cstdint>
@@ -16,6 +16,8 @@ struct ShardSummary {
   std::uint64_t runs = 0, seed = 0;
   double wall_time_s = 0.0;
   std::vector<std::string> value_paths, value_distributions;  // campaign.distributions[i].path / .distribution
+  std::string sweep_key;             // sweep.key and sweep.values (campaign.hpp, Sweep) when the campaign swept
+  std::vector<double> sweep_values;
 };
 
 // Throws std::invalid_argument: "SOURCE: campaign.runs: must be an unsigned integer, got \"x\"".

@@ -16,6 +16,8 @@ void describe(Visitor& v, UncertaintyLaw& u);
 void describe(Visitor& v, GaitParams& g);       // the clock gait
 void describe(Visitor& v, PhaseGaitParams& g);  // the phase gait
 void describe(Visitor& v, SimOptions& s);
+void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed);  // with the noise streams' seed
+void describe(Visitor& v, ActuationOptions& a);
 void describe(Visitor& v, WalkOptions& w);
 // The whole single-step scenario, top level.
 void describe(Visitor& v, Scenario& sc);

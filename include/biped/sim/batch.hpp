@@ -11,7 +11,8 @@
 // What a batch runs: continuous mode on the clock reference's table with RK4,
 // every controller kind whose lane_law() is not None; the metrics a campaign
 // row keeps. Anything else (sampled mode, the adaptive integrator, walking, a
-// reference source, a warm start, stop_on_contact_violation) is simulate()'s:
+// reference source, a warm start, stop_on_contact_violation, sensors, motors
+// and joint friction: sim/sensing.hpp) is simulate()'s:
 // batch_supports() says which.
 #include <span>
 #include <string>

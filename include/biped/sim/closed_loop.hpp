@@ -31,6 +31,7 @@
 #include "biped/sim/metrics.hpp"
 #include "biped/sim/reference_source.hpp"
 #include "biped/sim/reference_table.hpp"
+#include "biped/sim/sensing.hpp"
 #include "biped/sim/trajectory.hpp"
 
 namespace biped {
@@ -75,6 +76,11 @@ struct SimOptions {
   // stop_on_contact_violation the run also ends there with status ContactLost.
   ContactLimits contact{};
   bool stop_on_contact_violation = false;
+  // Sensors and actuators (sim/sensing.hpp; the scenario's `sensing:` and
+  // `actuation:` sections): off by default. Their noise streams come from noise_seed.
+  SensingOptions sensing{};
+  ActuationOptions actuation{};
+  std::uint64_t noise_seed = 1;
   // Stop token, read once per integration step: once true, simulate() throws
   // StopRequested (a caller abandoning a long run: the Python package's Ctrl-C).
   const std::atomic<bool>* stop = nullptr;

@@ -169,6 +169,12 @@ class ClosedLoopStepper {
                    std::span<const double> x, StepEvaluation& ev, std::span<double> dx);
   // The true acceleration under the held torque tau at plant time t.
   Vec5 held_acceleration(double t, const Trig& trig, const Vec5& dq, const Vec5& tau);
+  // The torque limits on ev.control.tau_q (ev.saturated says which were clipped).
+  void saturate(StepEvaluation& ev) const;
+  // The torque on the joints: tau plus the joint friction at dq (sim/sensing.hpp), when there is one.
+  Vec5 joint_torque(const Vec5& tau, const Vec5& dq) const;
+  // evaluate() with sensors or motors: the controller at the measured state (sim/sensing.hpp).
+  void evaluate_sensed(double t_ref, const GaitSample& ref);
   const GaitSample& source_at(double t_ref, const Vec5& q, const Vec5& dq, GaitSample& buffer) {
     source_->at(t_ref, q, dq, buffer);
     return buffer;
@@ -176,6 +182,8 @@ class ClosedLoopStepper {
   template <typename RefAt>
   void continuous_step(double h, double t_end, const RefAt& ref);
   void sampled_step(double h);
+  template <typename TauAt>
+  void sampled_step_with(double h, const TauAt& tau_at);
   RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
                   std::string& why) const;
   // The adaptive integrator's path (src/sim/stepper_adaptive.cpp).
@@ -220,6 +228,11 @@ class ClosedLoopStepper {
   double event_t_ = std::numeric_limits<double>::quiet_NaN();
   const Event* event_ = nullptr;
   bool trial_at_event_ = false;
+  // Sensors and motors (sim/sensing.hpp): present when set; the measured state of the last evaluate().
+  std::optional<Sensors> sensors_;
+  std::optional<Actuators> actuators_;
+  bool friction_ = false;
+  Vec5 q_m_ = Vec5::Zero(), dq_m_ = Vec5::Zero();
 };
 
 }  // namespace biped
