@@ -153,7 +153,10 @@ TEST(SensingCli, SweepHasPerValueStatisticsMarginsAndAFragilityCurve) {
   EXPECT_EQ(field(lines[4], 2), field(lines[5], 2));
   EXPECT_EQ(field(lines[4], 2), field(lines[6], 2));
   EXPECT_NE(field(lines[1], 2), field(lines[4], 2));
-  if (biped::io::gnuplot::available()) EXPECT_TRUE(fs::exists(d / "o" / "figures" / "fragility.png"));
+  if (biped::io::gnuplot::available()) {
+    EXPECT_TRUE(fs::exists(d / "o" / "figures" / "fragility.png"));
+    EXPECT_TRUE(fs::exists(d / "o" / "figures" / "max_abs_error_0.png"));  // beside the box plots
+  }
   EXPECT_TRUE(fs::exists(d / "o" / "figures" / "fragility.gp") || !biped::io::gnuplot::available());
   // mc-merge of a sweep's shards gives the same rows and the same sweep block.
   ASSERT_EQ(run_cli({"mc", (d / "sweep.yaml").string(), "--no-plots", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);

@@ -87,7 +87,8 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
     return out;
   }
   const fs::path fig = dir / "figures";
-  io::record_outputs(dir, {"figures/fragility.dat", "figures/fragility.gp", "figures/fragility.png"}, "figures/");
+  // Added to the box plots' set (render_campaign_figures), not replacing it.
+  io::record_outputs(dir, {"figures/fragility.dat", "figures/fragility.gp", "figures/fragility.png"}, "");
   io::prepare_output_dir(fig);
   // fragility.dat: the swept value, then per controller the success rate and its Wilson interval.
   const auto& ctrls = sweep["controllers"];
@@ -112,7 +113,7 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
   const std::string key = sweep["key"].get<std::string>();
   std::string gp = fmt::format(
       "# Fragility curve: success rate (completed, contact valid) against {} per controller, Wilson 95% intervals.\n"
-      "set terminal pngcairo size 900,600 noenhanced\nset output 'fragility.png'\nset grid\nset key bottom left\n"
+      "set terminal pngcairo size 1000,600 noenhanced\nset output 'fragility.png'\nset grid\nset key outside right\n"
       "set title {}\nset xlabel {}\nset ylabel 'success rate'\nset yrange [-0.02:1.02]\n"
       "set arrow from graph 0, first {} to graph 1, first {} nohead dashtype 2\n{}plot ",
       key, io::gnuplot::quote(fmt::format("Fragility: success against {}", key)), io::gnuplot::quote(key),
@@ -120,8 +121,9 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
   std::size_t k = 0;
   for (const auto& [name, e] : ctrls.items()) {
     const std::size_t col = 2 + 3 * k;
-    gp += fmt::format("{}'fragility.dat' using 1:{}:{}:{} with yerrorlines title {}", k ? ", " : "", col, col + 1,
-                      col + 2, io::gnuplot::quote(name));
+    // A dash pattern and a point type per controller: lines that coincide stay visible.
+    gp += fmt::format("{}'fragility.dat' using 1:{}:{}:{} with yerrorlines lw 2 dt {} pt {} title {}", k ? ", " : "",
+                      col, col + 1, col + 2, k % 5 + 1, k % 13 + 1, io::gnuplot::quote(name));
     ++k;
   }
   gp += "\n";
