@@ -167,6 +167,19 @@ TEST(SensingCli, SweepHasPerValueStatisticsMarginsAndAFragilityCurve) {
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "m" / "summary.json"))["sweep"], sw);
 }
 
+TEST(SensingCli, CompareTakesASweepsMargins) {
+  const fs::path d = fresh_test_dir("sensing-cli");
+  write(d / "sweep.yaml", kSweep);
+  const auto r = run_cli({"compare", (d / "sweep.yaml").string(), "--no-plots", "--out", (d / "c").string()});
+  ASSERT_EQ(r.code == 0 || r.code == 1, true) << r.err;  // 1: some sample failed (the campaign's data)
+  const std::string md = slurp(d / "c" / "benchmark.md");
+  EXPECT_NE(md.find("| sweep | smc | `sensing.delay_s` |"), std::string::npos) << md;
+  const auto j = nlohmann::json::parse(slurp(d / "c" / "benchmark.json"));
+  const auto mc = nlohmann::json::parse(slurp(d / "c" / "sweep_mc" / "summary.json"));
+  for (const auto& row : j["campaign_rows"])
+    EXPECT_EQ(row["sweep"]["margin"], mc["sweep"]["controllers"][row["controller"].get<std::string>()]["margin"]);
+}
+
 TEST(SensingCli, AResumedSweepEqualsAnUninterruptedOne) {
   const fs::path d = fresh_test_dir("sensing-cli");
   write(d / "sweep.yaml", kSweep);

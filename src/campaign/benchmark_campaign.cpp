@@ -93,8 +93,8 @@ std::string campaign_benchmark_markdown(const std::vector<CampaignBenchmarkRow>&
     if (!r.sweep_key.empty())
       margins += fmt::format("| {} | {} | `{}` | {} |\n", r.scenario, r.controller, r.sweep_key, margin_text(r.sweep));
   if (!margins.empty())
-    s += (s.empty() ? "" : "\n") + std::string("| scenario | controller | swept key | robustness margin: largest value "
-                                                 "with >= 95 % success (rate [Wilson 95 %]) |\n|---|---|---|---|\n") +
+    s += (s.empty() ? "" : "\n") + std::string("| scenario | controller | swept key | robustness margin: the last value "
+                                                 "(mildest first) with >= 95 % success (rate [Wilson 95 %]) |\n|---|---|---|---|\n") +
          margins + "\nThe success and metric columns above pool every value of a sweep; its per-value rows are in "
                    "the campaign's summary.json (sweep) and figures/fragility.png.\n";
   if (!s.empty())

@@ -160,7 +160,7 @@ std::string sweep_table_text(const nlohmann::ordered_json& sweep) {
                        e["success_rate"].is_number() ? 100 * e["success_rate"].get<double>() : std::nan(""),
                        100 * w[0].get<double>(), 100 * w[1].get<double>(), p50, p95);
     }
-    s += "  margin (largest value with >= 95% success): " + margin_text(c) + "\n";
+    s += "  margin (the last value, mildest first, with >= 95% success): " + margin_text(c) + "\n";
   }
   return s;
 }
