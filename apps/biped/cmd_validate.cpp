@@ -50,7 +50,11 @@ void validate_file(const std::string& f, const ValidateOpts& o) {
     }
     case FileKind::Campaign: {
       const campaign::Campaign c = campaign::load_campaign_file(f);
-      std::cout << shown << ": ok (" << (c.walking ? "walking " : "") << "campaign, " << c.dists.size() << " distributions)\n";
+      std::cout << shown << ": ok (" << (c.walking ? "walking " : "") << "campaign, " << c.dists.size() << " distributions"
+                << (c.sweep.active() ? ", a sweep of " + c.sweep.key + " over " + std::to_string(c.sweep.values.size()) +
+                                           " values"
+                                     : "")
+                << ")\n";
       if (o.resolved)
         std::cout << "# sample 0\n"
                   << (c.walking ? walk_scenario_to_yaml_text(campaign::sample_walk_scenario(c, 0))
