@@ -1,6 +1,7 @@
 # Where the matched CTC stops equalling the SMC (docs/BENCHMARK.md, "Sensing:
 # fragility curves"): the sample time of the zero-order-hold loop from 0.1 ms to
-# 1 ms (T Kd = 0.25 .. 2.5 for Kd = 2500), exact sensing, every registered kind, 100
+# 1 ms (T Kd = 0.25 .. 2.5 for Kd = 2500), each a whole divisor of the 0.6 s step
+# (0.6 s / 700, / 650, / 630 near 1 ms), exact sensing, every registered kind, 100
 # robots of paper_mc.yaml's uncertainty.
 #   biped mc scenarios/sampling_sweep.yaml --threads 2
 name: sampling_sweep
@@ -8,7 +9,7 @@ description: "every controller against the sample time of the held-torque loop, 
 campaign:
   runs: 100
   seed: 1
-  sweep: {key: sim.dt_s, values: [0.0001, 0.00025, 0.0005, 0.0008, 0.00085, 0.0009, 0.00095, 0.001]}
+  sweep: {key: sim.dt_s, values: [0.0001, 0.00025, 0.0005, 0.00075, 0.0008, 0.000857142857143, 0.000923076923077, 0.000952380952381, 0.001]}
 uncertainty:
   mass_factor:
     - {uniform: [1.5, 2.5]}
