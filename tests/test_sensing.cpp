@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "biped/scenario/scenario_yaml.hpp"
+#include "biped/sim/batch.hpp"
 #include "biped/sim/scenario.hpp"
 #include "biped/sim/sensing.hpp"
 
@@ -229,6 +230,22 @@ TEST(SensingRun, SensingNeedsSampledModeFrictionDoesNot) {
   sc.sim.duration_s = 0.05;
   const auto r = run_scenario(sc);  // continuous mode, friction in every RK4 stage
   EXPECT_TRUE(r.all_completed());
+}
+
+TEST(SensingRun, LanesDeclineSensorsMotorsAndFrictionTheAdaptiveIntegratorIsRefused) {
+  const auto ctrl = Scenario::paper().controllers[1].build();  // the SMC: a lane law
+  SimOptions opt;
+  EXPECT_TRUE(batch_supports(*ctrl, opt));
+  opt.actuation.viscous_Nms = Vec4::Constant(0.1);  // friction works in continuous mode, one robot at a time
+  EXPECT_FALSE(batch_supports(*ctrl, opt));
+  opt = SimOptions{};
+  opt.mode = SimMode::Sampled;
+  opt.integrator = Integrator::CvodeBdf;
+  opt.actuation.time_constant_s = Vec4::Constant(1e-3);
+  const auto pr = opt.problems();
+  ASSERT_FALSE(pr.empty());
+  EXPECT_NE(pr.back().find("actuation: needs sim.mode: sampled with sim.integrator: rk4"), std::string::npos)
+      << pr.back();
 }
 
 }  // namespace
