@@ -119,6 +119,43 @@ void describe(Visitor& v, PhaseGaitParams& g) {
                           g.hip_height_m));
 }
 
+void describe(Visitor& v, BezierGaitParams& g) {
+  v.section({"phase", "", "the phase variable theta = c . q over the relative q0..q4, s = (theta - theta_plus) / "
+                          "(theta_minus - theta_plus)"},
+            [&](Visitor& p) {
+              p.numbers({"c", "", "c0..c4 (c0 != 0: q1..q4 and theta fix the ankle q0)"}, g.phase_c.data(), 5, false,
+                        at_least(-100.0, 100.0));
+              p.number({"theta_plus_rad", "rad", "theta at the start of the step (s = 0)"}, g.theta_plus_rad,
+                       at_least(-10.0, 10.0));
+              p.number({"theta_minus_rad", "rad", "theta at touchdown (s = 1), != theta_plus_rad"}, g.theta_minus_rad,
+                       at_least(-10.0, 10.0));
+              if (p.reading() && std::isfinite(g.phase_c[0]) && !(std::abs(g.phase_c[0]) > 1e-9))
+                p.problem("c", fmt::format("c[0] (the ankle q0's weight) must be nonzero, got {}", g.phase_c[0]));
+              if (p.reading() && !(std::abs(g.theta_minus_rad - g.theta_plus_rad) > 1e-6))
+                p.problem(p.given("theta_minus_rad") ? "theta_minus_rad" : "theta_plus_rad",
+                          fmt::format("need |theta_minus_rad - theta_plus_rad| > 1e-6, got theta_plus_rad = {}, "
+                                      "theta_minus_rad = {}",
+                                      g.theta_plus_rad, g.theta_minus_rad));
+            });
+  v.section({"coefficients", "", "the Bezier coefficients alpha_0..alpha_M of each actuated joint's output h_d(s)"},
+            [&](Visitor& c) {
+              static const char* names[4] = {"q1", "q2", "q3", "q4"};
+              static const char* docs[4] = {"stance knee, M + 1 = 2..21 values", "stance hip, as many as q1",
+                                            "swing hip, as many as q1", "swing knee, as many as q1"};
+              for (int j = 0; j < 4; ++j)
+                c.number_list({names[j], "rad", docs[j]}, g.coefficients[j], 21, at_least(-10.0, 10.0));
+              if (!c.reading()) return;
+              for (int j = 0; j < 4; ++j) {
+                const std::size_t n = g.coefficients[j].size();
+                if (n < 2)
+                  c.problem(names[j], fmt::format("needs 2..21 coefficients (degree 1..20), got {}", n));
+                else if (j > 0 && g.coefficients[0].size() >= 2 && n != g.coefficients[0].size())
+                  c.problem(names[j], fmt::format("needs as many coefficients as q1 ({}), got {}",
+                                                  g.coefficients[0].size(), n));
+              }
+            });
+}
+
 void describe(Visitor& v, SimOptions& s) {
   enumeration(v, {"mode", "", "continuous: the controller inside every RK4 stage; sampled: once per dt_s, held"},
               s.mode, {"continuous", "sampled"});

@@ -52,6 +52,12 @@ void cross_checks(Problems& p, const WalkScenario& sc) {
     } catch (const std::exception& e) {
       io::add_exception_lines(p, e.what(), "invalid phase gait", "gait");
     }
+  } else if (sc.reference == ReferenceKind::Bezier) {
+    try {
+      BezierGait g(sc.bezier_gait);
+    } catch (const std::exception& e) {
+      io::add_exception_lines(p, e.what(), "invalid bezier gait", "gait");
+    }
   } else {
     io::check_clock_gait(p, sc.clock_gait, sc.model, "gait");
   }
@@ -63,7 +69,9 @@ void cross_checks(Problems& p, const WalkScenario& sc) {
 std::vector<std::string> WalkScenario::problems() const {
   std::vector<std::string> out;
   for (auto&& v : {model.problems("model."), uncertainty.problems("uncertainty."),
-                   reference == ReferenceKind::Phase ? phase_gait.problems("gait.") : clock_gait.problems("gait."),
+                   reference == ReferenceKind::Phase   ? phase_gait.problems("gait.")
+                   : reference == ReferenceKind::Clock ? clock_gait.problems("gait.")
+                                                       : bezier_gait.problems("gait."),
                    walk.problems("walk."), walk_bound_problems(walk)})
     out.insert(out.end(), v.begin(), v.end());
   if (controllers.empty()) out.push_back("controllers: at least one controller is required");
@@ -150,10 +158,12 @@ void describe(schema::Visitor& v, WalkScenario& sc) {
   v.section({"gait", "", "the reference the controllers track: a phase gait (the keys below) or a clock gait"},
             [&](schema::Visitor& g) {
               schema::enumeration(g, {"kind", "", "phase: indexed by the hip's progress; clock: by time, with the keys "
-                                                  "of a single-step scenario's gait"},
-                                  sc.reference, {"phase", "clock"});
+                                                  "of a single-step scenario's gait; bezier: virtual constraints, "
+                                                  "Bezier polynomials of a phase variable (biped design writes them)"},
+                                  sc.reference, {"phase", "clock", "bezier"});
               if (sc.reference == ReferenceKind::Phase) schema::describe(g, sc.phase_gait);
-              else schema::describe(g, sc.clock_gait);
+              else if (sc.reference == ReferenceKind::Clock) schema::describe(g, sc.clock_gait);
+              else schema::describe(g, sc.bezier_gait);
             });
   v.section({"initial", "", "the initial state"}, [&](schema::Visitor& i) {
     i.number({"phase_rate_per_s", "1/s", "tau_dot at the start (phase reference)"}, sc.initial_phase_rate_per_s,
@@ -172,7 +182,7 @@ bool is_walking_scenario(const YAML::Node& root) {
     if (key == "walk" || key == "controller" || key == "reference" || key == "clock_gait") return true;
     if (key == "gait" && it->second.IsMap()) {
       const YAML::Node kind = it->second["kind"];
-      if (kind && kind.IsScalar() && kind.Scalar() == "phase") return true;
+      if (kind && kind.IsScalar() && (kind.Scalar() == "phase" || kind.Scalar() == "bezier")) return true;
     }
   }
   return false;
@@ -202,7 +212,8 @@ WalkRig::WalkRig(const WalkScenario& sc, std::size_t controller_index)
       controller(sc.controllers.at(controller_index).build()),
       reference(sc.reference) {
   if (sc.reference == ReferenceKind::Phase) phase.emplace(sc.phase_gait, sc.model);
-  else clock.emplace(sc.clock_gait, sc.model);
+  else if (sc.reference == ReferenceKind::Clock) clock.emplace(sc.clock_gait, sc.model);
+  else bezier.emplace(sc.bezier_gait);
 }
 
 WalkSetup WalkRig::setup() const {
@@ -213,6 +224,7 @@ WalkSetup WalkRig::setup() const {
   s.reference = reference;
   s.phase = phase ? &*phase : nullptr;
   s.clock = clock ? &*clock : nullptr;
+  s.bezier = bezier ? &*bezier : nullptr;
   return s;
 }
 

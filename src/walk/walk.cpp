@@ -2,7 +2,9 @@
 
 namespace biped {
 
-const char* to_string(ReferenceKind k) { return k == ReferenceKind::Phase ? "phase" : "clock"; }
+const char* to_string(ReferenceKind k) {
+  return k == ReferenceKind::Phase ? "phase" : k == ReferenceKind::Clock ? "clock" : "bezier";
+}
 
 const char* to_string(WalkStatus s) {
   switch (s) {
@@ -76,6 +78,19 @@ OutputReference phase_reference(const Model& nominal, const PhaseGait& gait, con
   r.hd = g.q.tail<4>();
   r.hd1 = g.dq_dtau.tail<4>();
   r.hd2 = g.ddq_dtau2.tail<4>();
+  return r;
+}
+
+OutputReference bezier_reference(const BezierGait& gait, const Vec5& q, const Vec5& dq) {
+  const BezierPhase ph = gait.phase_of(q, dq);
+  const BezierSample b = gait.at(std::clamp(ph.s, -0.2, 1.2));
+  OutputReference r;
+  r.tau = ph.s;
+  r.dtau = ph.ds;
+  r.grad_q = ph.grad_q;
+  r.hd = b.h;
+  r.hd1 = b.h1;
+  r.hd2 = b.h2;
   return r;
 }
 
@@ -223,7 +238,9 @@ SimOptions stepper_options(const WalkOptions& o) {
 
 void check_setup(const WalkSetup& setup, const WalkOptions& opt) {
   if (!setup.nominal || !setup.plant || !setup.controller ||
-      (setup.reference == ReferenceKind::Phase ? !setup.phase : !setup.clock))
+      (setup.reference == ReferenceKind::Phase   ? !setup.phase
+       : setup.reference == ReferenceKind::Clock ? !setup.clock
+                                                 : !setup.bezier))
     throw std::invalid_argument("simulate_walk: incomplete setup");
   const auto pr = opt.problems("walk.");
   if (!pr.empty()) throw std::invalid_argument("invalid walk options: " + pr.front());
@@ -255,6 +272,8 @@ void initial_state_for_walk(const WalkSetup& setup, double rate, Vec5& q, Vec5& 
     const PhaseSample g = setup.phase->at(0.0);
     q = g.q;
     dq = g.dq_dtau * rate;
+  } else if (setup.reference == ReferenceKind::Bezier) {
+    setup.bezier->state_at(0.0, rate, q, dq);
   } else {
     const GaitSample g = setup.clock->at(0.0);
     q = g.q;

@@ -74,6 +74,8 @@ class WalkReference final : public ReferenceSource {
     OutputReference r;
     if (s_.reference == ReferenceKind::Phase) {
       r = phase_reference(*s_.nominal, *s_.phase, q, dq);
+    } else if (s_.reference == ReferenceKind::Bezier) {
+      r = bezier_reference(*s_.bezier, q, dq);
     } else {
       // tau = t / T: c = 0, kappa = 0. Past the period the reference holds its end posture.
       const double T = s_.clock->params().period_s;

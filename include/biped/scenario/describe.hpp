@@ -15,6 +15,7 @@ void describe(Visitor& v, Sinusoid& s);
 void describe(Visitor& v, UncertaintyLaw& u);
 void describe(Visitor& v, GaitParams& g);       // the clock gait
 void describe(Visitor& v, PhaseGaitParams& g);  // the phase gait
+void describe(Visitor& v, BezierGaitParams& g);  // the Bezier gait (virtual constraints)
 void describe(Visitor& v, SimOptions& s);
 void describe(Visitor& v, WalkOptions& w);
 // The whole single-step scenario, top level.

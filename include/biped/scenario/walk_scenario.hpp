@@ -25,12 +25,13 @@ struct WalkScenario {
   ModelParams model = ModelParams::paper();
   UncertaintyLaw uncertainty = UncertaintyLaw::none();
   std::string uncertainty_preset = "none";  // "none", "paper" or "custom"
-  // `gait: {kind: phase | clock, ...}`: the reference the controllers track and
+  // `gait: {kind: phase | clock | bezier, ...}`: the reference the controllers track and
   // its parameters (only those of `reference` are read and written).
   ReferenceKind reference = ReferenceKind::Phase;
   PhaseGaitParams phase_gait{};
   GaitParams clock_gait{};
-  double initial_phase_rate_per_s = 2.5;  // tau_dot at the start (phase reference)
+  BezierGaitParams bezier_gait{};
+  double initial_phase_rate_per_s = 2.5;  // tau_dot (Bezier: s_dot) at the start
   // The controllers, each walked on the same robot from the same state, with the
   // single-step keys (`controllers: [{name, kind, ctc | smc}, ...]`).
   std::vector<ControllerSpec> controllers{default_walk_controller()};
@@ -48,7 +49,7 @@ struct WalkScenario {
 // when the kind takes the same parameters. False for an unknown kind.
 bool set_walk_controller_kind(WalkScenario& sc, const std::string& kind);
 
-// A file with a `walk:` section, or a phase gait (`gait: {kind: phase}`), is a
+// A file with a `walk:` section, or a phase or Bezier gait (`gait: {kind: phase | bezier}`), is a
 // walking scenario; so is one with a key that older walking files used
 // (controller, reference, clock_gait), for the walking reader to name it.
 bool is_walking_scenario(const YAML::Node& root);
@@ -80,6 +81,7 @@ struct WalkRig {
   ReferenceKind reference;
   std::optional<PhaseGait> phase;  // the gait of the scenario's reference kind, the other empty
   std::optional<ClockGait> clock;
+  std::optional<BezierGait> bezier;
   WalkSetup setup() const;
   // Controller `controller` of the scenario (std::out_of_range past the list).
   explicit WalkRig(const WalkScenario& sc, std::size_t controller = 0);

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "biped/control/controller.hpp"
+#include "biped/gait/bezier_gait.hpp"
 #include "biped/gait/clock_gait.hpp"
 #include "biped/gait/phase_gait.hpp"
 #include "biped/model/defaults.hpp"
@@ -38,7 +39,8 @@
 
 namespace biped {
 
-enum class ReferenceKind { Phase, Clock };
+// Phase: PhaseGait (hip progress); Clock: ClockGait (time); Bezier: BezierGait (theta = c . q).
+enum class ReferenceKind { Phase, Clock, Bezier };
 const char* to_string(ReferenceKind k);
 
 struct WalkOptions {
@@ -101,6 +103,9 @@ struct OutputReference {
 // The phase reference at a state: tau from the nominal model's hip position,
 // h_d from the phase gait at tau (clamped to [-0.1, 1.1], tau itself is not).
 OutputReference phase_reference(const Model& nominal, const PhaseGait& gait, const Vec5& q, const Vec5& dq);
+// The Bezier reference at a state: tau = s = (c . q - theta_plus) / (theta_minus - theta_plus),
+// kappa = 0, h_d from the polynomial at s (clamped to [-0.2, 1.2], s itself is not).
+OutputReference bezier_reference(const BezierGait& gait, const Vec5& q, const Vec5& dq);
 // What the controller receives for it (GaitSample's phase-indexed form).
 GaitSample phase_indexed_sample(const OutputReference& r);
 // A clock reference in walking: the gait's own sample at the time into the step,
@@ -127,6 +132,7 @@ struct WalkSetup {
   ReferenceKind reference = ReferenceKind::Phase;
   const PhaseGait* phase = nullptr;   // for Phase
   const ClockGait* clock = nullptr;   // for Clock
+  const BezierGait* bezier = nullptr;  // for Bezier
 };
 
 // Where the pinned-stance-foot assumption first broke.
