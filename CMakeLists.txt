@@ -24,6 +24,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(pagmo REQUIRED)  # biped tune's optimisers (src/tune/optimise.cpp only)
 find_package(SUNDIALS 6 REQUIRED CONFIG)  # sim.integrator: cvode_bdf (src/sim/adaptive.cpp only)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # biped design's solver (src/design/hzd_design.cpp only)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

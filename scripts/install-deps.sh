@@ -15,6 +15,7 @@ packages=(
   libpagmo-dev         # biped tune's optimisers (PSO, CMA-ES, SADE, NSGA-II)
   libssl-dev           # OpenSSL's libcrypto: SHA-256 of campaign and tune files
   libsundials-dev      # sim.integrator: cvode_bdf (CVODE's error-controlled BDF; ~550 MB with its MPI/PETSc dependencies)
+  coinor-libipopt-dev  # biped design's nonlinear programs (IPOPT with MUMPS)
   libboost-dev         # Boost.Odeint, the dopri5 candidate of tools/analysis/integrator_choice.cpp
   clang libclang-rt-14-dev  # sanitizer and fuzzer builds
   # The Python package (python/, docs/PYTHON.md) and its tests and examples

@@ -73,6 +73,8 @@ set_source_files_properties(${BIPED_VIEW_ASSETS_CPP} PROPERTIES SKIP_PRECOMPILE_
 target_link_libraries(biped_tune PRIVATE Pagmo::pagmo)
 target_link_libraries(biped_sim PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+# IPOPT the design module's (the gait design's nonlinear program, design/hzd_design.cpp).
+target_link_libraries(biped_design PRIVATE PkgConfig::IPOPT)
 # OpenSSL's libcrypto: the SHA-256 of campaign and tune files (campaign/file_hash.cpp).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(biped_campaign PRIVATE OpenSSL::Crypto)

@@ -1,6 +1,6 @@
 // A second command in the first one's folder (io/output_folder.hpp): for every
 // command that writes a folder (run, walk, reproduce, mc --sample, mc, an
-// interrupted mc, mc-merge, tune, an interrupted tune, compare) and every
+// interrupted mc, mc-merge, tune, an interrupted tune, compare, design) and every
 // command run after it with --out that folder: a command of the same kind
 // replaces its kind's files, one of another kind (or any command over an
 // unfinished campaign or tuning) is refused with exit 2 before it computes
@@ -51,6 +51,7 @@ struct Command {
 // Every command that writes a folder, as the second command; %R is the test's root.
 std::vector<Command> seconds() {
   const std::string walk = std::string(BIPED_SOURCE_DIR) + "/scenarios/walk.yaml";
+  const std::string design = std::string(BIPED_SOURCE_DIR) + "/scenarios/design_rabbit.yaml";
   return {
       {"run", "run", {"run", "%R/one.yaml", "--no-plots"}, "holds a run's outputs written by biped run"},
       {"walk", "run", {"walk", walk, "--steps", "1", "--no-plots"}, "holds a run's outputs written by biped walk"},
@@ -63,6 +64,7 @@ std::vector<Command> seconds() {
        "holds a Monte Carlo campaign written by biped mc-merge"},
       {"tune", "tune", {"tune", "%R/tune.yaml", "--threads", "1", "--no-plots"}, "holds a tuning run written by biped tune"},
       {"compare", "compare", {"compare", "%R/one.yaml", "--no-plots"}, "holds a comparison written by biped compare"},
+      {"design", "design", {"design", design}, "holds a gait design written by biped design"},
   };
 }
 
@@ -142,7 +144,7 @@ TEST_P(FolderOwners, ASecondCommandReplacesOnlyItsOwnKindAndNamesTheOwner) {
 
 INSTANTIATE_TEST_SUITE_P(Firsts, FolderOwners,
                          ::testing::Values("run", "walk", "reproduce", "mc_sample", "mc", "mc_interrupted", "mc_merge",
-                                           "tune", "tune_interrupted", "compare"));
+                                           "tune", "tune_interrupted", "compare", "design"));
 
 // --resume on the other command's folder names what is there and the command that continues it.
 TEST(FolderOwnersResume, ResumeOnAnotherCommandsFolderNamesItsOwner) {

@@ -50,6 +50,7 @@ Command register_schema(CLI::App&);
 Command register_compare(CLI::App&);
 Command register_tune(CLI::App&);
 Command register_view(CLI::App&);
+Command register_design(CLI::App&);
 
 // Draw RUN_DIR/figures/ (io/figures). print_list: list the files written on
 // stdout (else one line on stderr). Without gnuplot: a warning, and true. When

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   commands.push_back(register_compare(app));
   commands.push_back(register_tune(app));
   commands.push_back(register_view(app));
+  commands.push_back(register_design(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -25,6 +25,7 @@ constexpr KindInfo kKinds[] = {
     {FolderKind::Campaign, "campaign", "a Monte Carlo campaign", "biped mc --resume"},
     {FolderKind::Tune, "tune", "a tuning run", "biped tune --resume"},
     {FolderKind::Compare, "compare", "a comparison", ""},
+    {FolderKind::Design, "design", "a gait design", ""},
 };
 const KindInfo& info(FolderKind k) { return kKinds[static_cast<int>(k)]; }
 

@@ -1,5 +1,6 @@
 #include "biped/model/model.hpp"
 #include "biped/model/dynamics_kernel.hpp"
+#include "biped/model/kinematics_kernel.hpp"
 #include "biped/numerics/fast_math.hpp"
 #include "biped/numerics/spd_solve.hpp"
 
@@ -148,31 +149,26 @@ Vec5 Model::link_com_coefficients(int i) const {
 }
 
 Vec2 Model::position_from(const Vec5& coef, const Trig& t) {
-  Vec2 r = Vec2::Zero();
-  for (int i = 0; i < 5; ++i) {
-    r[0] += coef[i] * t.s[i];
-    r[1] += coef[i] * kLinkUp[i] * t.c[i];
-  }
-  return r;
+  double r[2];
+  kinematics_kernel::position(coef, t.s, t.c, r);
+  return {r[0], r[1]};
 }
 
 Mat25 Model::jacobian_from(const Vec5& coef, const Trig& t) {
+  double j[2][5];
+  kinematics_kernel::jacobian(coef, t.s, t.c, j);
   Mat25 J;
   for (int i = 0; i < 5; ++i) {
-    J(0, i) = coef[i] * t.c[i];
-    J(1, i) = -coef[i] * kLinkUp[i] * t.s[i];
+    J(0, i) = j[0][i];
+    J(1, i) = j[1][i];
   }
   return J;
 }
 
 Vec2 Model::jdot_v_from(const Vec5& coef, const Trig& t, const Vec5& dth) {
-  Vec2 r = Vec2::Zero();
-  for (int i = 0; i < 5; ++i) {
-    const double w2 = dth[i] * dth[i];
-    r[0] -= coef[i] * t.s[i] * w2;
-    r[1] -= coef[i] * kLinkUp[i] * t.c[i] * w2;
-  }
-  return r;
+  double r[2];
+  kinematics_kernel::jdot_v(coef, t.s, t.c, dth, r);
+  return {r[0], r[1]};
 }
 
 Vec2 Model::position(Point p, const Vec5& theta) const {

@@ -1,7 +1,8 @@
 #pragma once
 // Which command an output folder belongs to. A folder holds one kind of output:
 // a run (biped run, walk, reproduce, mc --sample), a campaign (biped mc,
-// mc-merge), a tuning (biped tune) or a comparison (biped compare). A command
+// mc-merge), a tuning (biped tune), a comparison (biped compare) or a gait
+// design (biped design). A command
 // reuses a folder of its own kind (replacing what that kind wrote there) and
 // refuses, before anything is computed or removed, a folder of another kind or
 // one holding an unfinished campaign or tuning, naming what the folder holds
@@ -14,8 +15,8 @@
 
 namespace biped::io {
 
-enum class FolderKind { Run, Campaign, Tune, Compare };
-const char* to_string(FolderKind k);  // "run", "campaign", "tune", "compare": the manifest's "kind"
+enum class FolderKind { Run, Campaign, Tune, Compare, Design };
+const char* to_string(FolderKind k);  // "run", "campaign", "tune", "compare", "design": the manifest's "kind"
 
 struct FolderOwner {
   bool ours = false;       // the folder holds outputs of a biped command

@@ -1,0 +1,48 @@
+#pragma once
+// A gait-design file (`biped design FILE --out DIR`, docs/DESIGN.md): the robot,
+// the `design:` section (step length, speed, cost, constraints, Bezier degree,
+// solver, the start) and the controllers the designed gait's walk.yaml walks it
+// with. Read strictly, as every scenario file (schema/visitor.hpp): an unknown
+// key or a bad value is named with its path, all at once.
+#include <filesystem>
+#include <string>
+#include <vector>
+#include <yaml-cpp/yaml.h>
+
+#include "biped/control/registry.hpp"
+#include "biped/design/hzd_design.hpp"
+#include "biped/scenario/walk_scenario.hpp"
+#include "biped/schema/visitor.hpp"
+
+namespace biped {
+
+struct DesignScenario {
+  std::string name = "design";
+  std::string description;
+  DesignSpec spec;
+  // walk.yaml: these controllers, walk_steps steps, friction walk_mu (default: CTC, SMC,
+  // hybrid SMC and super-twisting with the walking scenarios' gains).
+  std::vector<ControllerSpec> controllers;
+  int walk_steps = 50;
+  double walk_mu = 0.7;
+  DesignScenario();
+};
+
+void describe(schema::Visitor& v, DesignScenario& sc);
+void describe(schema::Visitor& v, DesignSpec& d);
+
+// A file with a top-level `design:` section.
+bool is_design_scenario(const YAML::Node& root);
+// Throws io::ScenarioError (a std::invalid_argument) listing every problem.
+DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::string& source = "<yaml>");
+DesignScenario load_design_scenario(const std::filesystem::path& path);
+
+// The designed gait's walk: the robot, the gait, its orbit's s_dot+ as the start,
+// the controllers and steps of the design file, the nominal robot.
+WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r);
+// gait.yaml: `gait: {kind: bezier, ...}`.
+std::string gait_yaml_text(const BezierGaitParams& g);
+// summary.json's content.
+std::string design_summary_json(const DesignScenario& sc, const DesignResult& r);
+
+}  // namespace biped

@@ -1,0 +1,207 @@
+#include "biped/design/design_scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "biped/io/output.hpp"
+#include "biped/io/yaml_read.hpp"
+#include "biped/scenario/describe.hpp"
+#include "biped/scenario/schema_yaml.hpp"
+
+namespace biped {
+
+namespace yaml = io::yaml;
+using yaml::at_least;
+using yaml::above;
+
+namespace {
+
+// The walking scenarios' controllers and gains (scenarios/walk_mc.yaml, scenarios/rabbit_walk.yaml)
+// and super-twisting at its defaults.
+constexpr const char* kDefaultControllers = R"(
+- {name: ctc, kind: ctc, ctc: {kp: 1000, kd: 500}}
+- {name: smc, kind: smc, smc: {lambda1: 500, lambda2: 10, k: 200, phi: 0.1}}
+- {name: hybrid_smc, kind: hybrid_smc, smc: {lambda1: 500, lambda2: 10, k: 200, phi: 0.1, lambda_c: 0.1, lambda_e: 0.001}}
+- {name: super_twisting, kind: super_twisting}
+)";
+
+}  // namespace
+
+DesignScenario::DesignScenario() {
+  const YAML::Node list = YAML::Load(kDefaultControllers);
+  yaml::Problems p;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (auto c = schema::read_controller(p, list[i], yaml::index("controllers", i))) controllers.push_back(*c);
+}
+
+void describe(schema::Visitor& v, DesignSpec& d) {
+  v.number({"step_length_m", "m", "stance foot to landing foot"}, d.step_length_m, above(0.0, 2.0));
+  v.number({"speed_mps", "m/s", "walking speed (step length / step time); 0: free, the cost decides"}, d.speed_mps,
+           at_least(0.0, 10.0));
+  v.integer({"degree", "", "Bezier degree M of the four outputs (M + 1 coefficients each)"}, d.degree, 3, 8);
+  v.integer({"intervals", "", "Simpson intervals over the step; constraints at their ends and middles"}, d.intervals,
+            4, 400);
+  v.section({"cost", "", "weights of the objective"}, [&](schema::Visitor& c) {
+    c.number({"torque_sq", "", "int |u|^2 dt / step length (N^2 m s)"}, d.weight_torque_sq, at_least(0.0, 1e6));
+    c.number({"peak_torque", "1/(N m)", "max |u_j| over the step"}, d.weight_peak_torque, at_least(0.0, 1e6));
+    if (c.reading() && !(d.weight_torque_sq + d.weight_peak_torque > 0.0))
+      c.problem("torque_sq", "torque_sq and peak_torque cannot both be 0");
+  });
+  v.section({"constraints", "", "what the periodic orbit must satisfy"}, [&](schema::Visitor& c) {
+    c.number({"min_normal_force_N", "N", "stance foot's normal force at least this"}, d.min_normal_force_N,
+             at_least(0.0, 1e5));
+    c.number({"mu", "", "design friction coefficient: |F_x| <= mu F_y (below the walk's)"}, d.mu, above(0.0, 2.0));
+    c.number({"clearance_m", "m", "swing foot above clearance_m * 4 s (1 - s)"}, d.clearance_m, at_least(0.0, 0.5));
+    c.numbers({"torque_limit_Nm", "N m", "|u_j| limits, q1..q4 (one number: all four)"}, d.torque_limit_Nm.data(), 4,
+              true, above(0.0, 1e5));
+    c.numbers({"joint_lower_rad", "rad", "lower limits of q1..q4 along the orbit"}, d.joint_lower_rad.data(), 4, false,
+              at_least(-10.0, 10.0));
+    c.numbers({"joint_upper_rad", "rad", "upper limits of q1..q4, each > lower"}, d.joint_upper_rad.data(), 4, false,
+              at_least(-10.0, 10.0));
+    c.number({"max_map_slope", "", "the restricted Poincare map's slope delta^2 at most this (< 1: stable)"},
+             d.max_map_slope, [] {
+               auto r = above(0.0, 1.0);
+               r.hi_open = true;
+               return r;
+             }());
+    c.number({"min_phase_rate", "1/s", "s_dot at least this over the step"}, d.min_phase_rate, above(0.0, 100.0));
+    if (c.reading())
+      for (int j = 0; j < 4; ++j)
+        if (!(d.joint_lower_rad[j] < d.joint_upper_rad[j]))
+          c.problem("joint_upper_rad", fmt::format("q{}: upper {} must exceed lower {}", j + 1, d.joint_upper_rad[j],
+                                                   d.joint_lower_rad[j]));
+  });
+  v.section({"start", "", "the phase gait (docs/WALKING.md) fitted as the solver's start, at the step length"},
+            [&](schema::Visitor& s) {
+              s.number({"hip_height_m", "m", "hip height y_h"}, d.start.hip_height_m, above(0.0, 10.0));
+              s.number({"clearance_m", "m", "peak of the swing-foot parabola"}, d.start.clearance_m, at_least(0.0, 10.0));
+              s.number({"torso_angle_rad", "rad", "torso angle from the upward vertical"}, d.start.torso_angle_rad,
+                       yaml::between_open(-1.2, 1.2));
+            });
+  v.section({"solver", "", "IPOPT (L-BFGS Hessian, exact first derivatives)"}, [&](schema::Visitor& s) {
+    s.integer({"max_iterations", "", "iteration limit"}, d.max_iterations, 1, 100000);
+    s.number({"tolerance", "", "IPOPT's tol"}, d.tolerance, above(0.0, 1.0));
+    s.number({"max_time_s", "s", "CPU time limit"}, d.max_time_s, above(0.0, 86400.0));
+    s.integer({"print_level", "", "IPOPT's output on stdout (0: none, 5: per iteration)"}, d.print_level, 0, 12);
+  });
+}
+
+void describe(schema::Visitor& v, DesignScenario& sc) {
+  v.text({"name", "", "names the design"}, sc.name);
+  v.text({"description", "", "free text"}, sc.description);
+  v.section({"model", "", "the robot: `paper`, `rabbit`, `rabbit_book` or a map, as in every scenario"},
+            [&](schema::Visitor& m) { schema::describe(m, sc.spec.model); }, "base");
+  v.section({"design", "", "the gait design (docs/DESIGN.md)"}, [&](schema::Visitor& d) { describe(d, sc.spec); });
+  v.controllers({"controllers", "", "walk.yaml's controllers (default: ctc, smc, hybrid_smc, super_twisting)"},
+                sc.controllers);
+  v.section({"walk", "", "walk.yaml's walk"}, [&](schema::Visitor& w) {
+    w.integer({"steps", "", "steps of the designed gait's walk"}, sc.walk_steps, 1, 100000);
+    w.number({"mu", "", "the walk's friction coefficient (>= the design's)"}, sc.walk_mu, above(0.0, 2.0));
+    if (w.reading() && sc.walk_mu < sc.spec.mu)
+      w.problem("mu", fmt::format("must be >= design.constraints.mu = {}, got {}", sc.spec.mu, sc.walk_mu));
+  });
+}
+
+bool is_design_scenario(const YAML::Node& root) { return root.IsMap() && root["design"]; }
+
+DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::string& source) {
+  DesignScenario sc;
+  yaml::Problems p;
+  schema::read_yaml(p, root, "", [&](schema::Visitor& v) { describe(v, sc); });
+  if (!root.IsMap()) p.raise(source);
+  p.throw_if_any(source);
+  if (sc.controllers.empty()) p.add("controllers", "at least one controller is required");
+  for (const auto& s : sc.spec.problems()) p.add_line(s);
+  // The start must be a gait the legs can follow.
+  PhaseGaitParams st = sc.spec.start;
+  st.step_length_m = sc.spec.step_length_m;
+  try {
+    PhaseGait g(st, sc.spec.model);
+  } catch (const std::exception& e) {
+    p.add("design.start", e.what());
+  }
+  p.throw_if_any(source);
+  return sc;
+}
+
+DesignScenario load_design_scenario(const std::filesystem::path& path) {
+  return design_scenario_from_yaml(io::load_yaml_file(path), io::display_path(path));
+}
+
+WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r) {
+  WalkScenario w;
+  w.name = sc.name + "_walk";
+  w.description = fmt::format("the gait designed by biped design ({}), nominal robot, {} steps", sc.name, sc.walk_steps);
+  w.model = sc.spec.model;
+  w.reference = ReferenceKind::Bezier;
+  w.bezier_gait = r.gait;
+  w.initial_phase_rate_per_s = r.summary.zd.sdot_plus > 0.0 ? r.summary.zd.sdot_plus : 1.0;
+  w.controllers = sc.controllers;
+  w.walk.max_steps = sc.walk_steps;
+  w.walk.mu = sc.walk_mu;
+  w.walk.max_time_s = std::max(60.0, 2.0 * sc.walk_steps * r.summary.step_time_s);
+  return w;
+}
+
+std::string gait_yaml_text(const BezierGaitParams& g) {
+  BezierGaitParams copy = g;
+  YAML::Node gait = schema::write_yaml([&](schema::Visitor& v) { schema::describe(v, copy); });
+  YAML::Node root(YAML::NodeType::Map);
+  YAML::Node with_kind(YAML::NodeType::Map);
+  with_kind["kind"] = "bezier";
+  for (auto it = gait.begin(); it != gait.end(); ++it) with_kind[it->first] = it->second;
+  root["gait"] = with_kind;
+  YAML::Emitter e;
+  schema::emit_yaml(e, root);
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string design_summary_json(const DesignScenario& sc, const DesignResult& r) {
+  const DesignSummary& s = r.summary;
+  const ZeroDynamics& z = s.zd;
+  nlohmann::json j;
+  j["design"] = {{"name", sc.name},
+                 {"converged", r.converged},
+                 {"status", r.status},
+                 {"worst_violated_constraint", r.worst},
+                 {"ipopt_iterations", r.iterations},
+                 {"time_s", r.time_s},
+                 {"derivative_time_s", r.derivative_time_s},
+                 {"function_evaluations", r.evaluations},
+                 {"derivative_evaluations", r.derivative_evaluations},
+                 {"hessian", "limited-memory (L-BFGS)"},
+                 {"degree", sc.spec.degree},
+                 {"intervals", sc.spec.intervals}};
+  j["orbit"] = {{"cost", s.cost},
+                {"torque_sq_per_m", s.torque_sq_per_m},
+                {"peak_torque_Nm", s.peak_torque_Nm},
+                {"cost_of_transport", s.cost_of_transport},
+                {"step_length_m", s.step_length_m},
+                {"step_time_s", s.step_time_s},
+                {"speed_mps", s.speed_mps},
+                {"min_normal_force_N", s.min_normal_force_N},
+                {"max_friction_ratio", s.max_friction_ratio},
+                {"impact_impulse_y_Ns", s.impact_impulse_y_Ns},
+                {"impact_friction_ratio", s.impact_friction_ratio},
+                {"old_stance_foot_lift_mps", s.old_foot_lift_mps}};
+  j["between_nodes"] = {{"grid", "8 x the nodes"},
+                        {"cost", s.fine_cost},
+                        {"max_constraint_violation", s.max_violation},
+                        {"where", s.max_violation_where}};
+  j["restricted_poincare_map"] = {{"fixed_point_zeta_minus", z.zeta_minus},
+                                  {"slope", z.slope},
+                                  {"delta", z.delta},
+                                  {"V_end", z.V_end},
+                                  {"V_max", z.V_max},
+                                  {"sdot_minus", z.sdot_minus},
+                                  {"sdot_plus", z.sdot_plus},
+                                  {"step_time_s", z.step_time_s},
+                                  {"exists", z.exists},
+                                  {"impact_invariance_position_defect", z.position_defect},
+                                  {"impact_invariance_velocity_defect", z.velocity_defect}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace biped
