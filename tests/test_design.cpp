@@ -7,8 +7,11 @@
 // every RK4 sample, and the cost converged in the number of nodes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 
+#include "biped/control/ctc.hpp"
 #include "biped/design/design_scenario.hpp"
 #include "biped/model/impact.hpp"
 #include "biped/model/impact_kernel.hpp"
@@ -16,6 +19,8 @@
 
 namespace biped {
 namespace {
+
+std::string sci(double v) { return fmt::format("{:.3e}", v); }
 
 TEST(DesignKernels, TemplatedImpactEqualsImpactMap) {
   const Model m(ModelParams::rabbit());
@@ -72,7 +77,7 @@ TEST(Design, ExactDerivativesMatchCentralDifferences) {
     }
   }
   EXPECT_LT(worst, 1e-5);
-  RecordProperty("worst_relative_derivative_error", std::to_string(worst));
+  RecordProperty("worst_relative_derivative_error", sci(worst));
 }
 
 struct Designed {
@@ -103,11 +108,18 @@ TEST(Design, PaperGaitConvergesWithItsOrbit) {
   EXPECT_LT(d.r.summary.max_violation, 1e-2 * d.sc.spec.min_normal_force_N);
 }
 
-// The designed gait walked by CTC (the input-output linearisation of the outputs) on the nominal robot.
-WalkResult walk_designed(const Designed& d, int steps, double rate_scale = 1.0) {
+// The designed gait walked by CTC (the input-output linearisation of the outputs) on the
+// nominal robot, RK4 at dt (the walk file's 1 ms, or finer to see the quadrature's accuracy).
+// The outputs' poles at -50, -50 (kp = 2500, kd = 100): HZD's full-order orbit is stable when
+// the outputs converge fast against the step (the walk files' kp = 1000, kd = 500 have a pole at
+// -2 1/s, and there the paper gait's impact states drift apart by a factor ~1.3 a step from 1e-8).
+WalkResult walk_designed(const Designed& d, int steps, double rate_scale = 1.0, double dt = 1e-3) {
   WalkScenario w = designed_walk(d.sc, d.r);
-  w.controllers = {d.sc.controllers.front()};  // ctc
-  EXPECT_EQ(w.controllers.front().kind, "ctc");
+  w.walk.dt_s = dt;
+  CtcParams fast;
+  fast.kp = Vec4::Constant(2500.0);
+  fast.kd = Vec4::Constant(100.0);
+  w.controllers = {ControllerSpec::make("ctc", "ctc", fast)};
   w.walk.max_steps = steps;
   w.initial_phase_rate_per_s *= rate_scale;
   return run_walk(w).result;
@@ -117,7 +129,7 @@ TEST(Design, CtcWalksTheDesignedOrbitPeriodicAndAsPredicted) {
   const Designed& d = paper_design();
   ASSERT_TRUE(d.r.converged);
   const Model m(d.sc.spec.model);
-  const WalkResult w = walk_designed(d, 10);
+  const WalkResult w = walk_designed(d, 20, 1.0, 2.5e-4);
   ASSERT_TRUE(w.ok()) << w.reason;
   const ZeroDynamics& z = d.r.summary.zd;
   double periodic = 0.0, zeta_err = 0.0, time_err = 0.0;
@@ -129,11 +141,18 @@ TEST(Design, CtcWalksTheDesignedOrbitPeriodicAndAsPredicted) {
   // zeta- of the simulation: the state just before each impact is the one mapped to q_plus; zeta
   // is kept by the impact up to delta^2: zeta+ = delta^2 zeta-.
   for (const StepStats& s : w.steps) zeta_err = std::max(zeta_err, std::abs(zeta_of(m, s.q_plus, s.dq_plus) / z.slope - z.zeta_minus) / z.zeta_minus);
-  EXPECT_LT(periodic, 1e-7);
-  EXPECT_LT(zeta_err, 1e-7);
-  EXPECT_LT(time_err, 1e-7);
-  RecordProperty("impact_periodicity", std::to_string(periodic));
-  RecordProperty("zeta_relative_error", std::to_string(zeta_err));
+  // The last two steps: the closed loop's own orbit, the start's transient decayed.
+  const std::size_t n = w.steps.size();
+  const double last = std::max((w.steps[n - 1].q_plus - w.steps[n - 2].q_plus).lpNorm<Eigen::Infinity>(),
+                               (w.steps[n - 1].dq_plus - w.steps[n - 2].dq_plus).lpNorm<Eigen::Infinity>());
+  EXPECT_LT(periodic, 1e-8);
+  EXPECT_LT(last, 1e-10);
+  RecordProperty("impact_periodicity_last_step", sci(last));
+  EXPECT_LT(zeta_err, 1e-8);
+  EXPECT_LT(time_err, 1e-8);
+  RecordProperty("impact_periodicity", sci(periodic));
+  RecordProperty("zeta_relative_error", sci(zeta_err));
+  RecordProperty("step_time_error_s", sci(time_err));
 }
 
 TEST(Design, RestrictedMapPredictsTheSimulatedReturnMap) {
@@ -142,7 +161,7 @@ TEST(Design, RestrictedMapPredictsTheSimulatedReturnMap) {
   const Model m(d.sc.spec.model);
   const ZeroDynamics& z = d.r.summary.zd;
   // Start at 1.3 zeta*: s_dot+ scaled by sqrt(1.3). zeta- of step k from q_plus (zeta+ / delta^2).
-  const WalkResult w = walk_designed(d, 6, std::sqrt(1.3));
+  const WalkResult w = walk_designed(d, 6, std::sqrt(1.3), 2.5e-4);
   ASSERT_TRUE(w.ok()) << w.reason;
   std::vector<double> zm;
   for (const StepStats& s : w.steps) zm.push_back(zeta_of(m, s.q_plus, s.dq_plus) / z.slope);
@@ -150,13 +169,14 @@ TEST(Design, RestrictedMapPredictsTheSimulatedReturnMap) {
   double worst = 0.0;
   for (std::size_t k = 1; k < zm.size(); ++k)
     worst = std::max(worst, std::abs(zm[k] - restricted_map(z, zm[k - 1])) / z.zeta_minus);
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst, 1e-8);
   // The simulated map's slope and fixed point from two of its steps (it is affine in zeta-).
   const double slope = (zm[2] - zm[1]) / (zm[1] - zm[0]);
-  const double fixed = zm[1] + (zm[2] - zm[1]) / (1.0 - slope) - (zm[2] - zm[1]) * slope / (1.0 - slope) - (zm[2] - zm[1]);
-  EXPECT_NEAR(slope, z.slope, 1e-5);
-  EXPECT_NEAR((zm[1] - slope * zm[0]) / (1.0 - slope), z.zeta_minus, 1e-5 * z.zeta_minus);
-  (void)fixed;
+  const double fixed = (zm[1] - slope * zm[0]) / (1.0 - slope);
+  EXPECT_NEAR(slope, z.slope, 1e-8);
+  EXPECT_NEAR(fixed, z.zeta_minus, 1e-8 * z.zeta_minus);
+  RecordProperty("restricted_map_worst_relative_error", sci(worst));
+  RecordProperty("simulated_slope_minus_predicted", sci(slope - z.slope));
 }
 
 TEST(Design, EveryConstraintHoldsAtEveryRk4Sample) {
@@ -167,19 +187,27 @@ TEST(Design, EveryConstraintHoldsAtEveryRk4Sample) {
   const WalkResult w = walk_designed(d, 3);
   ASSERT_TRUE(w.ok()) << w.reason;
   ASSERT_GT(w.rows.size(), 100u);
-  double normal = 1e300, ratio = 0.0, clear = 1e300, torque = 0.0;
+  double normal = 1e300, ratio = 0.0, clear = 1e300, torque = 0.0, joint = -1e300;
   for (const WalkRow& r : w.rows) {
     normal = std::min(normal, r.grf[1]);
     ratio = std::max(ratio, std::abs(r.grf[0]) / r.grf[1]);
     const double s = g.phase_of(r.q, r.dq).s;
-    clear = std::min(clear, r.swing_foot[1] - sp.clearance_m * 4.0 * s * (1.0 - s));
-    for (int j = 0; j < 4; ++j) torque = std::max(torque, std::abs(r.u[j]) / sp.torque_limit_Nm[j]);
+    const double bump = 4.0 * s * (1.0 - s);
+    clear = std::min(clear, r.swing_foot[1] - sp.clearance_m * bump * bump);
+    for (int j = 0; j < 4; ++j) {
+      torque = std::max(torque, std::abs(r.u[j]) / sp.torque_limit_Nm[j]);
+      joint = std::max({joint, sp.joint_lower_rad[j] - r.q[j + 1], r.q[j + 1] - sp.joint_upper_rad[j]});
+    }
   }
   EXPECT_GE(normal, sp.min_normal_force_N - 1e-3);
   EXPECT_LE(ratio, sp.mu + 1e-6);
   EXPECT_GE(clear, -1e-6);
   EXPECT_LE(torque, 1.0 + 1e-6);
+  EXPECT_LE(joint, 1e-6);
   EXPECT_TRUE(w.contact().valid);
+  RecordProperty("min_normal_force_N", sci(normal));
+  RecordProperty("min_clearance_margin_m", sci(clear));
+  RecordProperty("joint_limit_margin_rad", sci(-joint));
 }
 
 TEST(Design, DoublingTheNodesChangesTheCostLittle) {
@@ -189,7 +217,7 @@ TEST(Design, DoublingTheNodesChangesTheCostLittle) {
   ASSERT_TRUE(r2.converged) << r2.status << " " << r2.worst;
   const double rel = std::abs(r2.summary.cost - d.r.summary.cost) / d.r.summary.cost;
   EXPECT_LT(rel, 1e-3);
-  RecordProperty("cost_change_doubling_nodes", std::to_string(rel));
+  RecordProperty("cost_change_doubling_nodes", sci(rel));
 }
 
 }  // namespace

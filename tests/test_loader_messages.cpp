@@ -120,7 +120,7 @@ const Case kCases[] = {
      "hip_bob_m"},
     {Loader::Walk, "walk: {}\ngait: {kind: clock, hip_bob_m: 0.1}", "gait.hip_bob_m: unknown key; known keys here: kind, "
      "step_length_m, period_s"},
-    {Loader::Walk, "gait: {kind: time}", "gait.kind: must be 'phase' or 'clock', got 'time'"},
+    {Loader::Walk, "gait: {kind: time}", "gait.kind: must be one of phase, clock, bezier, got 'time'"},
     {Loader::Walk, "gait: {hip_bob_m: 0.4}", "gait.hip_bob_m: need |hip_bob_m| < hip_height_m / 2"},
     {Loader::Walk, "gait: {torso_angle_rad: 1.3}", "gait.torso_angle_rad: must lie in (-1.2, 1.2), got 1.3"},
     {Loader::Walk, "walk: {}\ngait: {kind: clock, period_s: 0}", "gait.period_s: must lie in (0, 60], got 0"},

@@ -1,10 +1,11 @@
 // `biped validate FILE...`: strict check of input files, nothing is simulated.
 // Each file is checked by the loader of its kind: a tune file (a top-level
-// `tune:` section), a campaign (`campaign:`), a walking scenario (a `walk:`
-// section or a phase gait), else a single-step scenario.
+// `tune:` section), a campaign (`campaign:`), a gait design (`design:`), a
+// walking scenario (a `walk:` section or a phase gait), else a single-step scenario.
 #include <iostream>
 
 #include "biped/campaign/campaign.hpp"
+#include "biped/design/design_scenario.hpp"
 #include "biped/io/output.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/scenario/walk_scenario.hpp"
@@ -20,12 +21,13 @@ struct ValidateOpts {
   bool resolved = false;
 };
 
-enum class FileKind { Scenario, Walk, Campaign, Tune };
+enum class FileKind { Scenario, Walk, Campaign, Tune, Design };
 
 FileKind kind_of(const YAML::Node& root) {
   if (!root.IsMap()) return FileKind::Scenario;
   if (tune::is_tune_file(root)) return FileKind::Tune;
   if (root["campaign"]) return FileKind::Campaign;
+  if (is_design_scenario(root)) return FileKind::Design;
   return is_walking_scenario(root) ? FileKind::Walk : FileKind::Scenario;
 }
 
@@ -33,8 +35,8 @@ FileKind kind_of(const YAML::Node& root) {
 void validate_file(const std::string& f, const ValidateOpts& o) {
   const std::string shown = io::display_path(f);
   const FileKind kind = kind_of(io::load_yaml_file(f));
-  if ((kind == FileKind::Campaign || kind == FileKind::Tune) && !o.overrides.empty())
-    throw std::invalid_argument(shown + ": --set applies to scenarios, not to a campaign or tune file (write the value in the file)");
+  if ((kind == FileKind::Campaign || kind == FileKind::Tune || kind == FileKind::Design) && !o.overrides.empty())
+    throw std::invalid_argument(shown + ": --set applies to scenarios, not to a campaign, tune or design file (write the value in the file)");
   switch (kind) {
     case FileKind::Scenario: {
       const Scenario sc = io::load_scenario_file(f, o.overrides);
@@ -55,6 +57,13 @@ void validate_file(const std::string& f, const ValidateOpts& o) {
         std::cout << "# sample 0\n"
                   << (c.walking ? walk_scenario_to_yaml_text(campaign::sample_walk_scenario(c, 0))
                                 : io::scenario_to_yaml_text(campaign::sample_scenario(c, 0)));
+      return;
+    }
+    case FileKind::Design: {
+      const DesignScenario d = load_design_scenario(f);
+      std::cout << shown << ": ok (gait design, degree " << d.spec.degree << ", " << d.controllers.size()
+                << " controllers for walk.yaml)\n";
+      if (o.resolved) std::cout << design_scenario_to_yaml_text(d);
       return;
     }
     case FileKind::Tune: {

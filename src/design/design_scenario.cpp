@@ -19,9 +19,12 @@ using yaml::above;
 namespace {
 
 // The walking scenarios' controllers and gains (scenarios/walk_mc.yaml, scenarios/rabbit_walk.yaml)
-// and super-twisting at its defaults.
+// and super-twisting at its defaults, except CTC's: the walking files' kp = 1000, kd = 500 put
+// an output pole at -2 1/s, too slow against a 0.7 s step for the full-order orbit of an HZD
+// gait to be stable (the designed paper gait's impact states drift apart ~1.3x a step and the
+// stance foot pulls at step 49); kp = 2500, kd = 100 put both at -50 (docs/DESIGN.md).
 constexpr const char* kDefaultControllers = R"(
-- {name: ctc, kind: ctc, ctc: {kp: 1000, kd: 500}}
+- {name: ctc, kind: ctc, ctc: {kp: 2500, kd: 100}}
 - {name: smc, kind: smc, smc: {lambda1: 500, lambda2: 10, k: 200, phi: 0.1}}
 - {name: hybrid_smc, kind: hybrid_smc, smc: {lambda1: 500, lambda2: 10, k: 200, phi: 0.1, lambda_c: 0.1, lambda_e: 0.001}}
 - {name: super_twisting, kind: super_twisting}
@@ -53,7 +56,7 @@ void describe(schema::Visitor& v, DesignSpec& d) {
     c.number({"min_normal_force_N", "N", "stance foot's normal force at least this"}, d.min_normal_force_N,
              at_least(0.0, 1e5));
     c.number({"mu", "", "design friction coefficient: |F_x| <= mu F_y (below the walk's)"}, d.mu, above(0.0, 2.0));
-    c.number({"clearance_m", "m", "swing foot above clearance_m * 4 s (1 - s)"}, d.clearance_m, at_least(0.0, 0.5));
+    c.number({"clearance_m", "m", "swing foot above clearance_m (4 s (1 - s))^2: the peak mid-step, flat at the ends so a foot landing moving down passes"}, d.clearance_m, at_least(0.0, 0.5));
     c.numbers({"torque_limit_Nm", "N m", "|u_j| limits, q1..q4 (one number: all four)"}, d.torque_limit_Nm.data(), 4,
               true, above(0.0, 1e5));
     c.numbers({"joint_lower_rad", "rad", "lower limits of q1..q4 along the orbit"}, d.joint_lower_rad.data(), 4, false,
@@ -128,6 +131,13 @@ DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::stri
 
 DesignScenario load_design_scenario(const std::filesystem::path& path) {
   return design_scenario_from_yaml(io::load_yaml_file(path), io::display_path(path));
+}
+
+std::string design_scenario_to_yaml_text(const DesignScenario& sc) {
+  DesignScenario copy = sc;
+  YAML::Emitter e;
+  schema::emit_yaml(e, schema::write_yaml([&](schema::Visitor& v) { describe(v, copy); }));
+  return std::string(e.c_str()) + "\n";
 }
 
 WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r) {

@@ -312,7 +312,7 @@ DesignResult design_gait(const DesignSpec& spec) {
   Layout fine = prob.layout;
   fine.N = 8 * prob.layout.N;
   std::vector<double> glo, ghi, g(static_cast<std::size_t>(fine.m()));
-  bounds(fine, spec, glo, ghi);
+  bounds(fine, spec, glo, ghi, false);
   double f = 0.0;
   if (evaluate(prob.robot, fine, spec, prob.c, x.data(), f, g.data(), &res.summary)) {
     const auto [w, where] = Problem::worst(fine, g, glo, ghi);

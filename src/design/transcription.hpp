@@ -38,7 +38,7 @@ struct Layout {
   int w_index() const { return 5 + 4 * (M - 2); }
   int peak_index() const { return w_index() + 1; }
   int points() const { return 2 * N + 1; }  // the quadrature's: the intervals' ends and middles
-  int nodes() const { return N + 1; }        // the constraints': the intervals' ends
+  int nodes() const { return 2 * N + 1; }    // the constraints': every quadrature point
   int m() const { return nodes() * rows() + kGlobalRows; }
 };
 
@@ -51,7 +51,7 @@ inline std::string constraint_name(const Layout& L, int row) {
       "old_stance_foot_lift", "landing_foot_descends", "speed"};
   if (row >= L.nodes() * L.rows()) return global_names[row - L.nodes() * L.rows()];
   const int p = row / L.rows(), k = row % L.rows();
-  const double s = static_cast<double>(p) / L.N;
+  const double s = static_cast<double>(p) / (2 * L.N);
   std::string what;
   if (k < 6) what = point_names[k];
   else if (k < kJoint0) what = fmt::format("torque_q{}", k - kTorque0 + 1);
@@ -60,20 +60,30 @@ inline std::string constraint_name(const Layout& L, int row) {
   return fmt::format("{} at s = {:.4f}", what, s);
 }
 
-// The bounds of g.
-inline void bounds(const Layout& L, const DesignSpec& sp, std::vector<double>& lo, std::vector<double>& hi) {
+// The solver's nodes hold the bounds tightened by a back-off, so that the orbit
+// holds them between nodes too (the summary checks the plain bounds on a finer grid;
+// tests/test_design.cpp at every RK4 sample of a simulated walk).
+struct Backoff {
+  double normal_N = 0.5, clearance_m = 2e-4, joint_rad = 1e-3, torque_fraction = 5e-3;
+};
+
+// The bounds of g (with `backoff`: the solver's; without: the specification's).
+inline void bounds(const Layout& L, const DesignSpec& sp, std::vector<double>& lo, std::vector<double>& hi,
+                   bool backoff = true) {
   const double inf = std::numeric_limits<double>::infinity();
+  const Backoff b0 = backoff ? Backoff{} : Backoff{0.0, 0.0, 0.0, 0.0};
   lo.assign(static_cast<std::size_t>(L.m()), 0.0);
   hi.assign(lo.size(), inf);
   for (int p = 0; p < L.nodes(); ++p) {
     const std::size_t b = static_cast<std::size_t>(p * L.rows());
+    lo[b + kNormal] = b0.normal_N;
     lo[b + kInertia] = 1e-3;
-    if (p == 0 || p == L.N) lo[b + kClearance] = -inf;  // the feet are on the ground there
+    lo[b + kClearance] = p == 0 || p == 2 * L.N ? -inf : b0.clearance_m;  // the feet are on the ground at the ends
     for (int j = 0; j < 4; ++j) {
-      lo[b + kTorque0 + j] = -sp.torque_limit_Nm[j];
-      hi[b + kTorque0 + j] = sp.torque_limit_Nm[j];
-      lo[b + kJoint0 + j] = sp.joint_lower_rad[j];
-      hi[b + kJoint0 + j] = sp.joint_upper_rad[j];
+      lo[b + kTorque0 + j] = -sp.torque_limit_Nm[j] * (1.0 - b0.torque_fraction);
+      hi[b + kTorque0 + j] = sp.torque_limit_Nm[j] * (1.0 - b0.torque_fraction);
+      lo[b + kJoint0 + j] = sp.joint_lower_rad[j] + b0.joint_rad;
+      hi[b + kJoint0 + j] = sp.joint_upper_rad[j] - b0.joint_rad;
     }
   }
   const std::size_t g = static_cast<std::size_t>(L.nodes() * L.rows());
@@ -159,15 +169,15 @@ bool evaluate(const Robot& r, const Layout& L, const DesignSpec& sp, const Vec5&
     const T sd2 = 2.0 * (zeta_plus - V[static_cast<std::size_t>(p)]) / (P.I * P.I);
     if (!(value_of(sd2) > 0.0)) return false;
     inv_sdot[static_cast<std::size_t>(p)] = T(1.0) / sqrt(sd2);
-    T row[kPointRowsPeak];
-    T* gp = p % 2 == 0 ? g + (p / 2) * L.rows() : row;  // constraints at the nodes; the middles are quadrature points
+    T* gp = g + p * L.rows();
     const T Fx = P.Fa[0] * sd2 + P.Fb[0], Fy = P.Fa[1] * sd2 + P.Fb[1];
     gp[kNormal] = Fy - sp.min_normal_force_N;
     gp[kFrictionFwd] = sp.mu * Fy - Fx;
     gp[kFrictionBack] = sp.mu * Fy + Fx;
     gp[kPhaseRate] = sd2 - sp.min_phase_rate * sp.min_phase_rate;
     gp[kInertia] = P.I;
-    gp[kClearance] = P.foot_y - sp.clearance_m * 4.0 * P.s * (1.0 - P.s);
+    const double bump = 4.0 * P.s * (1.0 - P.s);
+    gp[kClearance] = P.foot_y - sp.clearance_m * bump * bump;
     T u2(0.0), pw(0.0);
     for (int j = 0; j < 4; ++j) {
       const T u = P.Ua[j] * sd2 + P.Ub[j];

@@ -36,6 +36,8 @@ bool is_design_scenario(const YAML::Node& root);
 // Throws io::ScenarioError (a std::invalid_argument) listing every problem.
 DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::string& source = "<yaml>");
 DesignScenario load_design_scenario(const std::filesystem::path& path);
+// Everything that was used, defaults included.
+std::string design_scenario_to_yaml_text(const DesignScenario& sc);
 
 // The designed gait's walk: the robot, the gait, its orbit's s_dot+ as the start,
 // the controllers and steps of the design file, the nominal robot.

@@ -32,7 +32,7 @@ struct DesignSpec {
   // Constraints along the orbit.
   double min_normal_force_N = 20.0;
   double mu = 0.5;               // design friction coefficient (below the walk's)
-  double clearance_m = 0.03;     // swing foot above clearance * 4 s (1 - s)
+  double clearance_m = 0.03;     // swing foot above clearance (4 s (1 - s))^2 (a profile it lands through)
   Vec4 torque_limit_Nm = Vec4::Constant(150.0);
   Vec4 joint_lower_rad = (Vec4() << 0.05, -3.0, -10.0, 0.05).finished();  // q1..q4 (knees not hyperextended)
   Vec4 joint_upper_rad = (Vec4() << 2.5, 3.0, 10.0, 2.5).finished();
