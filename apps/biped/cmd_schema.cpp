@@ -3,13 +3,15 @@
 // describe(); docs/SCENARIO.md's tables), a walking scenario's own (its top
 // level, gait, initial and walk: keys, double support included;
 // docs/WALKING.md), a campaign's campaign: section and distributions
-// (docs/MONTE_CARLO.md) and a tune file's tune: section (docs/TUNING.md).
+// (docs/MONTE_CARLO.md), a tune file's tune: section (docs/TUNING.md) and a
+// design file's design: section (docs/DESIGN.md).
 // Tests compare each doc's generated block with this output.
 #include <fmt/format.h>
 
 #include <iostream>
 
 #include "biped/campaign/campaign.hpp"
+#include "biped/design/design_scenario.hpp"
 #include "biped/scenario/schema_doc.hpp"
 #include "biped/tune/tune_spec.hpp"
 #include "commands.hpp"
@@ -27,6 +29,7 @@ const Section kSections[] = {
     {"walk", "Walking scenario: the sections that differ (docs/WALKING.md)", schema::walk_markdown},
     {"campaign", "Campaign file (docs/MONTE_CARLO.md)", campaign::campaign_schema_markdown},
     {"tune", "Tune file (docs/TUNING.md)", tune::tune_schema_markdown},
+    {"design", "Gait design file (docs/DESIGN.md)", design_schema_markdown},
 };
 }  // namespace
 
@@ -36,7 +39,7 @@ Command register_schema(CLI::App& root) {
   auto markdown = std::make_shared<bool>(false);
   auto section = std::make_shared<std::string>("all");
   c.app->add_flag("--markdown", *markdown, "as markdown tables (the default and only format)");
-  c.app->add_option("--section", *section, "all (default), scenario, walk, campaign or tune");
+  c.app->add_option("--section", *section, "all (default), scenario, walk, campaign, tune or design");
   c.action = [markdown, section] {  // the options' storage lives as long as the action
     std::string names;
     for (const auto& s : kSections) {

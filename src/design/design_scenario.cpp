@@ -8,6 +8,7 @@
 #include "biped/io/output.hpp"
 #include "biped/io/yaml_read.hpp"
 #include "biped/scenario/describe.hpp"
+#include "biped/scenario/schema_doc.hpp"
 #include "biped/scenario/schema_yaml.hpp"
 
 namespace biped {
@@ -91,6 +92,15 @@ void describe(schema::Visitor& v, DesignSpec& d) {
   });
 }
 
+namespace {
+void describe_walk(schema::Visitor& w, DesignScenario& sc) {
+  w.integer({"steps", "", "steps of the designed gait's walk"}, sc.walk_steps, 1, 100000);
+  w.number({"mu", "", "the walk's friction coefficient (>= the design's)"}, sc.walk_mu, above(0.0, 2.0));
+  if (w.reading() && sc.walk_mu < sc.spec.mu)
+    w.problem("mu", fmt::format("must be >= design.constraints.mu = {}, got {}", sc.spec.mu, sc.walk_mu));
+}
+}  // namespace
+
 void describe(schema::Visitor& v, DesignScenario& sc) {
   v.text({"name", "", "names the design"}, sc.name);
   v.text({"description", "", "free text"}, sc.description);
@@ -99,12 +109,7 @@ void describe(schema::Visitor& v, DesignScenario& sc) {
   v.section({"design", "", "the gait design (docs/DESIGN.md)"}, [&](schema::Visitor& d) { describe(d, sc.spec); });
   v.controllers({"controllers", "", "walk.yaml's controllers (default: ctc, smc, hybrid_smc, super_twisting)"},
                 sc.controllers);
-  v.section({"walk", "", "walk.yaml's walk"}, [&](schema::Visitor& w) {
-    w.integer({"steps", "", "steps of the designed gait's walk"}, sc.walk_steps, 1, 100000);
-    w.number({"mu", "", "the walk's friction coefficient (>= the design's)"}, sc.walk_mu, above(0.0, 2.0));
-    if (w.reading() && sc.walk_mu < sc.spec.mu)
-      w.problem("mu", fmt::format("must be >= design.constraints.mu = {}, got {}", sc.spec.mu, sc.walk_mu));
-  });
+  v.section({"walk", "", "walk.yaml's walk"}, [&](schema::Visitor& w) { describe_walk(w, sc); });
 }
 
 bool is_design_scenario(const YAML::Node& root) { return root.IsMap() && root["design"]; }
@@ -138,6 +143,17 @@ std::string design_scenario_to_yaml_text(const DesignScenario& sc) {
   YAML::Emitter e;
   schema::emit_yaml(e, schema::write_yaml([&](schema::Visitor& v) { describe(v, copy); }));
   return std::string(e.c_str()) + "\n";
+}
+
+std::string design_schema_markdown() {
+  DesignScenario sc;
+  // describe(DesignScenario) without model: and controllers:, which are a scenario's (docs/SCENARIO.md).
+  return schema::markdown([&](schema::Visitor& v) {
+    v.text({"name", "", "names the design"}, sc.name);
+    v.text({"description", "", "free text"}, sc.description);
+    v.section({"design", "", "the gait design (docs/DESIGN.md)"}, [&](schema::Visitor& d) { describe(d, sc.spec); });
+    v.section({"walk", "", "walk.yaml's walk"}, [&](schema::Visitor& w) { describe_walk(w, sc); });
+  });
 }
 
 WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r) {

@@ -25,8 +25,8 @@ std::vector<std::string> DesignSpec::problems(const std::string& pre) const {
   auto need = [&](bool ok, const std::string& key, const std::string& msg) {
     if (!ok) out.push_back(pre + key + ": " + msg);
   };
-  need(std::isfinite(step_length_m) && step_length_m > 0.0 && step_length_m < 2.0, "step_length_m",
-       fmt::format("must lie in (0, 2) m, got {}", step_length_m));
+  need(std::isfinite(step_length_m) && step_length_m > 0.0 && step_length_m <= 2.0, "step_length_m",
+       fmt::format("must lie in (0, 2] m, got {}", step_length_m));
   need(std::isfinite(speed_mps) && speed_mps >= 0.0 && speed_mps <= 10.0, "speed_mps",
        fmt::format("must lie in [0, 10] m/s (0: free), got {}", speed_mps));
   need(degree >= 3 && degree <= 8, "degree", fmt::format("must be 3..8, got {}", degree));
@@ -53,8 +53,8 @@ std::vector<std::string> DesignSpec::problems(const std::string& pre) const {
   }
   need(max_iterations >= 1 && max_iterations <= 100000, "solver.max_iterations",
        fmt::format("must be 1..100000, got {}", max_iterations));
-  need(std::isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0, "solver.tolerance",
-       fmt::format("must lie in (0, 1), got {}", tolerance));
+  need(std::isfinite(tolerance) && tolerance > 0.0 && tolerance <= 1.0, "solver.tolerance",
+       fmt::format("must lie in (0, 1], got {}", tolerance));
   need(std::isfinite(max_time_s) && max_time_s > 0.0, "solver.max_time_s", fmt::format("must be > 0, got {}", max_time_s));
   need(print_level >= 0 && print_level <= 12, "solver.print_level", fmt::format("must be 0..12, got {}", print_level));
   for (const auto& s : start.problems(pre + "start.")) out.push_back(s);

@@ -38,6 +38,9 @@ DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::stri
 DesignScenario load_design_scenario(const std::filesystem::path& path);
 // Everything that was used, defaults included.
 std::string design_scenario_to_yaml_text(const DesignScenario& sc);
+// The key tables of a design file (`biped schema --section design`, docs/DESIGN.md): its top
+// level, design and walk keys (model and controllers are a scenario's, docs/SCENARIO.md).
+std::string design_schema_markdown();
 
 // The designed gait's walk: the robot, the gait, its orbit's s_dot+ as the start,
 // the controllers and steps of the design file, the nominal robot.
