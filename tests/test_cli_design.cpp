@@ -47,6 +47,21 @@ TEST(CliDesign, RabbitDesignConvergesAndItsWalkWalks50StepsWithEveryController) 
   fs::remove_all(root);
 }
 
+// A normal force the robot's weight cannot give: exit 1, the worst violated constraint and
+// its phase named, and the files written (what the solver reached).
+TEST(CliDesign, AnInfeasibleDesignNamesTheWorstConstraintAndWhere) {
+  const fs::path root = fresh_test_dir("biped-design-infeasible");
+  std::ofstream(root / "f.yaml") << "name: infeasible\nmodel: paper\ndesign:\n  constraints: {min_normal_force_N: 5000}\n"
+                                    "  solver: {max_iterations: 30}\n  start: {hip_height_m: 0.58, clearance_m: 0.08}\n";
+  const auto r = run_cli({"design", "f.yaml", "--out", "o"}, in_folder(root));
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("NOT CONVERGED: worst violated constraint normal_force at s = "), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(root / "o/summary.json"));
+  EXPECT_FALSE(j["design"]["converged"].get<bool>());
+  EXPECT_NE(j["design"]["worst_violated_constraint"].get<std::string>().find("normal_force at s = "), std::string::npos);
+  fs::remove_all(root);
+}
+
 TEST(CliDesign, BadDesignFileNamesEveryKey) {
   const fs::path root = fresh_test_dir("biped-design-bad");
   std::ofstream(root / "bad.yaml") << "name: bad\nmodel: rabbit\ndesign:\n  degree: 2\n  step_length: 0.3\n"
