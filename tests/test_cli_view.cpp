@@ -187,6 +187,12 @@ TEST_F(CliView, UnfinishedCampaignIsRefusedWithItsResume) {
   refused(cli({"view", "mc"}), "biped mc --resume mc", dir_ / "mc");
 }
 
+// A design folder holds a gait, not a motion: view says how to walk it and view the walk.
+TEST_F(CliView, ADesignFolderNamesTheWalkToView) {
+  ok(cli({"design", (kSource / "scenarios/design_rabbit.yaml").string(), "--out", "design"}));
+  refused(cli({"view", "design"}), "`biped run design/walk.yaml --out WALK && biped view WALK`", dir_ / "design");
+}
+
 TEST_F(CliView, AnUnwritablePageIsAnOutputError) {
   ok(cli({"reproduce", "--out", "rep", "--no-plots"}));
   fs::create_directories(dir_ / "taken.html");

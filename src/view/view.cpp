@@ -53,6 +53,11 @@ Json kind_data(const Ctx& c) {
       return tune_data(c);
     case io::FolderKind::Compare:
       return compare_data(c);
+    case io::FolderKind::Design:
+      // A design folder holds the gait and a ready walk, not a motion: the walk's page is the design's.
+      throw ViewError(fmt::format("{}: a gait design (biped design) holds no motion to view: walk it, then view the "
+                                  "walk: `biped run {} --out WALK && biped view WALK`",
+                                  shown, io::display_path(c.dir / "walk.yaml")));
   }
   throw ViewError(shown + ": an unknown kind of folder");
 }
