@@ -125,9 +125,11 @@ TEST(Presets, BadRotorsAreRefusedNamingTheKey) {
       {"model: {rotor: {gear_ratio: .nan}}", "model.rotor.gear_ratio"},
       {"model: {rotor: {inertia: 1}}", "model.rotor.inertia"},
   };
-  for (const auto& [text, needle] : cases)
+  for (const auto& c : cases) {
+    const char* text = c.first;  // not a structured binding: clang 14 cannot capture one in a lambda
     test_support::expect_throw_with<io::ScenarioError>([&] { io::scenario_from_yaml(YAML::Load(text), "f.yaml"); },
-                                                       {needle});
+                                                       {c.second});
+  }
   // The struct's own check, for a robot built in code.
   ModelParams p = ModelParams::rabbit_book();
   p.rotor = {-1.0, 0.0};
