@@ -3,12 +3,16 @@
 // this binary registers at start-up. A new kind is covered by being registered.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "biped/control/registry.hpp"
 #include "biped/sim/scenario.hpp"
 #include "biped/scenario/walk_scenario.hpp"
+#include "biped/sim/batch.hpp"
+#include "batch_compare.hpp"
 
 namespace biped::test_support {
 long allocation_count();  // tests/test_no_alloc.cpp counts every operator new
@@ -124,6 +128,50 @@ TEST_P(EveryController, WalksFiveStepsOnTheNominalRobot) {
     EXPECT_TRUE(run.result.ok()) << to_string(run.result.status) << " after " << run.result.steps.size()
                                  << " steps: " << run.result.reason;
     EXPECT_EQ(run.result.steps.size(), 5u);
+  }
+}
+
+// Several robots per step (sim/batch.hpp): a kind that declares a law in lanes
+// (Controller::lane_law) runs four robots at once exactly as simulate() runs
+// each, in continuous and sampled mode, with torque limits; a kind that does not
+// is run one robot at a time (batch_supports() says no). Robots differ in their
+// masses, lengths, torso-mass law and disturbances.
+TEST_P(EveryController, LanesAreEachRobotsOwnRunBitForBit) {
+  const auto c = spec.build();
+  std::vector<TruePlant> plants;
+  for (int i = 0; i < 4; ++i) {
+    UncertaintyLaw u = UncertaintyLaw::paper(0.6);
+    for (int k = 0; k < 5; ++k) {
+      u.mass_factor[k] = 1.4 + 0.2 * ((i + k) % 4);
+      u.length_factor[k] = 1.0 + 0.03 * i;
+      u.disturbance[k].omega_radps = 4.0 + 3.0 * i + k;
+    }
+    u.torso_mass_amplitude = 0.05 * i;
+    plants.emplace_back(sc.model, u);
+  }
+  std::vector<const TruePlant*> pp;
+  for (const auto& p : plants) pp.push_back(&p);
+  const InitialState x0 = initial_state_on_reference(gait);
+  for (const SimMode mode : {SimMode::Continuous, SimMode::Sampled}) {
+    SimOptions opt = sc.sim;
+    opt.mode = mode;
+    opt.duration_s = 0.1;
+    opt.record = false;
+    opt.substeps = 3;
+    opt.torque_limit = Vec4(40.0, 25.0, 20.0, 10.0);
+    if (!batch_supports(*c, opt)) {
+      EXPECT_EQ(c->lane_law(), LaneLaw::None) << "a kind with a lane law that the lanes refuse";
+      continue;
+    }
+    const auto steps = static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s));
+    const ReferenceTable table(gait, opt.dt_s, steps, true);
+    std::vector<BatchRunResult> lanes(pp.size());
+    simulate_batch(nominal, table, *c, pp, x0, opt, lanes);
+    for (std::size_t i = 0; i < pp.size(); ++i) {
+      const ClosedLoopSetup setup{&nominal, pp[i], &gait, c.get(), {}, &table};
+      test_support::expect_same(batch_result_of(simulate(setup, x0, opt)), lanes[i],
+                                std::string(to_string(mode)) + " robot " + std::to_string(i));
+    }
   }
 }
 
