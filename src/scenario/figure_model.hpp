@@ -116,6 +116,13 @@ double log_floor(const std::vector<std::vector<double>>& series);
 // "NaN with lines STYLE title TITLE": a legend entry that draws nothing.
 std::string key_only(const std::string& style_str, const std::string& title);
 
+// s without leading and trailing blanks.
+std::string trim(const std::string& s);
+// The run in dir (figure_run.cpp): every controller's CSV, the summary, the nominal robot.
+Run load_run(const std::filesystem::path& dir, const Warn& warn);
+// Every figure of a run (figures.cpp); figure_scripts.cpp writes them as scripts.
+std::vector<Figure> build_figures(const Run& run);
+
 // The paper's figures in its form and the learning curve (paper_figures.cpp).
 std::vector<Figure> paper_figures(const Run& run);
 
