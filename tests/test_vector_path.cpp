@@ -116,6 +116,14 @@ int run_cli(const char* path, const std::vector<std::string>& args) {
   return r.exit_code;
 }
 
+// The same with BIPED_BATCH=off: the one-robot path, the lanes' baseline.
+int run_cli_one_robot(const std::vector<std::string>& args) {
+  ::setenv("BIPED_BATCH", "off", 1);
+  const int code = run_cli("x86-64-v3", args);
+  ::unsetenv("BIPED_BATCH");
+  return code;
+}
+
 TEST(VectorPath, CliOutputsAreByteIdenticalOnBothPathsAndRecordThePath) {
   if (!have_both_paths()) GTEST_SKIP() << "this build or CPU has one vector path only (" << biped::vector_path() << ")";
   const fs::path root = fs::temp_directory_path() / ("biped_vector_path_" + std::to_string(::getpid()));
@@ -160,11 +168,9 @@ TEST(VectorPath, EightLanesGiveTheRowsOfFourAndOfOneRobot) {
     a.push_back((root / path).string());
     ASSERT_EQ(run_cli(path, a), 0);
   }
-  ::setenv("BIPED_BATCH", "off", 1);
   auto a = args;
   a.push_back((root / "one").string());
-  ASSERT_EQ(run_cli("x86-64-v3", a), 0);
-  ::unsetenv("BIPED_BATCH");
+  ASSERT_EQ(run_cli_one_robot(a), 0);
   EXPECT_NE(slurp(root / "x86-64-v4" / "summary.json").find("\"engine\": \"lanes8\""), std::string::npos);
   EXPECT_NE(slurp(root / "x86-64-v3" / "summary.json").find("\"engine\": \"lanes4\""), std::string::npos);
   EXPECT_NE(slurp(root / "one" / "summary.json").find("\"engine\": \"one_robot\""), std::string::npos);
@@ -191,11 +197,9 @@ TEST(VectorPath, TuneHistoryIsTheSameInLanesAndOneRobotAtATime) {
     a.push_back((root / path).string());
     ASSERT_EQ(run_cli(path, a), 0);
   }
-  ::setenv("BIPED_BATCH", "off", 1);
   auto a = args;
   a.push_back((root / "one").string());
-  ASSERT_EQ(run_cli("x86-64-v3", a), 0);
-  ::unsetenv("BIPED_BATCH");
+  ASSERT_EQ(run_cli_one_robot(a), 0);
   const std::string one = slurp(root / "one" / "history.csv");
   EXPECT_GT(one.size(), 1000u);
   EXPECT_NE(slurp(root / "one" / "summary.json").find("\"engine\": \"one_robot\""), std::string::npos);

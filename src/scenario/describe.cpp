@@ -156,6 +156,16 @@ void describe(Visitor& v, BezierGaitParams& g) {
             });
 }
 
+namespace {
+// A limit that may be absent: > 0, or .inf for none (torque and rate limits).
+Range positive_or_none() {
+  Range r = above(0.0);
+  r.allow_inf = true;
+  r.note = " (use .inf for none)";
+  return r;
+}
+}  // namespace
+
 void describe(Visitor& v, SimOptions& s) {
   enumeration(v, {"mode", "", "continuous: the controller inside every RK4 stage; sampled: once per dt_s, held"},
               s.mode, {"continuous", "sampled"});
@@ -190,9 +200,7 @@ void describe(Visitor& v, SimOptions& s) {
     j.numbers({"lower", "rad", "lower limits q0..q4"}, s.limits.lower.data(), 5, false, any);
     j.numbers({"upper", "rad", "upper limits q0..q4, each > lower"}, s.limits.upper.data(), 5, false, any);
   });
-  Range torque = above(0.0);
-  torque.allow_inf = true;
-  torque.note = " (use .inf for none)";
+  const Range torque = positive_or_none();
   v.numbers({"torque_limit", "N m", "actuator limits |u_l|, q1..q4; the applied torque is saturated"},
             s.torque_limit.data(), 4, true, torque);
   v.section({"contact", "", "the pinned stance foot"},
@@ -232,9 +240,7 @@ void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed) {
 }
 
 void describe(Visitor& v, ActuationOptions& a) {
-  Range rate = above(0.0);
-  rate.allow_inf = true;
-  rate.note = " (use .inf for none)";
+  const Range rate = positive_or_none();
   v.numbers({"rate_limit_Nmps", "N m/s", "torque rate limit per joint q1..q4: |u_k - u_k-1| <= r dt_s"},
             a.rate_limit_Nmps.data(), 4, true, rate);
   v.numbers({"time_constant_s", "s", "first-order motor T dtau/dt = u - tau per joint, solved exactly over the "
@@ -281,9 +287,7 @@ void describe(Visitor& v, WalkOptions& o) {
   v.number({"double_support_pull_tol_Ns", "N s",
             "double support: the largest rear-foot touchdown impulse accepted outside the friction cone (0 = strict)"},
            o.double_support_pull_tol_Ns, at_least(0.0));
-  Range torque = above(0.0);
-  torque.allow_inf = true;
-  torque.note = " (use .inf for none)";
+  const Range torque = positive_or_none();
   v.numbers({"torque_limit", "N m", "actuator limits |u_l|, q1..q4, in single and double support; the applied torque "
                                     "is saturated"},
             o.torque_limit.data(), 4, true, torque);
