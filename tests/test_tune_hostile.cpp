@@ -223,7 +223,7 @@ TEST_F(TuneHostile, ADeviceAsTheFileIsRefusedAtOnce) {
 // space (it reserved ~1 GB up front and failed with "out of memory").
 TEST_F(TuneHostile, AHugeBudgetDoesNotReserveItsHistoryUpFront) {
   CliOptions o = in_folder(root_);
-  o.wrapper = {"timeout", "--preserve-status", "-s", "INT", "2", "prlimit", "--as=734003200", "--"};
+  o.wrapper = {"timeout", "--foreground", "--preserve-status", "-s", "INT", "2", "prlimit", "--as=734003200", "--"};
   const auto r = run_cli({"tune", "t.yaml", "--out", "d", "--no-plots", "--threads", "1", "--budget", "10000000"}, o);
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_NE(r.err.find("interrupted after"), std::string::npos) << r.err;
