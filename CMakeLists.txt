@@ -16,6 +16,7 @@ option(BIPED_PCH "Precompile the heavy third-party headers (faster clean builds)
 option(BIPED_BUILD_FUZZ "Build the libFuzzer targets (clang; with BIPED_SANITIZE)" OFF)
 option(BIPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BIPED_PYTHON "Build the Python package (python/, pybind11; docs/PYTHON.md)" ON)
+option(BIPED_WERROR "Treat compiler warnings as errors (CI's builds)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -35,6 +36,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # many files include) change the ABI without AVX; they are always inlined
   # and never cross a function boundary.
   add_compile_options(-Wno-psabi)
+  # GCC 12's -Warray-bounds and -Wstringop-overflow/overread fire inside libstdc++'s char_traits when a
+  # string literal is pushed into a vector of strings (false positives, like -Wrestrict above).
+  add_compile_options(-Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
+endif()
+if(BIPED_WERROR)
+  add_compile_options(-Werror)
 endif()
 if(BIPED_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

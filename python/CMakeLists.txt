@@ -62,7 +62,7 @@ if(BIPED_BUILD_TESTS)
     get_filename_component(name ${t} NAME_WE)
     add_test(NAME python.${name} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/python)  # its biped/ is the built package
-    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT
+    set_tests_properties(python.${name} PROPERTIES LABELS python ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BIPED_CLI=$<TARGET_FILE:biped>;BIPED_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()

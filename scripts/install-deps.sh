@@ -18,6 +18,7 @@ packages=(
   coinor-libipopt-dev  # biped design's nonlinear programs (IPOPT with MUMPS)
   libboost-dev         # Boost.Odeint, the dopri5 candidate of tools/analysis/integrator_choice.cpp
   clang libclang-rt-14-dev  # sanitizer and fuzzer builds
+  clang-format         # scripts/format_check.sh (CI) against .clang-format
   # The Python package (python/, docs/PYTHON.md) and its tests and examples
   pybind11-dev python3-dev python3-numpy python3-venv python3-pip python3-setuptools python3-wheel
   python3-pytest python3-pandas python3-distributed python3-matplotlib

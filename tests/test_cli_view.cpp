@@ -50,7 +50,8 @@ class CliView : public ::testing::Test {
 
 TEST_F(CliView, EveryKindOfFolderGetsAPage) {
   ok(cli({"reproduce", "--out", "rep", "--no-plots"}));
-  ok(cli({"walk", (kSource / "scenarios/walk.yaml").string(), "--steps", "3", "--out", "walk", "--quiet", "--no-plots"}));
+  ok(cli(
+      {"walk", (kSource / "scenarios/walk.yaml").string(), "--steps", "3", "--out", "walk", "--quiet", "--no-plots"}));
   ok(cli({"walk", (kSource / "scenarios/walk_learning.yaml").string(), "--steps", "1", "--out", "two", "--quiet",
           "--no-plots"}));
   ok(cli({"mc", (kSource / "scenarios/paper_mc.yaml").string(), "--runs", "3", "--threads", "1", "--out", "mc",
@@ -61,7 +62,8 @@ TEST_F(CliView, EveryKindOfFolderGetsAPage) {
     const char* folder;
     const char* kind;
     std::size_t tracks;
-  } cases[] = {{"rep", "run", 3}, {"walk", "walk", 1}, {"two", "walk", 2}, {"mc", "campaign", 0}, {"cmp", "compare", 0}};
+  } cases[] = {
+      {"rep", "run", 3}, {"walk", "walk", 1}, {"two", "walk", 2}, {"mc", "campaign", 0}, {"cmp", "compare", 0}};
   for (const auto& c : cases) {
     const auto r = cli({"view", c.folder});
     ok(r);
@@ -72,7 +74,9 @@ TEST_F(CliView, EveryKindOfFolderGetsAPage) {
     EXPECT_EQ(html.find("http://"), std::string::npos) << c.folder << ": the page must not reach the network";
     const auto d = data_of(html);
     EXPECT_EQ(d["kind"], c.kind) << c.folder;
-    if (c.tracks) EXPECT_EQ(d["robot"]["tracks"].size(), c.tracks) << c.folder;
+    if (c.tracks) {
+      EXPECT_EQ(d["robot"]["tracks"].size(), c.tracks) << c.folder;
+    }
     // The page is one of the folder's files: a rerun of its command replaces it.
     const auto m = biped::io::read_manifest(dir_ / c.folder);
     EXPECT_NE(std::find(m.files.begin(), m.files.end(), "view.html"), m.files.end()) << c.folder;

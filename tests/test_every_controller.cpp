@@ -80,7 +80,7 @@ TEST_P(EveryController, CloneAndRepeatAreBitIdentical) {
     const ControlContext ctx{0.3, &p.q, &p.dq, &p.ref, &p.rd};
     ControlOutput a, b, d;
     c->compute(ctx, x, a, dx1);
-    c->compute(ctx, x, b, dx2);   // determinism: the same inputs, the same bits
+    c->compute(ctx, x, b, dx2);     // determinism: the same inputs, the same bits
     twin->compute(ctx, x, d, dx3);  // the clone is the same controller
     EXPECT_TRUE(same_bits(a, b));
     EXPECT_TRUE(same_bits(a, d));
@@ -120,7 +120,9 @@ TEST_P(EveryController, WalksFiveStepsOnTheNominalRobot) {
     ASSERT_TRUE(row.u.allFinite());
   }
   EXPECT_NE(run.result.status, WalkStatus::NonFinite) << run.result.reason;
-  if (!run.result.ok()) EXPECT_FALSE(run.result.reason.empty());
+  if (!run.result.ok()) {
+    EXPECT_FALSE(run.result.reason.empty());
+  }
   EXPECT_EQ(run.result.end_time_s, again.result.end_time_s);  // deterministic
   EXPECT_EQ(run.result.steps.size(), again.result.steps.size());
   const bool paper_kind = GetParam() == "ctc" || GetParam() == "smc" || GetParam() == "hybrid_smc";
@@ -176,7 +178,7 @@ TEST_P(EveryController, LanesAreEachRobotsOwnRunBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryController, ::testing::ValuesIn(controller_kinds()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 // The suite covers the toy of item 1 too (registered by test_controller_registry.cpp).
 TEST(EveryControllerSuite, IncludesTheToyAndTheBuiltIns) {

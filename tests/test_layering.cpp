@@ -49,7 +49,7 @@ Layers read_layers(std::istream& in) {
 std::vector<std::string> layering_problems(const fs::path& root, const Layers& layers) {
   std::vector<std::string> problems;
   const std::regex include_re(R"(^\s*#\s*include\s*[<"]biped/([a-z_]+)/)");
-  for (const fs::path base : {root / "include/biped", root / "src"}) {
+  for (const fs::path& base : {root / "include/biped", root / "src"}) {
     for (const auto& dir : fs::directory_iterator(base)) {
       if (!dir.is_directory()) continue;
       const std::string module = dir.path().filename().string();
@@ -122,7 +122,8 @@ TEST(Layering, CheckerFindsAWrongWayInclude) {
   fs::remove_all(root);
   ASSERT_EQ(problems.size(), 2u);
   std::string all = problems[0] + "\n" + problems[1];
-  const std::string wrong_way = (fs::path("src") / "low" / "l.cpp").string() + ":3: includes biped/high/ (module low may use: low)";
+  const std::string wrong_way =
+      (fs::path("src") / "low" / "l.cpp").string() + ":3: includes biped/high/ (module low may use: low)";
   EXPECT_NE(all.find(wrong_way), std::string::npos) << all;
   EXPECT_NE(all.find("stray: folder is not a module"), std::string::npos) << all;
 }

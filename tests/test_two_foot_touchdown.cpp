@@ -49,9 +49,10 @@ TEST(TwoFootTouchdown, ExactlyOneCaseIsConsistentAtEveryLanding) {
       EXPECT_FALSE(held && free) << "state " << k << ": both cases";
       if (std::atan2(std::abs(v_landing[0]), -v_landing[1]) < 7.0 * 3.14159265358979 / 16.0) {
         ++steep;
-        if (!behind)
+        if (!behind) {
           EXPECT_TRUE(held || free) << "state " << k << ": neither case, rear impulse " << t.both.rear_impulse[1]
                                     << ", free foot's velocity " << t.lifts.base_velocity_plus[1];
+        }
       }
       EXPECT_EQ(t.outcome == TwoFootOutcome::Invalid, !held && !free);
       if (t.outcome == TwoFootOutcome::BothDown) {
@@ -62,13 +63,16 @@ TEST(TwoFootTouchdown, ExactlyOneCaseIsConsistentAtEveryLanding) {
         ++lifts;
         EXPECT_LT(t.both.rear_impulse[1], 0.0);
         // The landing foot at rest, the old stance foot moving up.
-        EXPECT_LT((m.jacobian(Point::SwingFoot, theta) * t.lifts.dtheta_plus + t.lifts.base_velocity_plus).norm(), 1e-12);
+        EXPECT_LT((m.jacobian(Point::SwingFoot, theta) * t.lifts.dtheta_plus + t.lifts.base_velocity_plus).norm(),
+                  1e-12);
       }
     }
     std::printf("%s: %d landings (%d within 78.75 deg of vertical): %d keep the stance foot down, %d lift it\n",
                 behind ? "behind" : "in front", tested, steep, both, lifts);
     EXPECT_GT(steep, 300);
-    if (!behind) EXPECT_GE(both + lifts, steep);
+    if (!behind) {
+      EXPECT_GE(both + lifts, steep);
+    }
     EXPECT_GT(both + lifts, 0);
   }
 }
@@ -82,7 +86,8 @@ TEST(TwoFootTouchdown, ACaseOutsideTheConeIsNotConsistent) {
   const Vec5 theta = gait.at(1.0 - 0.5 * g.double_support_fraction).theta;
   Vec5 dth = Vec5::Zero();
   dth[4] = -1.0;  // the swing shank swept: the foot lands at an angle
-  const TwoFootTouchdown loose = two_foot_touchdown(m, theta, dth, 1e9), tight = two_foot_touchdown(m, theta, dth, 1e-3);
+  const TwoFootTouchdown loose = two_foot_touchdown(m, theta, dth, 1e9),
+                         tight = two_foot_touchdown(m, theta, dth, 1e-3);
   ASSERT_NE(loose.outcome, TwoFootOutcome::Invalid);
   EXPECT_EQ(tight.outcome, TwoFootOutcome::Invalid);
   EXPECT_NE(tight.problem().find("with the stance foot held: "), std::string::npos) << tight.problem();

@@ -82,7 +82,8 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
   const auto body = [&](schema::Visitor& v) { describe(v, sc); };
   std::vector<std::string> problems;
   for (const auto& [path, value] : draws(c, index, values))
-    if (const std::string problem = schema::set_number(body, path, value); !problem.empty()) problems.push_back(problem);
+    if (const std::string problem = schema::set_number(body, path, value); !problem.empty())
+      problems.push_back(problem);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
   check_walk_scenario(sc, source);
@@ -146,8 +147,14 @@ void walk_row(const WalkResult& r, ControllerRow& cr) {
     late = std::max(late, st.max_abs_y_late);
     lost = std::max(lost, st.ke_before_J - st.ke_after_J);
   }
-  cr.metrics = {static_cast<double>(r.steps.size()), r.distance_m(), r.mean_speed_mps(), contact.min_normal_force_N,
-                contact.max_friction_ratio, late, lost, r.tracking.max_abs_error.maxCoeff(),
+  cr.metrics = {static_cast<double>(r.steps.size()),
+                r.distance_m(),
+                r.mean_speed_mps(),
+                contact.min_normal_force_N,
+                contact.max_friction_ratio,
+                late,
+                lost,
+                r.tracking.max_abs_error.maxCoeff(),
                 r.tracking.rms_error.maxCoeff()};
   cr.contact_valid = contact.valid;
 }
@@ -161,7 +168,6 @@ void run_walk_sample(const Campaign& c, std::uint64_t index, std::vector<Sampled
     walk_row(run_walk(sc, k).result, row.controllers[k]);
 }
 }  // namespace
-
 
 SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache) {
   SampleRow row = empty_row(c, index);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <fmt/format.h>
 
 namespace biped {
@@ -49,16 +50,42 @@ ModelParams ModelParams::rabbit_book() {
   return p;
 }
 
+const std::vector<ModelPreset>& model_presets() {
+  static const std::vector<ModelPreset> presets = {
+      {"paper", &ModelParams::paper, "Table 1"},
+      {"rabbit", &ModelParams::rabbit, "Chevallereau et al. 2003"},
+      {"rabbit_book", &ModelParams::rabbit_book, "Westervelt et al. 2007, FROST's five_link_walker"},
+  };
+  return presets;
+}
+
+std::string model_preset_list(bool with_sources) {
+  const auto& all = model_presets();
+  std::string out;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i > 0) out += with_sources && i + 1 == all.size() ? " or " : ", ";
+    out += with_sources ? fmt::format("{} ({})", all[i].name, all[i].source) : fmt::format("`{}`", all[i].name);
+  }
+  return out;
+}
+
 const std::vector<std::string>& ModelParams::preset_names() {
-  static const std::vector<std::string> names = {"paper", "rabbit", "rabbit_book"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& p : model_presets()) n.emplace_back(p.name);
+    return n;
+  }();
   return names;
 }
 
 ModelParams ModelParams::preset(const std::string& name) {
-  if (name == "paper") return paper();
-  if (name == "rabbit") return rabbit();
-  if (name == "rabbit_book") return rabbit_book();
-  throw std::invalid_argument(fmt::format("model: must be paper, rabbit or rabbit_book, got '{}'", name));
+  for (const auto& p : model_presets())
+    if (name == p.name) return p.make();
+  std::string choices;
+  const auto& names = preset_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    choices += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  throw std::invalid_argument(fmt::format("model: must be {}, got '{}'", choices, name));
 }
 
 double ModelParams::total_mass() const {
@@ -86,7 +113,8 @@ std::vector<std::string> ModelParams::problems(const std::string& prefix) const 
     check_positive(i, "inertia_kgm2", l.inertia_kgm2);
     check_positive(i, "length_m", l.length_m);
     if (!std::isfinite(l.com_m) || l.com_m < 0.0 || l.com_m > l.length_m)
-      out.push_back(fmt::format("{}link[{}].com_m: must lie in [0, length_m = {}], got {}", prefix, i, l.length_m, l.com_m));
+      out.push_back(
+          fmt::format("{}link[{}].com_m: must lie in [0, length_m = {}], got {}", prefix, i, l.length_m, l.com_m));
   }
   if (!std::isfinite(rotor.inertia_kgm2) || rotor.inertia_kgm2 < 0.0)
     out.push_back(fmt::format("{}rotor.inertia_kgm2: must be >= 0, got {}", prefix, rotor.inertia_kgm2));

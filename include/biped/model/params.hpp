@@ -48,8 +48,8 @@ struct ModelParams {
   // the 2003 masses, inertias and leg lengths, other COMs, a 0.63 m torso
   // (params.cpp cites the files).
   static ModelParams rabbit_book();
-  // The presets by the name a file gives them (`model: rabbit`): paper, rabbit,
-  // rabbit_book; preset() throws std::invalid_argument naming the choices.
+  // The presets by the name a file gives them (`model: rabbit`), in presets()'
+  // order; preset() throws std::invalid_argument naming the choices.
   static const std::vector<std::string>& preset_names();
   static ModelParams preset(const std::string& name);
 
@@ -60,6 +60,17 @@ struct ModelParams {
   double total_mass() const;
   bool operator==(const ModelParams&) const = default;
 };
+
+// A robot preset: the one table (params.cpp) that names, builds and cites each,
+// which the loaders, `biped model --model`, Python and the schema's text read.
+struct ModelPreset {
+  const char* name;  // as a file gives it: `model: rabbit`
+  ModelParams (*make)();
+  const char* source;  // where its numbers come from, in a few words
+};
+const std::vector<ModelPreset>& model_presets();
+// "a (source a), b (source b) or c (source c)" or, quoted, "`a`, `b`, `c`".
+std::string model_preset_list(bool with_sources);
 
 // Human-readable link names, index 0..4.
 const char* link_name(int i);
