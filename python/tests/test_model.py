@@ -154,3 +154,23 @@ def test_a_bad_model_is_a_clear_error_naming_the_key():
         biped.Model(model=3)
     with pytest.raises(ValueError, match="plant: must be 'nominal' or 'true', got 'fake'"):
         biped.Model(plant="fake", model="rabbit")
+
+
+def test_linearize_equals_the_cli_and_differences():
+    theta, dtheta = STATES[0]
+    u = [10.0, -5.0, 3.0, 1.5]
+    j = model_json(theta, dtheta, "--linearize", ",".join(repr(x) for x in u))["linearization"]
+    m = biped.Model()
+    r = m.relative(theta, dtheta)
+    A, B = m.linearize(r["q"], r["dq"], u)
+    assert A.shape == (10, 10) and B.shape == (10, 4)
+    assert A.tolist() == j["A"] and B.tolist() == j["B"]
+    # d q_dd / du_1 by central differences of the relative dynamics
+    def qdd(uu):
+        H, Bq, G = m.relative_dynamics(r["q"], r["dq"])
+        return np.linalg.solve(H, np.concatenate([[0.0], uu]) - Bq - G)
+    h = 1e-4
+    fd = (qdd(np.array(u) + [h, 0, 0, 0]) - qdd(np.array(u) - [h, 0, 0, 0])) / (2 * h)
+    assert np.allclose(B[5:, 0], fd, rtol=1e-6, atol=1e-9)
+    with pytest.raises(ValueError, match=r"^u: "):
+        m.linearize(r["q"], r["dq"], [1.0, 2.0])
