@@ -33,8 +33,9 @@ std::vector<std::string> DesignSpec::problems(const std::string& pre) const {
   need(intervals >= 4 && intervals <= 400, "intervals", fmt::format("must be 4..400, got {}", intervals));
   need(std::isfinite(weight_torque_sq) && weight_torque_sq >= 0.0 && std::isfinite(weight_peak_torque) &&
            weight_peak_torque >= 0.0 && weight_torque_sq + weight_peak_torque > 0.0,
-       "cost", fmt::format("weights must be >= 0 and not both 0, got torque_sq = {}, peak_torque = {}",
-                           weight_torque_sq, weight_peak_torque));
+       "cost",
+       fmt::format("weights must be >= 0 and not both 0, got torque_sq = {}, peak_torque = {}", weight_torque_sq,
+                   weight_peak_torque));
   need(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "mu", fmt::format("must lie in (0, 2], got {}", mu));
   need(std::isfinite(min_normal_force_N) && min_normal_force_N >= 0.0, "min_normal_force_N",
        fmt::format("must be >= 0, got {}", min_normal_force_N));
@@ -47,15 +48,18 @@ std::vector<std::string> DesignSpec::problems(const std::string& pre) const {
   for (int j = 0; j < 4; ++j) {
     need(std::isfinite(torque_limit_Nm[j]) && torque_limit_Nm[j] > 0.0, "torque_limit_Nm",
          fmt::format("every entry must be > 0, got {} for q{}", torque_limit_Nm[j], j + 1));
-    need(std::isfinite(joint_lower_rad[j]) && std::isfinite(joint_upper_rad[j]) && joint_lower_rad[j] < joint_upper_rad[j],
-         "joint_upper_rad", fmt::format("must exceed joint_lower_rad, got [{}, {}] for q{}", joint_lower_rad[j],
-                                        joint_upper_rad[j], j + 1));
+    need(std::isfinite(joint_lower_rad[j]) && std::isfinite(joint_upper_rad[j]) &&
+             joint_lower_rad[j] < joint_upper_rad[j],
+         "joint_upper_rad",
+         fmt::format("must exceed joint_lower_rad, got [{}, {}] for q{}", joint_lower_rad[j], joint_upper_rad[j],
+                     j + 1));
   }
   need(max_iterations >= 1 && max_iterations <= 100000, "solver.max_iterations",
        fmt::format("must be 1..100000, got {}", max_iterations));
   need(std::isfinite(tolerance) && tolerance > 0.0 && tolerance <= 1.0, "solver.tolerance",
        fmt::format("must lie in (0, 1], got {}", tolerance));
-  need(std::isfinite(max_time_s) && max_time_s > 0.0, "solver.max_time_s", fmt::format("must be > 0, got {}", max_time_s));
+  need(std::isfinite(max_time_s) && max_time_s > 0.0, "solver.max_time_s",
+       fmt::format("must be > 0, got {}", max_time_s));
   need(print_level >= 0 && print_level <= 12, "solver.print_level", fmt::format("must be 0..12, got {}", print_level));
   for (const auto& s : start.problems(pre + "start.")) out.push_back(s);
   return out;
@@ -88,7 +92,8 @@ struct Problem {
   mutable int evaluations = 0, derivative_evaluations = 0;
   mutable double derivative_time_s = 0.0;
 
-  explicit Problem(const DesignSpec& sp) : spec(sp), model(sp.model), robot(model), c(stance_leg_phase(sp.model)) {
+  explicit Problem(const DesignSpec& sp, const DesignResult* warm = nullptr)
+      : spec(sp), model(sp.model), robot(model), c(stance_leg_phase(sp.model)) {
     const auto pr = sp.problems();
     if (!pr.empty()) {
       std::string msg = "invalid design:";
@@ -100,6 +105,21 @@ struct Problem {
     layout.peak = sp.weight_peak_torque > 0.0;
     bounds(layout, spec, glo, ghi);
     start();
+    if (warm) warm_start(warm->x);
+  }
+
+  // A neighbouring design's unknowns (same layout) in place of the fitted start: q-, the
+  // coefficients and s_dot- as they are, clipped to the bounds; the peak-torque bound too
+  // when it is an unknown (otherwise it stays this design's constant).
+  void warm_start(const std::vector<double>& w) {
+    if (w.size() != x0.size())
+      throw std::invalid_argument(
+          fmt::format("design: a warm start of {} unknowns for a design of {} (degree {}, {} "
+                      "intervals): the degree and intervals must match",
+                      w.size(), x0.size(), layout.M, layout.N));
+    const std::size_t peak = static_cast<std::size_t>(layout.peak_index());
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      if (i != peak || layout.peak) x0[i] = std::clamp(w[i], xlo[i], xhi[i]);
   }
 
   int n() const { return layout.n(); }
@@ -167,8 +187,8 @@ struct Problem {
   }
 
   // The worst violation of g at x on layout L (scaled by 1 + |bound|), its row's name.
-  static std::pair<double, std::string> worst(const Layout& L, const std::vector<double>& g, const std::vector<double>& lo,
-                                              const std::vector<double>& hi) {
+  static std::pair<double, std::string> worst(const Layout& L, const std::vector<double>& g,
+                                              const std::vector<double>& lo, const std::vector<double>& hi) {
     double w = 0.0;
     std::string where = "none";
     for (std::size_t r = 0; r < g.size(); ++r) {
@@ -183,8 +203,9 @@ struct Problem {
 // point depends on all of them through the coefficients and s_dot-).
 class Nlp final : public Ipopt::TNLP {
  public:
-  explicit Nlp(const Problem& p) : p_(p), grad_(static_cast<std::size_t>(p.n())), jac_(static_cast<std::size_t>(p.n() * p.m())) {}
-  std::vector<double> solution;
+  explicit Nlp(const Problem& p, const DesignResult* warm)
+      : p_(p), warm_(warm), grad_(static_cast<std::size_t>(p.n())), jac_(static_cast<std::size_t>(p.n() * p.m())) {}
+  std::vector<double> solution, z_lower, z_upper, lambda;
   Ipopt::SolverReturn status = Ipopt::UNASSIGNED;
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -198,15 +219,27 @@ class Nlp final : public Ipopt::TNLP {
   }
   bool get_bounds_info(Ipopt::Index n, double* xl, double* xu, Ipopt::Index m, double* gl, double* gu) override {
     const double big = 1e19;  // IPOPT's infinity (nlp_upper_bound_inf)
-    for (int i = 0; i < n; ++i) xl[i] = p_.xlo[static_cast<std::size_t>(i)], xu[i] = p_.xhi[static_cast<std::size_t>(i)];
+    for (int i = 0; i < n; ++i)
+      xl[i] = p_.xlo[static_cast<std::size_t>(i)], xu[i] = p_.xhi[static_cast<std::size_t>(i)];
     for (int r = 0; r < m; ++r) {
       gl[r] = std::max(p_.glo[static_cast<std::size_t>(r)], -big);
       gu[r] = std::min(p_.ghi[static_cast<std::size_t>(r)], big);
     }
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool, double* x0, bool, double*, double*, Ipopt::Index, bool, double*) override {
+  bool get_starting_point(Ipopt::Index n, bool, double* x0, bool init_z, double* zl, double* zu, Ipopt::Index m,
+                          bool init_lambda, double* lambda0) override {
     std::copy(p_.x0.begin(), p_.x0.begin() + n, x0);
+    // IPOPT asks for multipliers only with warm_start_init_point (a warm start with them).
+    if (init_z) {
+      if (!warm_ || warm_->z_lower.size() != static_cast<std::size_t>(n)) return false;
+      std::copy(warm_->z_lower.begin(), warm_->z_lower.end(), zl);
+      std::copy(warm_->z_upper.begin(), warm_->z_upper.end(), zu);
+    }
+    if (init_lambda) {
+      if (!warm_ || warm_->lambda.size() != static_cast<std::size_t>(m)) return false;
+      std::copy(warm_->lambda.begin(), warm_->lambda.end(), lambda0);
+    }
     return true;
   }
   bool eval_f(Ipopt::Index, const double* x, bool new_x, double& f) override {
@@ -235,11 +268,14 @@ class Nlp final : public Ipopt::TNLP {
     std::copy(jac_.begin(), jac_.end(), values);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn st, Ipopt::Index n, const double* xs, const double*, const double*,
-                         Ipopt::Index, const double*, const double*, double, const Ipopt::IpoptData*,
+  void finalize_solution(Ipopt::SolverReturn st, Ipopt::Index n, const double* xs, const double* zl, const double* zu,
+                         Ipopt::Index m, const double*, const double* lam, double, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     status = st;
     solution.assign(xs, xs + n);
+    z_lower.assign(zl, zl + n);
+    z_upper.assign(zu, zu + n);
+    lambda.assign(lam, lam + m);
   }
 
  private:
@@ -262,10 +298,16 @@ class Nlp final : public Ipopt::TNLP {
     return jac_ok_;
   }
   const Problem& p_;
+  const DesignResult* warm_;
   double f_ = 0.0;
   std::vector<double> g_, grad_, jac_;
   bool have_values_ = false, have_jac_ = false, values_ok_ = false, jac_ok_ = false;
 };
+
+// The warm start's barrier parameter and bound pushes, by measurement (docs/DESIGN.md §10):
+// mu_init 1e-3 to 1e-6 take the same iterations; pushes of 1e-9 take more than 1e-6.
+constexpr double kWarmStartMu = 1e-4;
+constexpr double kWarmStartPush = 1e-6;
 
 const char* status_name(Ipopt::SolverReturn s) {
   switch (s) {
@@ -284,10 +326,12 @@ const char* status_name(Ipopt::SolverReturn s) {
 
 }  // namespace
 
-DesignResult design_gait(const DesignSpec& spec) {
+DesignResult design_gait(const DesignSpec& spec, const DesignResult* warm_start) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Problem prob(spec);
-  Ipopt::SmartPtr<Nlp> nlp = new Nlp(prob);
+  const Problem prob(spec, warm_start);
+  const bool warm = warm_start && warm_start->lambda.size() == static_cast<std::size_t>(prob.m()) &&
+                    warm_start->z_lower.size() == static_cast<std::size_t>(prob.n());
+  Ipopt::SmartPtr<Nlp> nlp = new Nlp(prob, warm ? warm_start : nullptr);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", spec.print_level);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -299,6 +343,17 @@ DesignResult design_gait(const DesignSpec& spec) {
   app->Options()->SetNumericValue("constr_viol_tol", 1e-9);
   app->Options()->SetIntegerValue("max_iter", spec.max_iterations);
   app->Options()->SetNumericValue("max_cpu_time", spec.max_time_s);
+  if (warm) {
+    // A neighbour's primal-dual point: start near the central path's end rather than at
+    // IPOPT's mu_init = 0.1, which would push the iterate back into the interior.
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("mu_init", kWarmStartMu);
+    app->Options()->SetNumericValue("warm_start_bound_push", kWarmStartPush);
+    app->Options()->SetNumericValue("warm_start_bound_frac", kWarmStartPush);
+    app->Options()->SetNumericValue("warm_start_slack_bound_push", kWarmStartPush);
+    app->Options()->SetNumericValue("warm_start_slack_bound_frac", kWarmStartPush);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", kWarmStartPush);
+  }
   DesignResult res;
   if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("design: IPOPT failed to initialise");
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
@@ -306,6 +361,10 @@ DesignResult design_gait(const DesignSpec& spec) {
   res.status = status_name(nlp->status);
   res.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
   const std::vector<double> x = nlp->solution.empty() ? prob.x0 : nlp->solution;
+  res.x = x;
+  res.z_lower = nlp->z_lower;
+  res.z_upper = nlp->z_upper;
+  res.lambda = nlp->lambda;
   res.gait = gait_params(prob.robot, prob.layout, prob.c, x.data());
 
   // The summary on a grid 8 times finer than the nodes, and the worst constraint there.
@@ -359,7 +418,8 @@ bool DesignProblemProbe::eval(const std::vector<double>& x, double& f, std::vect
   return prob.values(x.data(), f, g.data());
 }
 
-bool DesignProblemProbe::jacobian(const std::vector<double>& x, std::vector<double>& grad, std::vector<double>& jac) const {
+bool DesignProblemProbe::jacobian(const std::vector<double>& x, std::vector<double>& grad,
+                                  std::vector<double>& jac) const {
   const Problem prob(spec);
   grad.assign(static_cast<std::size_t>(prob.n()), 0.0);
   jac.assign(static_cast<std::size_t>(prob.n() * prob.m()), 0.0);

@@ -16,10 +16,21 @@
 
 namespace biped {
 
+// `sweep: {key, values}`: one design per value of design.KEY, in the order given, each
+// started from the previous value's solution (the first from the fitted start).
+struct DesignSweep {
+  std::string key = "step_length_m";  // step_length_m or speed_mps
+  std::vector<double> values;         // empty: no sweep
+  bool active() const { return !values.empty(); }
+};
+// The spec at value i of the sweep (the spec itself without a sweep).
+DesignSpec sweep_spec(const DesignSpec& spec, const DesignSweep& sweep, std::size_t i);
+
 struct DesignScenario {
   std::string name = "design";
   std::string description;
   DesignSpec spec;
+  DesignSweep sweep;
   // walk.yaml: these controllers, walk_steps steps, friction walk_mu (default: CTC, SMC,
   // hybrid SMC and super-twisting with the walking scenarios' gains).
   std::vector<ControllerSpec> controllers;
@@ -49,5 +60,7 @@ WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r);
 std::string gait_yaml_text(const BezierGaitParams& g);
 // summary.json's content.
 std::string design_summary_json(const DesignScenario& sc, const DesignResult& r);
+// A sweep's folder of value i: "<key>_<value>" (e.g. step_length_m_0.25).
+std::string sweep_folder_name(const DesignSweep& sweep, std::size_t i);
 
 }  // namespace biped
