@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Every tracked C++ file against .clang-format (clang-format 14, Debian's clang-format package):
-# lists the files that differ and exits 1; `scripts/format_check.sh --fix` rewrites them.
+# Every C++ file git tracks or would add (untracked, not ignored) against .clang-format
+# (clang-format 14, Debian's clang-format package): lists the files that differ and exits 1;
+# `scripts/format_check.sh --fix` rewrites them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fmt=$(command -v clang-format-14 || command -v clang-format || true)
@@ -8,7 +9,7 @@ if [ -z "$fmt" ]; then
   echo "format_check: clang-format not found (apt-get install clang-format)" >&2
   exit 2
 fi
-mapfile -d '' files < <(git ls-files -z -- '*.cpp' '*.hpp' '*.inc' '*.h')
+mapfile -d '' files < <(git ls-files -z --cached --others --exclude-standard -- '*.cpp' '*.hpp' '*.inc' '*.h')
 if [ "${1:-}" = "--fix" ]; then
   printf '%s\0' "${files[@]}" | xargs -0 -n 50 "$fmt" -i
   exit 0

@@ -45,9 +45,12 @@ TEST(Linearize, MatchesCentralDifferencesOnEveryPreset) {
         const double h = k < 10 ? 1e-6 : 1e-4;
         Vec5 qp = q, qm = q, dqp = dq, dqm = dq;
         Vec4 up = u, um = u;
-        if (k < 5) qp[k] += h, qm[k] -= h;
-        else if (k < 10) dqp[k - 5] += h, dqm[k - 5] -= h;
-        else up[k - 10] += h, um[k - 10] -= h;
+        if (k < 5)
+          qp[k] += h, qm[k] -= h;
+        else if (k < 10)
+          dqp[k - 5] += h, dqm[k - 5] -= h;
+        else
+          up[k - 10] += h, um[k - 10] -= h;
         const Vec5 fd = (qdd_of(m, qp, dqp, up) - qdd_of(m, qm, dqm, um)) / (2.0 * h);
         const Vec5 ad = k < 10 ? Vec5(l.A.block<5, 1>(5, k)) : Vec5(l.B.block<5, 1>(5, k - 10));
         const double err = (fd - ad).norm() / (1.0 + ad.norm());

@@ -44,12 +44,12 @@ std::string sweep_csv(const DesignScenario& sc, const SweepDesigns& s) {
   for (std::size_t i = 0; i < s.results.size(); ++i) {
     const DesignResult& r = s.results[i];
     const DesignSummary& m = r.summary;
-    csv += fmt::format("{},{},{},{},{:.6f},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-                       "{:.17g},{:.6g}\n",
-                       sc.sweep.values[i], r.converged ? 1 : 0, s.warm_started[i] ? 1 : 0, r.iterations, r.time_s,
-                       m.cost, m.torque_sq_per_m, m.cost_of_transport, m.peak_torque_Nm, m.step_length_m,
-                       m.step_time_s, m.speed_mps, m.zd.slope, m.min_normal_force_N, m.max_friction_ratio,
-                       m.max_violation);
+    csv += fmt::format(
+        "{},{},{},{},{:.6f},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
+        "{:.17g},{:.6g}\n",
+        sc.sweep.values[i], r.converged ? 1 : 0, s.warm_started[i] ? 1 : 0, r.iterations, r.time_s, m.cost,
+        m.torque_sq_per_m, m.cost_of_transport, m.peak_torque_Nm, m.step_length_m, m.step_time_s, m.speed_mps,
+        m.zd.slope, m.min_normal_force_N, m.max_friction_ratio, m.max_violation);
   }
   return csv;
 }
@@ -90,9 +90,7 @@ std::string sweep_summary_json(const DesignScenario& sc, const SweepDesigns& s) 
   return io::json_text(j) + "\n";
 }
 
-std::vector<std::string> sweep_figure_files() {
-  return {"figures/sweep.dat", "figures/sweep.gp", "figures/sweep.png"};
-}
+std::vector<std::string> sweep_figure_files() { return {"figures/sweep.dat", "figures/sweep.gp", "figures/sweep.png"}; }
 
 std::filesystem::path render_sweep_figure(const std::filesystem::path& dir, const DesignScenario& sc,
                                           const SweepDesigns& s) {

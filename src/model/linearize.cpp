@@ -57,7 +57,7 @@ Linearization linearize(const Model& model, const Vec5& q, const Vec5& dq, const
   for (int j = 0; j < 4; ++j) ua[j] = AD::variable(u[j], 10 + j);
   // theta = S q (relative.hpp: theta0 = q0, theta1 = q0 - q1, theta2 = theta1 - q2,
   // theta3 = q3 - theta2, theta4 = theta3 - q4), and the rates alike.
-  auto absolute = [](const AD (&r)[5], AD (&th)[5]) {
+  auto absolute = [](const AD(&r)[5], AD(&th)[5]) {
     th[0] = r[0];
     th[1] = r[0] - r[1];
     th[2] = th[1] - r[2];
