@@ -83,6 +83,11 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
   std::vector<std::string> problems;
   for (const auto& [path, value] : draws(c, index, values))
     if (const std::string problem = schema::set_number(body, path, value); !problem.empty()) problems.push_back(problem);
+  // Sample k's terrain (sim/environment.hpp): its own seed, from the campaign's, k and the file's terrain.seed
+  // (set only where the terrain is random, so a sample of a campaign without it is what it always was).
+  EnvironmentOptions& env = sc.walk.environment;
+  if (env.terrain_height_std_m != 0.0)
+    env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, index), c.walk_base.walk.environment.terrain_seed);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
   check_walk_scenario(sc, source);

@@ -255,6 +255,60 @@ void describe(Visitor& v, ActuationOptions& a) {
             a.torque_noise_std_Nm.data(), 4, true, at_least(0.0, 1000.0));
 }
 
+namespace {
+
+void describe(Visitor& v, Push& p, bool walking) {
+  v.number({"magnitude_N", "N", "|F| of the force pulse at the true torso's centre of mass (the controllers do not "
+                                "know it)"},
+           p.magnitude_N, at_least(0.0, 1e5));
+  v.number({"angle_rad", "rad", "its direction F = |F| (cos a, sin a): 0 forward (+x), pi/2 up, pi backward"},
+           p.angle_rad, finite());
+  v.number({"start_s", "s", walking ? "start: plant time, or with step the time into that step" : "start (plant time)"},
+           p.start_s, at_least(0.0, 1e4));
+  v.number({"duration_s", "s", "length of the pulse, > 0 (acts on the RK4 steps whose midpoint it covers: on the "
+                               "grid it delivers exactly |F| duration_s)"},
+           p.duration_s, above(0.0, 10.0));
+  if (!walking) return;
+  v.integer({"step", "", "the step it happens in (0 = the first; -1: start_s is plant time)"}, p.step, -1,
+            kMaxWalkStepCount);
+  Range phase = at_least(0.0, 1.5);
+  phase.note = " (default -1: start_s)";
+  v.number({"phase", "", "with step: starts at the sample after the step's phase (tau) reaches this"}, p.phase, phase);
+}
+
+}  // namespace
+
+void describe(Visitor& v, std::vector<Push>& pushes, bool walking) {
+  Rows rows;
+  rows.max = kMaxPushes;
+  rows.count = static_cast<int>(pushes.size());
+  rows.resize = [&](int n) { pushes.assign(static_cast<std::size_t>(n), Push{}); };
+  rows.row_doc = "pushes {magnitude_N, angle_rad, start_s, duration_s}";
+  v.rows({"pushes", "", "force pulses on the torso (docs/MODEL.md §7, Environment)"}, rows, [&](Visitor& r, int i) {
+    Push def;
+    describe(r, i < 0 ? def : pushes[static_cast<std::size_t>(i)], walking);
+  });
+}
+
+void describe(Visitor& v, EnvironmentOptions& e) {
+  describe(v, e.pushes, true);
+  v.number({"slope_rad", "rad", "ground slope, positive uphill (+x): touchdown on the inclined line, contact checked "
+                                "in its normal and tangent"},
+           e.slope_rad, at_least(-0.3, 0.3));
+  v.section({"step", "", "a step up or down of the ground"}, [&](Visitor& s) {
+    s.number({"at_m", "m", "world x of its edge from the first stance foot (> 0 with a height)"}, e.step_at_m,
+             at_least(0.0, 1e4));
+    s.number({"height_m", "m", "its height, up positive (0 = none)"}, e.step_height_m, at_least(-0.2, 0.2));
+  });
+  v.section({"terrain", "", "random height of every foothold"}, [&](Visitor& t) {
+    t.number({"height_std_m", "m", "standard deviation of each landing spot's height (0 = flat)"},
+             e.terrain_height_std_m, at_least(0.0, 0.1));
+    t.u64({"seed", "", "seed of the heights' stream (a campaign sample derives its own from it, the campaign seed "
+                       "and the sample's index)"},
+          e.terrain_seed);
+  });
+}
+
 void describe(Visitor& v, WalkOptions& o) {
   v.integer({"steps", "", "number of steps"}, o.max_steps, 1, kMaxWalkStepCount);
   v.number({"max_time_s", "s", "the walk ends (status time_limit) at this time"}, o.max_time_s, above(0.0));
@@ -326,6 +380,8 @@ void describe(Visitor& v, Scenario& sc) {
              "what the motors deliver: rate limit, bandwidth, joint friction, torque noise (docs/MODEL.md §7)",
              sc.sim.actuation.active()},
             [&](Visitor& a) { describe(a, sc.sim.actuation); });
+  v.section({"environment", "", "what the world does: pushes on the torso (docs/MODEL.md §7, Environment)", !sc.sim.pushes.empty()},
+            [&](Visitor& e) { describe(e, sc.sim.pushes, false); });
   v.integer({"trials", "", "repetitions of the step, each controller keeping its adaptive state"}, sc.trials, 1,
             kMaxTrials);
   v.controllers({"controllers", "", "the controllers, each run on the same plant (default: the paper's three)"},

@@ -93,6 +93,16 @@ class DocWriter final : public Visitor {
     body(sub);
   }
   void rows(const Key& k, const Rows& rows, const RowBody& row) override {
+    if (rows.max > 0) {  // a list of 0..max: one table of a default row's keys
+      add(k, fmt::format("list of <= {}", rows.max), "[]", "");
+      std::vector<Table> one;
+      DocWriter w(one, "");
+      row(w, -1);
+      Table t = one[0];
+      t.path = sub_path(k.name) + "[i]";
+      out_.push_back(std::move(t));
+      return;
+    }
     std::string type = fmt::format("list of {}", rows.count);
     if (!rows.names.empty()) type += " or map by name";
     if (rows.none_word) type += fmt::format(" or `{}`", rows.none_word);

@@ -110,6 +110,16 @@ class Reader final : public Visitor {
       if (rows.none) rows.none();
       return;
     }
+    if (rows.max > 0) {  // a list of 0..max
+      if (!n->IsSequence() || n->size() > static_cast<std::size_t>(rows.max)) {
+        p_.add(path, fmt::format("must be a list of at most {} {}, got {}", rows.max, rows.row_doc, describe(*n)));
+        return;
+      }
+      rows.resize(static_cast<int>(n->size()));
+      for (std::size_t i = 0; i < n->size(); ++i)
+        read_yaml(p_, (*n)[i], index(path, i), [&](Visitor& v) { row(v, static_cast<int>(i)); });
+      return;
+    }
     const auto count = static_cast<std::size_t>(rows.count);
     if (n->IsSequence() && n->size() == count) {
       for (int i = 0; i < rows.count; ++i)

@@ -78,6 +78,9 @@ std::vector<std::string> WalkScenario::problems() const {
   for (std::size_t i = 0; i < controllers.size(); ++i)
     for (const auto& s : controllers[i].problems(fmt::format("controllers[{}].{}.", i, controllers[i].type().params_key)))
       out.push_back(s);
+  if (walk.environment.active() && reference == ReferenceKind::Phase && phase_gait.double_support_fraction > 0.0)
+    out.push_back("environment: needs gait.double_support_fraction = 0 (the pushes and the ground act in single "
+                  "support)");
   if (!std::isfinite(initial_phase_rate_per_s) || !(initial_phase_rate_per_s > 0.0))
     out.push_back(fmt::format("initial.phase_rate_per_s: must be > 0, got {}", initial_phase_rate_per_s));
   return out;
@@ -172,6 +175,10 @@ void describe(schema::Visitor& v, WalkScenario& sc) {
   v.controllers({"controllers", "", "the controllers, each walked on the same robot (default: hybrid_smc)"},
                 sc.controllers);
   v.section({"walk", "", "steps, integration, falls, impacts"}, [&](schema::Visitor& w) { schema::describe(w, sc.walk); });
+  // Written out only when set, so the resolved dump of a walk on flat, quiet ground is what it always was.
+  v.section({"environment", "", "pushes on the torso, slope, a step, random terrain (docs/MODEL.md §7, Environment)",
+             sc.walk.environment.active() || sc.walk.environment.terrain_seed != EnvironmentOptions{}.terrain_seed},
+            [&](schema::Visitor& e) { schema::describe(e, sc.walk.environment); });
 }
 
 bool is_walking_scenario(const YAML::Node& root) {

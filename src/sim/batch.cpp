@@ -52,6 +52,8 @@ bool batch_supports(const Controller& controller, const SimOptions& opt) {
   if (opt.stop_on_contact_violation || opt.integrator != Integrator::Rk4) return false;
   // Sensors, motors and joint friction (sim/sensing.hpp) are the one-robot path's.
   if (opt.sensing.active() || opt.actuation.active()) return false;
+  // So are pushes (sim/environment.hpp): the lanes' plant has no external force.
+  if (!opt.pushes.empty()) return false;
   return controller.lane_law() != LaneLaw::None;  // the kind's declared capability (control/laws.hpp)
 }
 

@@ -62,6 +62,12 @@ std::vector<std::string> SimOptions::problems(const std::string& prefix) const {
     out.push_back(fmt::format("{}contact.mu: must be > 0, got {}", prefix, contact.mu));
   const auto sp = sensing_problems(sensing, actuation, dt_s, mode == SimMode::Sampled, integrator == Integrator::Rk4);
   out.insert(out.end(), sp.begin(), sp.end());
+  // The pushes' keys are the scenario's environment section's, not under the prefix.
+  const auto ep = environment_problems(EnvironmentOptions{pushes}, true);
+  out.insert(out.end(), ep.begin(), ep.end());
+  if (!pushes.empty() && integrator != Integrator::Rk4)
+    out.push_back(fmt::format("{}integrator: environment.pushes needs rk4 (the push is held over each fixed step), got {}",
+                              prefix, to_string(integrator)));
   for (int i = 0; i < 5; ++i)
     if (!(limits.lower[i] < limits.upper[i]))
       out.push_back(fmt::format("{}limits[{}]: need lower < upper, got [{}, {}]", prefix, i, limits.lower[i],
@@ -147,6 +153,10 @@ ClosedLoopStepper::ClosedLoopStepper(const ClosedLoopSetup& setup, const SimOpti
   motors.viscous_Nms.setZero();
   if (motors.active()) actuators_.emplace(motors, opt_.dt_s, opt_.noise_seed);
   friction_ = opt_.actuation.friction();
+  if (!opt_.pushes.empty()) {
+    pushes_ = PushSchedule(opt_.pushes);
+    push_coef_ = true0.link_com_coefficients(2);  // the true torso's centre of mass
+  }
 }
 
 const ClosedLoopStepper::PlantTerms& ClosedLoopStepper::plant_at(double t) {
@@ -210,7 +220,15 @@ void ClosedLoopStepper::evaluate_at(double t_ref, const GaitSample& ref, const T
   const ControlContext ctx{t_ref, &q, &dq, &ref, &ev.nominal};
   s_.controller->compute(ctx, x, ev.control, dx);
   saturate(ev);
-  ev.ddq = true_acceleration(true_mass, ev.truth, joint_torque(ev.control.tau_q, dq), pt.disturbance);
+  ev.ddq = plant_acceleration(true_mass, ev.truth, trig, joint_torque(ev.control.tau_q, dq), pt.disturbance);
+}
+
+// The push enters as the generalised force J_T^T F of the torso COM in absolute angles (sim/environment.hpp).
+Vec5 ClosedLoopStepper::plant_acceleration(const SpdFactor& H, const Dynamics& d, const Trig& trig, const Vec5& tau,
+                                           const Vec5& disturbance) const {
+  if (!pushing_) return true_acceleration(H, d, tau, disturbance);
+  const Vec5 generalised = Model::jacobian_from(push_coef_, trig).transpose() * push_f_;
+  return to_relative(H.solve(torque_to_absolute(tau - disturbance) + generalised - d.B - d.G));
 }
 
 void ClosedLoopStepper::saturate(StepEvaluation& ev) const {
@@ -251,13 +269,14 @@ void ClosedLoopStepper::evaluate_sensed(double t_ref, const GaitSample& ref) {
     actuators_->command(ev_.control.tau_q);
     ev_.control.tau_q = actuators_->torque_at(0.0);  // what the motors deliver at t_k (the recorded torque)
   }
-  ev_.ddq = true_acceleration(SpdFactor(ev_.truth.H), ev_.truth, joint_torque(ev_.control.tau_q, dq_), pt.disturbance);
+  ev_.ddq = plant_acceleration(SpdFactor(ev_.truth.H), ev_.truth, ev_.trig, joint_torque(ev_.control.tau_q, dq_),
+                               pt.disturbance);
 }
 
 Vec5 ClosedLoopStepper::held_acceleration(double t, const Trig& trig, const Vec5& dq, const Vec5& tau) {
   const PlantTerms& pt = plant_at(t);
   dynamics(pt, trig, dq, ev2_, false);  // the held torque needs no nominal model
-  return true_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, joint_torque(tau, dq), pt.disturbance);
+  return plant_acceleration(SpdFactor(ev2_.truth.H), ev2_.truth, trig, joint_torque(tau, dq), pt.disturbance);
 }
 
 Vec5 ClosedLoopStepper::derivative(double t_ref, const Vec5& q, const Vec5& dq, std::span<const double> x,
@@ -273,6 +292,10 @@ Vec5 ClosedLoopStepper::held_derivative(double t_ref, const Vec5& q, const Vec5&
 
 void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
+  if (!pushes_.empty()) {  // held over the step from here (its midpoint's pulses)
+    push_f_ = pushes_.force_over(time(), opt_.dt_s);
+    pushing_ = push_f_[0] != 0.0 || push_f_[1] != 0.0;
+  }
   const double t = t_ref_;
   const GaitSample& ref = table_ && on_grid_ ? table_->start(n_) : source_at(t, q_, dq_, ref1_);
   if (sensors_ || actuators_) evaluate_sensed(t, ref);
@@ -388,8 +411,11 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
   return accept(why);
 }
 
+// With a push F the momentum balance is M (a_com + g) = F_ground + F.
 Vec2 ClosedLoopStepper::ground_reaction() const {
-  return biped::ground_reaction(ev_.inertial, s_.plant->gravity(), ev_.trig, absolute_of(dq_), absolute_of(ev_.ddq));
+  const Vec2 f =
+      biped::ground_reaction(ev_.inertial, s_.plant->gravity(), ev_.trig, absolute_of(dq_), absolute_of(ev_.ddq));
+  return pushing_ ? Vec2(f - push_f_) : f;
 }
 
 bool ClosedLoopStepper::contact_violated(const Vec2& f, std::string& why) const {

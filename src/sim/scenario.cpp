@@ -27,6 +27,9 @@ std::vector<std::string> Scenario::problems() const {
   add(uncertainty.problems("uncertainty."));
   add(gait.problems("gait."));
   add(sim.problems("sim."));
+  for (std::size_t i = 0; i < sim.pushes.size(); ++i)  // a single step has no steps to count
+    if (sim.pushes[i].step >= 0 || sim.pushes[i].phase >= 0.0)
+      add({fmt::format("environment.pushes[{}].step: walking only (single support: start_s is the time)", i)});
   if (out.empty()) {
     // Reachability of the gait and validity of the true robot need valid numbers first.
     try {

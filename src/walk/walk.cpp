@@ -49,6 +49,8 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
     out.push_back(fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix,
                               post_impact_blend_tau));
+  const auto env = environment_problems(environment, true);  // the scenario's environment section, not walk.
+  out.insert(out.end(), env.begin(), env.end());
   return out;
 }
 
@@ -237,6 +239,7 @@ SimOptions stepper_options(const WalkOptions& o) {
   so.contact.mu = o.mu;
   so.torque_limit = o.torque_limit;
   so.record = false;
+  so.pushes = o.environment.pushes;
   return so;
 }
 

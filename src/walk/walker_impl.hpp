@@ -142,6 +142,7 @@ struct Walker::Impl {
       ds_work.resize(nx);
     }
     new_step();
+    st.push_schedule().start_step(0, 0.0);
     // Only a non-finite start fails the stepper's open checks; walking reports it at its first sample.
     initial_bad = st.reset({q0, dq0}, why) != RunStatus::Completed;
     ref.start_step(q0, dq0);
@@ -159,16 +160,32 @@ struct Walker::Impl {
   // The evaluated state's sample (its ground reaction included) into the stance
   // contact at (t, tau), weighted `weight` s, and the step's and the walk's metrics.
   void contact_and_metrics_sample(double t, double tau, double weight) {
-    const Sample sm = st.sample();
+    Sample sm = st.sample();
+    sm.grf = grf();
     contact_sample(sm.grf, t, tau, weight);
     step_metrics.add(sm);
     walk_metrics.add(sm);
   }
 
   Vec2 point(Point p, const Vec5& q) const { return true0.position(p, to_absolute(q)); }
-  double foot_height(const Vec5& q) const { return point(Point::SwingFoot, q)[1]; }
+  // The ground (sim/environment.hpp) under the swing foot at x from the stance
+  // foot, on foothold j (step + 1 ahead, step - 1 the one it left); 0 on flat ground.
+  double ground_y(double x, int foothold) const {
+    return ground ? ground_world_y(o.environment, foothold, xs + x) - ys : 0.0;
+  }
+  // The swing foot's height above the landing foothold, and its rate.
+  double foot_height(const Vec5& q) const {
+    const Vec2 f = point(Point::SwingFoot, q);
+    return ground ? f[1] - ground_y(f[0], step + 1) : f[1];
+  }
   double foot_vy(const Vec5& q, const Vec5& dq) const {
-    return (true0.jacobian(Point::SwingFoot, to_absolute(q)) * to_absolute(dq))[1];
+    const Vec2 v = true0.jacobian(Point::SwingFoot, to_absolute(q)) * to_absolute(dq);
+    return ground ? v[1] - v[0] * tan_slope : v[1];
+  }
+  // The stance foot's ground reaction, in the ground's frame (tangent, normal) on a slope.
+  Vec2 grf() const {
+    const Vec2 f = st.ground_reaction();
+    return slope ? to_ground_frame(o.environment.slope_rad, f) : f;
   }
 
   // One stance-contact sample at (t, tau) standing for `weight` seconds (the rule of sim/contact.hpp).
@@ -196,13 +213,13 @@ struct Walker::Impl {
     r.dq = st.dq();
     r.u = ev.control.tau_q.tail<4>();
     r.y = y;
-    r.grf = st.ground_reaction();
+    r.grf = grf();
     place(r);
     return r;
   }
 
   // The world positions of a row's points (its q; the stance foot at xs, or at `off`).
-  void place(WalkRow& r) const { place(r, Vec2(xs, 0.0)); }
+  void place(WalkRow& r) const { place(r, Vec2(xs, ys)); }
   void place(WalkRow& r, const Vec2& off) const {
     r.stance_foot = off;
     r.stance_knee = off + point(Point::StanceKnee, r.q);
@@ -270,7 +287,7 @@ struct Walker::Impl {
     const double te = st.time();
     const Model mt = s.plant->law().time_varying() ? s.plant->model_at(te) : true0;
     if (ds_fraction > 0.0 && two_foot_touchdown_phase(mt, te)) return;
-    const ImpactTransition tr = impact_and_relabel(mt, st.q(), st.dq(), o.mu);
+    ImpactTransition tr = impact_and_relabel(mt, st.q(), st.dq(), o.mu);
     const Vec5 th = to_absolute(st.q());
     const Vec2 pfoot = mt.position(Point::SwingFoot, th);
     const double L0 = angular_momentum_about(mt, th, to_absolute(st.dq()), Vec2::Zero(), pfoot);
@@ -280,6 +297,7 @@ struct Walker::Impl {
     cur.duration_s = st.step_time();
     cur.length_m = pfoot[0];
     cur.speed_mps = cur.length_m / cur.duration_s;
+    if (slope) grade_on_slope(tr.impact, o.environment.slope_rad);  // after L1: it needs the world-frame velocities
     cur.impulse = tr.impact.impulse;
     cur.ke_before_J = tr.impact.ke_before_J;
     cur.ke_after_J = tr.impact.ke_after_J;
@@ -299,8 +317,10 @@ struct Walker::Impl {
     }
     if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
     xs += pfoot[0];
+    if (ground) ys = ground_world_y(o.environment, step + 1, xs);  // the foothold it landed on
     ++step;
     t_step = te;
+    st.push_schedule().start_step(step, te);
     new_step();
     if (st.restart({tr.q_plus, tr.dq_plus}, te, why) != RunStatus::Completed)
       return finish(WalkStatus::NonFinite, why, &tr.q_plus, &tr.dq_plus);
@@ -354,6 +374,7 @@ struct Walker::Impl {
     const Vec5& q = st.q();
     if (!ev.ddq.allFinite()) return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
     const double tau = ref.last().tau;
+    if (phase_pushes) st.push_schedule().at_phase(step, tau, t + h);
     const Vec2 hip = point(Point::Hip, q);
     const Vec2 foot = point(Point::SwingFoot, q);
     contact_and_metrics_sample(t, tau, h);
@@ -376,15 +397,16 @@ struct Walker::Impl {
                                                   q[1], q[4], o.knee_min_rad, t, step)),
              false;
     if (hip[0] <= 0.0) {
-      cur.min_foot_before_mid_m = std::min(cur.min_foot_before_mid_m, foot[1]);
-      if (foot[1] < -o.scuff_report_m && !cur.scuffed) {
+      const double above = ground ? foot[1] - ground_y(foot[0], step - 1) : foot[1];  // the ground it left
+      cur.min_foot_before_mid_m = std::min(cur.min_foot_before_mid_m, above);
+      if (above < -o.scuff_report_m && !cur.scuffed) {
         cur.scuffed = true;
         ++res.scuff_count;
       }
-      if (foot[1] < -o.scuff_fall_m)
+      if (above < -o.scuff_fall_m)
         return finish(WalkStatus::Fell, fmt::format("swing foot {:.4f} m below ground before mid-step at t = {:.6f} s "
                                                     "(step {}): tripped",
-                                                    foot[1], t, step)),
+                                                    above, t, step)),
                false;
     }
     if (step >= o.max_steps) return finish(WalkStatus::Completed, ""), false;
@@ -399,7 +421,7 @@ struct Walker::Impl {
 
     // --- integrate, then look for touchdown inside the step ---
     st.integrate(h);
-    const double g0 = foot[1];
+    const double g0 = ground ? foot[1] - ground_y(foot[0], step + 1) : foot[1];
     const double b = touchdown_bracket(g0);
     const double sig = b < 0.0 ? -1.0 : locate_touchdown(b, g0);
     if (sig < 0.0) {
@@ -436,6 +458,12 @@ struct Walker::Impl {
   MetricsAccumulator step_metrics, walk_metrics{metric_limits()};
   std::string why;
   double t_step = 0.0, xs = 0.0;  // plant time at the step's start; stance foot's world x
+  double ys = 0.0;                // stance foot's world y (the foothold's ground, sim/environment.hpp)
+  // The environment: the ground differs from y = 0; it is tilted (tan alpha); a push waits for a phase.
+  bool ground = o.environment.ground_active(), slope = o.environment.slope_rad != 0.0;
+  double tan_slope = std::tan(o.environment.slope_rad);
+  bool phase_pushes = std::any_of(o.environment.pushes.begin(), o.environment.pushes.end(),
+                                  [](const Push& p) { return p.step >= 0 && p.phase >= 0.0; });
   int step = 0;
   long n = 0;  // samples so far (record_every)
   // Double support: the gait's fraction (0: none), the phase's reference, state and scratch.

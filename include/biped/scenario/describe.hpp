@@ -20,6 +20,9 @@ void describe(Visitor& v, SimOptions& s);
 void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed);  // with the noise streams' seed
 void describe(Visitor& v, ActuationOptions& a);
 void describe(Visitor& v, WalkOptions& w);
+// The pushes (walking: with step and phase) and the walking environment (sim/environment.hpp).
+void describe(Visitor& v, std::vector<Push>& pushes, bool walking);
+void describe(Visitor& v, EnvironmentOptions& e);
 // The whole single-step scenario, top level.
 void describe(Visitor& v, Scenario& sc);
 

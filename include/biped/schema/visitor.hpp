@@ -44,6 +44,11 @@ struct Rows {
   const char* none_word = nullptr;  // a scalar that stands for every row at zero: `none` is then called
   std::function<void()> none;
   const char* row_doc = "";        // how to write a row, for messages ("{amplitude_Nm, omega_radps, phase_rad}")
+  // max > 0: a list of 0..max rows instead of exactly `count` (count is then the
+  // current size): a reader calls resize(n) before reading them, and row(v, -1)
+  // must describe a default row (the docs' table).
+  int max = 0;
+  std::function<void(int)> resize;
 };
 
 class Visitor {

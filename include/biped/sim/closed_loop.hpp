@@ -27,6 +27,7 @@
 #include "biped/model/defaults.hpp"
 #include "biped/plant/true_plant.hpp"
 #include "biped/sim/adaptive.hpp"
+#include "biped/sim/environment.hpp"
 #include "biped/sim/integrator.hpp"
 #include "biped/sim/metrics.hpp"
 #include "biped/sim/reference_source.hpp"
@@ -81,6 +82,9 @@ struct SimOptions {
   SensingOptions sensing{};
   ActuationOptions actuation{};
   std::uint64_t noise_seed = 1;
+  // Force pulses on the true torso (sim/environment.hpp; the scenario's
+  // `environment.pushes`): none by default. RK4 only.
+  std::vector<Push> pushes;
   // Stop token, read once per integration step: once true, simulate() throws
   // StopRequested (a caller abandoning a long run: the Python package's Ctrl-C).
   const std::atomic<bool>* stop = nullptr;

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "biped/numerics/spd_solve.hpp"
 #include "biped/sim/closed_loop.hpp"
 #include "biped/sim/integrator.hpp"
 
@@ -134,6 +135,11 @@ class ClosedLoopStepper {
   // Sampled mode's plant: q_dd at (t_ref, q, dq) under the current evaluation's torque, held.
   Vec5 held_derivative(double t_ref, const Vec5& q, const Vec5& dq);
 
+  // The pushes (sim/environment.hpp): a walk resolves the starts of its steps' pushes here.
+  PushSchedule& push_schedule() { return pushes_; }
+  // The push force held over the step from the current evaluation (zero when none).
+  const Vec2& push_force() const { return push_f_; }
+
   // Ground reaction of the true robot at the current evaluation (linear momentum balance, sim/contact.hpp).
   Vec2 ground_reaction() const;
   // The recorded row of the current evaluation.
@@ -169,6 +175,9 @@ class ClosedLoopStepper {
                    std::span<const double> x, StepEvaluation& ev, std::span<double> dx);
   // The true acceleration under the held torque tau at plant time t.
   Vec5 held_acceleration(double t, const Trig& trig, const Vec5& dq, const Vec5& tau);
+  // The true acceleration under joint torque tau and disturbance d at trig, with the held push.
+  Vec5 plant_acceleration(const SpdFactor& H, const Dynamics& d, const Trig& trig, const Vec5& tau,
+                          const Vec5& disturbance) const;
   // The torque limits on ev.control.tau_q (ev.saturated says which were clipped).
   void saturate(StepEvaluation& ev) const;
   // The torque on the joints: tau plus the joint friction at dq (sim/sensing.hpp), when there is one.
@@ -233,6 +242,11 @@ class ClosedLoopStepper {
   std::optional<Actuators> actuators_;
   bool friction_ = false;
   Vec5 q_m_ = Vec5::Zero(), dq_m_ = Vec5::Zero();
+  // Pushes: the schedule, the true torso COM's coefficients, the force held over the step from the last evaluate().
+  PushSchedule pushes_;
+  Vec5 push_coef_ = Vec5::Zero();
+  Vec2 push_f_ = Vec2::Zero();
+  bool pushing_ = false;
 };
 
 }  // namespace biped

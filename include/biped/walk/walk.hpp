@@ -35,6 +35,7 @@
 #include "biped/model/defaults.hpp"
 #include "biped/model/impact.hpp"
 #include "biped/plant/true_plant.hpp"
+#include "biped/sim/environment.hpp"
 #include "biped/sim/integrator.hpp"
 #include "biped/sim/metrics.hpp"
 
@@ -74,6 +75,9 @@ struct WalkOptions {
   // Actuator limits |u_l| <= torque_limit_l (N m, q1..q4), in single and double
   // support: the applied torque is saturated, as SimOptions::torque_limit; infinite by default.
   Vec4 torque_limit = Vec4::Constant(std::numeric_limits<double>::infinity());
+  // Pushes, slope, a step and random terrain (sim/environment.hpp; the scenario's
+  // `environment:` section), in single support only: none, flat by default.
+  EnvironmentOptions environment{};
   // Stop token, read once per integration step: once true, the walk throws StopRequested (sim/closed_loop.hpp).
   const std::atomic<bool>* stop = nullptr;
   std::vector<std::string> problems(const std::string& prefix = "") const;
