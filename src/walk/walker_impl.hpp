@@ -143,6 +143,7 @@ struct Walker::Impl {
     }
     new_step();
     st.push_schedule().start_step(0, 0.0);
+    first_swing_y = point(Point::SwingFoot, q0)[1];
     // Only a non-finite start fails the stepper's open checks; walking reports it at its first sample.
     initial_bad = st.reset({q0, dq0}, why) != RunStatus::Completed;
     ref.start_step(q0, dq0);
@@ -169,7 +170,7 @@ struct Walker::Impl {
 
   Vec2 point(Point p, const Vec5& q) const { return true0.position(p, to_absolute(q)); }
   // The ground (sim/environment.hpp) under the swing foot at x from the stance
-  // foot, on foothold j (step + 1 ahead, step - 1 the one it left); 0 on flat ground.
+  // foot, on foothold j (step + 1 ahead; behind, step - 1 or step); 0 on flat ground.
   double ground_y(double x, int foothold) const {
     return ground ? ground_world_y(o.environment, foothold, xs + x) - ys : 0.0;
   }
@@ -316,6 +317,7 @@ struct Walker::Impl {
       return finish(WalkStatus::InvalidImpact, reason, &tr.q_plus, &tr.dq_plus);
     }
     if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
+    x_left = xs;
     xs += pfoot[0];
     if (ground) ys = ground_world_y(o.environment, step + 1, xs);  // the foothold it landed on
     ++step;
@@ -397,7 +399,11 @@ struct Walker::Impl {
                                                   q[1], q[4], o.knee_min_rad, t, step)),
              false;
     if (hip[0] <= 0.0) {
-      const double above = ground ? foot[1] - ground_y(foot[0], step - 1) : foot[1];  // the ground it left
+      // The foothold it left up to halfway to the stance foot, the stance foot's from there (their patches meet halfway).
+      const int under = xs + foot[0] < 0.5 * (x_left + xs) ? step - 1 : step;
+      // (The first swing foot stands where the initial state puts it: its patch is level.)
+      const double left = under < 0 ? first_swing_y : ground_y(foot[0], under);
+      const double above = ground ? foot[1] - left : foot[1];
       cur.min_foot_before_mid_m = std::min(cur.min_foot_before_mid_m, above);
       if (above < -o.scuff_report_m && !cur.scuffed) {
         cur.scuffed = true;
@@ -459,6 +465,8 @@ struct Walker::Impl {
   std::string why;
   double t_step = 0.0, xs = 0.0;  // plant time at the step's start; stance foot's world x
   double ys = 0.0;                // stance foot's world y (the foothold's ground, sim/environment.hpp)
+  double x_left = 0.0;            // world x of the foothold the swing foot left
+  double first_swing_y = 0.0;     // the first swing foot's height (its foothold, step -1)
   // The environment: the ground differs from y = 0; it is tilted (tan alpha); a push waits for a phase.
   bool ground = o.environment.ground_active(), slope = o.environment.slope_rad != 0.0;
   double tan_slope = std::tan(o.environment.slope_rad);

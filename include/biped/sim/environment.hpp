@@ -16,8 +16,10 @@
 //   Y_j(X) = X tan(alpha) + step_height [X >= step_at] + r_j,
 // alpha the slope (positive uphill, +x), r_j the random height of foothold j.
 // In step k the swing foot touches down when it reaches Y_{k+1} past mid-step;
-// before mid-step its scuffs are measured against Y_{k-1}, the ground it left
-// (no risers: a step's edge is not an obstacle to a point foot).
+// before mid-step its scuffs are measured against Y_{k-1}, the ground it left,
+// up to halfway to the stance foot and against Y_k from there (no risers: an
+// edge is not an obstacle to a point foot). The first swing foot's foothold is
+// the level patch the initial state puts it on.
 #include <cstdint>
 #include <string>
 #include <vector>
