@@ -133,6 +133,36 @@ TEST(Environment, APulseChangesTheMomentumAboutTheFootByRCrossFDuration) {
   }
 }
 
+TEST(Environment, AnImpulseJumpsTheRatesByHInverseJTransposeP) {
+  Scenario sc = Scenario::paper();
+  sc.uncertainty = UncertaintyLaw::none();
+  sc.sim.duration_s = 0.15;
+  sc.controllers = {sc.controllers[2]};
+  Push p;
+  p.impulse_Ns = 4.0;
+  p.angle_rad = 0.3;
+  p.start_s = 0.1;
+  const std::size_t k = 100;  // the sample at t = 0.1 s
+  const RunResult a = run_scenario(sc).runs[0].result;
+  sc.sim.pushes = {p};
+  const RunResult b = run_scenario(sc).runs[0].result;
+  ASSERT_TRUE(a.ok() && b.ok()) << a.reason << b.reason;
+  EXPECT_EQ(a.trajectory.samples[k - 1].dq, b.trajectory.samples[k - 1].dq);
+  const Sample& before = a.trajectory.samples[k];
+  const Sample& after = b.trajectory.samples[k];
+  ASSERT_EQ(before.q, after.q);
+  const Model m(sc.model);
+  const Vec5 th = to_absolute(before.q);
+  const Vec5 want = to_relative(m.mass_matrix(th).ldlt().solve(m.link_com_jacobian(2, th).transpose() * p.impulse()));
+  const Vec5 got = after.dq - before.dq;
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(got[i], want[i], 1e-10 * want.cwiseAbs().maxCoeff()) << i;
+  // The angular momentum about the pivot jumps by r_T x P.
+  const Vec2 r = m.link_com_position(2, th);
+  const double dL = momentum_at(m, b, k) - momentum_at(m, a, k);
+  EXPECT_NEAR(dL, r[0] * p.impulse()[1] - r[1] * p.impulse()[0], 1e-10);
+  EXPECT_NE(a.trajectory.samples[k + 1].q, b.trajectory.samples[k + 1].q);
+}
+
 TEST(Environment, APushAfterTheRunIsTheUnpushedRunBitForBit) {
   Scenario sc = Scenario::paper();
   sc.sim.duration_s = 0.1;

@@ -44,6 +44,8 @@ TEST(EnvironmentCli, EveryBadSingleSupportValueIsNamedWithExit2) {
       {"environment: {pushes: [{magnitude_N: 10, step: 1}]}", "environment.pushes[0].step: unknown key"},
       {"environment: {pushes: [{magnitude_N: 10, force: 1}]}", "environment.pushes[0].force: unknown key"},
       {"environment: {slope_rad: 0.1}", "environment.slope_rad: unknown key"},
+      {"environment: {pushes: [{impulse_Ns: 5, magnitude_N: 10}]}", "environment.pushes[0].impulse_Ns: an impulse"},
+      {"environment: {pushes: [{impulse_Ns: -5}]}", "environment.pushes[0].impulse_Ns"},
       {"environment: {pushes: [{magnitude_N: 10}]}\nsim: {integrator: cvode_bdf}",
        "sim.integrator: environment.pushes needs rk4"},
   };

@@ -268,6 +268,9 @@ void describe(Visitor& v, Push& p, bool walking) {
   v.number({"duration_s", "s", "length of the pulse, > 0 (acts on the RK4 steps whose midpoint it covers: on the "
                                "grid it delivers exactly |F| duration_s)"},
            p.duration_s, above(0.0, 10.0));
+  v.number({"impulse_Ns", "N s", "> 0: an impulse P instead of the pulse (magnitude_N 0): the true rates jump by "
+                                 "H^-1 J^T P at the sample nearest start_s"},
+           p.impulse_Ns, at_least(0.0, 1e4));
   if (!walking) return;
   v.integer({"step", "", "the step it happens in (0 = the first; -1: start_s is plant time)"}, p.step, -1,
             kMaxWalkStepCount);
@@ -283,7 +286,7 @@ void describe(Visitor& v, std::vector<Push>& pushes, bool walking) {
   rows.max = kMaxPushes;
   rows.count = static_cast<int>(pushes.size());
   rows.resize = [&](int n) { pushes.assign(static_cast<std::size_t>(n), Push{}); };
-  rows.row_doc = "pushes {magnitude_N, angle_rad, start_s, duration_s}";
+  rows.row_doc = "pushes {magnitude_N, angle_rad, start_s, duration_s} or {impulse_Ns, angle_rad, start_s}";
   v.rows({"pushes", "", "force pulses on the torso (docs/MODEL.md §7, Environment)"}, rows, [&](Visitor& r, int i) {
     Push def;
     describe(r, i < 0 ? def : pushes[static_cast<std::size_t>(i)], walking);

@@ -293,6 +293,7 @@ Vec5 ClosedLoopStepper::held_derivative(double t_ref, const Vec5& q, const Vec5&
 void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
   if (!pushes_.empty()) {  // held over the step from here (its midpoint's pulses)
+    if (pushes_.has_impulses()) apply_impulse(pushes_.take_impulses(time(), opt_.dt_s));
     push_f_ = pushes_.force_over(time(), opt_.dt_s);
     pushing_ = push_f_[0] != 0.0 || push_f_[1] != 0.0;
   }
@@ -409,6 +410,15 @@ RunStatus ClosedLoopStepper::advance(std::string& why) {
     throw std::out_of_range("ClosedLoopStepper::advance: past the end of the run");
   integrate(opt_.dt_s);
   return accept(why);
+}
+
+// H dtheta+ = H dtheta- + J_T^T P: the impulse's momentum in theta (the pinned
+// foot's impulsive reaction acts at the pivot and does no work in theta).
+void ClosedLoopStepper::apply_impulse(const Vec2& P) {
+  if (P[0] == 0.0 && P[1] == 0.0) return;
+  Dynamics d;
+  Model::dynamics_with(plant_at(time()).inertial, s_.plant->gravity(), trig_, absolute_of(dq_), d);
+  dq_ += to_relative(SpdFactor(d.H).solve(Model::jacobian_from(push_coef_, trig_).transpose() * P));
 }
 
 // With a push F the momentum balance is M (a_com + g) = F_ground + F.

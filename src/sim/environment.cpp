@@ -9,6 +9,7 @@
 namespace biped {
 
 Vec2 Push::force() const { return magnitude_N * Vec2(std::cos(angle_rad), std::sin(angle_rad)); }
+Vec2 Push::impulse() const { return impulse_Ns * Vec2(std::cos(angle_rad), std::sin(angle_rad)); }
 
 bool EnvironmentOptions::active() const { return !pushes.empty() || ground_active(); }
 
@@ -29,8 +30,13 @@ std::vector<std::string> environment_problems(const EnvironmentOptions& e, bool 
     if (!(std::isfinite(p.start_s) && p.start_s >= 0.0))
       out.push_back(fmt::format("{}start_s: must be a finite number >= 0, got {}", at, p.start_s));
     if (!(std::isfinite(p.duration_s) && p.duration_s > 0.0))
-      out.push_back(fmt::format("{}duration_s: must be > 0 (a pulse; an impulse is a short pulse), got {}", at,
+      out.push_back(fmt::format("{}duration_s: must be > 0 (a pulse; impulse_Ns for an impulse), got {}", at,
                                 p.duration_s));
+    if (!(std::isfinite(p.impulse_Ns) && p.impulse_Ns >= 0.0))
+      out.push_back(fmt::format("{}impulse_Ns: must be a finite number >= 0, got {}", at, p.impulse_Ns));
+    else if (p.impulse_Ns > 0.0 && p.magnitude_N != 0.0)
+      out.push_back(fmt::format("{}impulse_Ns: an impulse has no magnitude_N (a pulse or an impulse), got "
+                                "magnitude_N = {}", at, p.magnitude_N));
     if (!walking && (p.step >= 0 || p.phase >= 0.0))
       out.push_back(fmt::format("{}step: walking only (single support: start_s is the time)", at));
     if (walking && p.phase >= 0.0 && p.step < 0)
@@ -52,17 +58,31 @@ std::vector<std::string> environment_problems(const EnvironmentOptions& e, bool 
   return out;
 }
 
-PushSchedule::PushSchedule(const std::vector<Push>& pushes) : pushes_(pushes), starts_(pushes.size()) {
-  for (std::size_t i = 0; i < pushes_.size(); ++i)
+PushSchedule::PushSchedule(const std::vector<Push>& pushes)
+    : pushes_(pushes), starts_(pushes.size()), delivered_(pushes.size(), 0) {
+  for (std::size_t i = 0; i < pushes_.size(); ++i) {
     starts_[i] = pushes_[i].step < 0 ? pushes_[i].start_s : std::numeric_limits<double>::quiet_NaN();
+    has_impulses_ = has_impulses_ || pushes_[i].is_impulse();
+  }
 }
 
 Vec2 PushSchedule::force_over(double t, double h) const {
   Vec2 f = Vec2::Zero();
   const double mid = t + 0.5 * h;
   for (std::size_t i = 0; i < pushes_.size(); ++i)
-    if (mid >= starts_[i] && mid < starts_[i] + pushes_[i].duration_s) f += pushes_[i].force();
+    if (!pushes_[i].is_impulse() && mid >= starts_[i] && mid < starts_[i] + pushes_[i].duration_s)
+      f += pushes_[i].force();
   return f;
+}
+
+Vec2 PushSchedule::take_impulses(double t, double h) {
+  Vec2 p = Vec2::Zero();
+  for (std::size_t i = 0; i < pushes_.size(); ++i)
+    if (pushes_[i].is_impulse() && !delivered_[i] && starts_[i] < t + 0.5 * h) {
+      p += pushes_[i].impulse();
+      delivered_[i] = 1;
+    }
+  return p;
 }
 
 void PushSchedule::start_step(int step, double t_step) {

@@ -10,6 +10,10 @@
 // [t_k, t_k + h) whose midpoint lies in [start, start + duration): held over
 // each RK4 step, so a pulse on the grid delivers exactly F x duration. The
 // stance foot's ground reaction then carries -F (linear momentum balance).
+// An impulse P = impulse (cos angle, sin angle) (N s) is the pulse's limit: at the
+// sample nearest its start the true rates jump by H^-1 J_T^T P, exactly (the
+// pinned foot's impulsive reaction does no work in theta); the ground's
+// impulse M dv_com - P is not checked against the contact rule.
 //
 // Walking ground, in world coordinates (the first stance foot at the origin):
 // foothold j (j = 0 the first stance foot, step k lands on foothold k + 1) lies on
@@ -33,10 +37,13 @@ struct Push {
   double magnitude_N = 0.0;  // |F|
   double angle_rad = 0.0;    // direction from +x (forward) towards +y (up)
   double start_s = 0.0;      // plant time; with step >= 0, time since that step's start
-  double duration_s = 0.1;   // > 0
+  double duration_s = 0.1;   // > 0 (a pulse)
+  double impulse_Ns = 0.0;   // > 0: an impulse of this size instead (magnitude_N 0, duration_s unused)
   int step = -1;             // walking: the step it happens in (-1: start_s is plant time)
   double phase = -1.0;       // walking, with step: starts at the first sample after the phase reaches this (< 0: start_s)
   Vec2 force() const;
+  Vec2 impulse() const;
+  bool is_impulse() const { return impulse_Ns > 0.0; }
   bool operator==(const Push&) const = default;
 };
 
@@ -65,6 +72,10 @@ class PushSchedule {
   bool empty() const { return pushes_.empty(); }
   // The summed force over the step [t, t + h) (its midpoint's pulses).
   Vec2 force_over(double t, double h) const;
+  // The impulses whose start is nearest the sample t (start < t + h / 2) not yet
+  // delivered, summed; each is delivered once.
+  Vec2 take_impulses(double t, double h);
+  bool has_impulses() const { return has_impulses_; }
   // Walking: resolves the pushes of step `step` whose start is a time into it (t_step: the step's plant start).
   void start_step(int step, double t_step);
   // Walking: resolves the phase-triggered pushes of `step` once the phase reached theirs (start: t_next).
@@ -73,6 +84,8 @@ class PushSchedule {
  private:
   std::vector<Push> pushes_;
   std::vector<double> starts_;
+  std::vector<char> delivered_;
+  bool has_impulses_ = false;
 };
 
 // r_j: the random height of foothold j (its own stream of terrain_seed); 0 for j <= 0 (the first feet).

@@ -178,6 +178,8 @@ class ClosedLoopStepper {
   // The true acceleration under joint torque tau and disturbance d at trig, with the held push.
   Vec5 plant_acceleration(const SpdFactor& H, const Dynamics& d, const Trig& trig, const Vec5& tau,
                           const Vec5& disturbance) const;
+  // The velocity jump of an impulse P at the torso's COM at the current state (sim/environment.hpp).
+  void apply_impulse(const Vec2& P);
   // The torque limits on ev.control.tau_q (ev.saturated says which were clipped).
   void saturate(StepEvaluation& ev) const;
   // The torque on the joints: tau plus the joint friction at dq (sim/sensing.hpp), when there is one.
