@@ -69,7 +69,10 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(done));
   state.SetLabel(ctrl->name() + std::string(opt.mode == SimMode::Continuous ? "/continuous" : "/sampled"));
 }
-BENCHMARK(BM_ClosedLoopStep)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_ClosedLoopStep)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("min", fastest);
 
 // Four robots per step (sim/batch.hpp): simulate_batch() of the paper's plant
 // in every lane, the reference table shared, 600 steps. Items = robot-steps,

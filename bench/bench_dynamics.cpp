@@ -132,8 +132,10 @@ void BM_MassMatrixSolve(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t i = k++ & (kStates - 1);
     Vec5 x;
-    if constexpr (kEigen) x = H[i].llt().solve(s.tau_theta[i]);
-    else x = solve_spd(H[i], s.tau_theta[i]);
+    if constexpr (kEigen)
+      x = H[i].llt().solve(s.tau_theta[i]);
+    else
+      x = solve_spd(H[i], s.tau_theta[i]);
     benchmark::DoNotOptimize(x);
   }
 }

@@ -100,8 +100,10 @@ inline std::string check_campaign(const std::string& text) {
   if (campaign::value_paths(c).size() != c.dists.size()) return "value paths and distributions differ in number";
   try {
     std::vector<campaign::SampledValue> values;
-    if (c.walking) (void)campaign::sample_walk_scenario(c, 1, &values);
-    else (void)campaign::sample_scenario(c, 1, &values);
+    if (c.walking)
+      (void)campaign::sample_walk_scenario(c, 1, &values);
+    else
+      (void)campaign::sample_scenario(c, 1, &values);
     if (values.size() != c.dists.size()) return "sample 1 drew a different number of values than distributions";
   } catch (const std::invalid_argument&) {
   }

@@ -37,16 +37,18 @@ inline void expect_same(const BatchRunResult& scalar, const BatchRunResult& lane
   expect_same_bits(a.observer_explained, b.observer_explained, "observer_explained");
   expect_same_bits(a.max_abs_upsilon, b.max_abs_upsilon, "max_abs_upsilon");
   expect_same_bits(a.time_saturated, b.time_saturated, "time_saturated");
-  for (const auto& [name, x, y] : {std::tuple{"ise", a.ise, b.ise}, {"itae", a.itae, b.itae},
-                                   {"energy_J", a.energy_J, b.energy_J}, {"ankle_drift", a.ankle_drift, b.ankle_drift},
-                                   {"final_ankle_drift", a.final_ankle_drift, b.final_ankle_drift},
-                                   {"min_normal_force", a.min_normal_force, b.min_normal_force},
-                                   {"max_friction_ratio", a.max_friction_ratio, b.max_friction_ratio},
-                                   {"time_normal_violated", a.time_normal_violated, b.time_normal_violated},
-                                   {"time_friction_violated", a.time_friction_violated, b.time_friction_violated},
-                                   {"first_contact_violation_t", a.first_contact_violation_t,
-                                    b.first_contact_violation_t},
-                                   {"min_swing_foot_height", a.min_swing_foot_height, b.min_swing_foot_height}})
+  for (const auto& [name, x, y] :
+       {std::tuple{"ise", a.ise, b.ise},
+        {"itae", a.itae, b.itae},
+        {"energy_J", a.energy_J, b.energy_J},
+        {"ankle_drift", a.ankle_drift, b.ankle_drift},
+        {"final_ankle_drift", a.final_ankle_drift, b.final_ankle_drift},
+        {"min_normal_force", a.min_normal_force, b.min_normal_force},
+        {"max_friction_ratio", a.max_friction_ratio, b.max_friction_ratio},
+        {"time_normal_violated", a.time_normal_violated, b.time_normal_violated},
+        {"time_friction_violated", a.time_friction_violated, b.time_friction_violated},
+        {"first_contact_violation_t", a.first_contact_violation_t, b.first_contact_violation_t},
+        {"min_swing_foot_height", a.min_swing_foot_height, b.min_swing_foot_height}})
     EXPECT_EQ(bits(x), bits(y)) << name;
   EXPECT_EQ(a.contact_valid, b.contact_valid);
   EXPECT_EQ(a.swing_foot_clear, b.swing_foot_clear);

@@ -22,9 +22,9 @@ struct CliResult {
 };
 
 struct CliOptions {
-  std::filesystem::path cwd;               // empty: the test's
-  std::filesystem::path stdout_path;       // e.g. /dev/full; empty: captured into CliResult::out
-  std::vector<std::string> wrapper;        // run as wrapper... BIPED_CLI args... (e.g. prlimit --fsize=N --)
+  std::filesystem::path cwd;          // empty: the test's
+  std::filesystem::path stdout_path;  // e.g. /dev/full; empty: captured into CliResult::out
+  std::vector<std::string> wrapper;   // run as wrapper... BIPED_CLI args... (e.g. prlimit --fsize=N --)
 };
 inline CliOptions in_folder(std::filesystem::path cwd) {
   CliOptions o;
@@ -45,10 +45,10 @@ inline CliResult run_cli(const std::vector<std::string>& args, const CliOptions&
   std::vector<std::string> argv = o.wrapper;
   argv.push_back(BIPED_CLI);
   argv.insert(argv.end(), args.begin(), args.end());
-  const fs::path out_file = o.stdout_path.empty() ? fs::temp_directory_path() / ("biped-test-stdout-" +
-                                                                                 std::to_string(::getpid()) + "-" +
-                                                                                 std::to_string(counter++))
-                                                  : o.stdout_path;
+  const fs::path out_file =
+      o.stdout_path.empty() ? fs::temp_directory_path() /
+                                  ("biped-test-stdout-" + std::to_string(::getpid()) + "-" + std::to_string(counter++))
+                            : o.stdout_path;
   io::ProcessOptions po;
   po.cwd = o.cwd;
   po.stdout_path = out_file;
@@ -64,8 +64,8 @@ inline CliResult run_cli(const std::vector<std::string>& args, const CliOptions&
 // A fresh, empty folder for the running test: TMP/<prefix>-<test name>-<pid>.
 inline std::filesystem::path fresh_test_dir(const std::string& prefix) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto d = std::filesystem::temp_directory_path() /
-                 (prefix + "-" + info->name() + "-" + std::to_string(::getpid()));
+  const auto d =
+      std::filesystem::temp_directory_path() / (prefix + "-" + info->name() + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -160,7 +160,8 @@ TEST(Adaptive, JointLimitLocatedToAPicosecond) {
   ao.atol = 1e-14;
   BdfIntegrator integ(n, ode, ao);
   std::vector<double> y(n);
-  for (int i = 0; i < 5; ++i) y[static_cast<std::size_t>(i)] = st.q()[i], y[static_cast<std::size_t>(5 + i)] = st.dq()[i];
+  for (int i = 0; i < 5; ++i)
+    y[static_cast<std::size_t>(i)] = st.q()[i], y[static_cast<std::size_t>(5 + i)] = st.dq()[i];
   std::copy(st.controller_state().begin(), st.controller_state().end(), y.begin() + 10);
   integ.start(0.0, y, 0.6);
   double t = 0.0, tb = -1.0;
@@ -225,8 +226,8 @@ TEST(Adaptive, NonFiniteClosedLoopLocated) {
   Rig rig;
   constexpr double kT = 0.2345678901234;
   const NanAfter c(std::move(rig.controller), kT);
-  const RunResult r = simulate({&rig.nominal, &rig.plant, &rig.gait, &c}, initial_state_on_reference(rig.gait),
-                               bdf(1e-10, 1e-12));
+  const RunResult r =
+      simulate({&rig.nominal, &rig.plant, &rig.gait, &c}, initial_state_on_reference(rig.gait), bdf(1e-10, 1e-12));
   ASSERT_EQ(r.status, RunStatus::NonFinite) << r.reason;
   report("t* - t_event, s", kT - r.event_time_s);
   EXPECT_LE(r.event_time_s, kT);
@@ -257,9 +258,9 @@ class ThrowsAfter final : public Controller {
 TEST(Adaptive, AControllersExceptionPropagates) {
   const Rig rig;
   const ThrowsAfter c(0.01);
-  EXPECT_THROW(simulate({&rig.nominal, &rig.plant, &rig.gait, &c}, initial_state_on_reference(rig.gait),
-                        bdf(1e-10, 1e-12)),
-               std::domain_error);
+  EXPECT_THROW(
+      simulate({&rig.nominal, &rig.plant, &rig.gait, &c}, initial_state_on_reference(rig.gait), bdf(1e-10, 1e-12)),
+      std::domain_error);
 }
 
 // Sampled mode: the plant under the held torque from sample to sample, the

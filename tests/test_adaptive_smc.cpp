@@ -24,7 +24,8 @@ Scenario scenario_of(const std::string& text) {
 }  // namespace
 
 TEST(AdaptiveSmc, KeysAndChecks) {
-  const Scenario sc = scenario_of("controllers: [{kind: adaptive_smc, adaptive_smc: {k0: 30, epsilon: [0.01, 0.02, 0.03, 0.04]}}]");
+  const Scenario sc =
+      scenario_of("controllers: [{kind: adaptive_smc, adaptive_smc: {k0: 30, epsilon: [0.01, 0.02, 0.03, 0.04]}}]");
   const auto& p = sc.controllers[0].params_as<AdaptiveSmcParams>();
   EXPECT_EQ(p.k0[2], 30.0);
   EXPECT_EQ(p.epsilon[3], 0.04);

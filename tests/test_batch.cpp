@@ -142,7 +142,7 @@ TEST(Batch, LanesFailAtTheirOwnTimes) {
   f.sc.sim.limits.lower[2] = -0.6;
   f.sc.sim.limits.upper[2] = 0.6;
   for (const auto& r : {f.compare(ComputedTorqueController(CtcParams{}), "ctc"),
-                       f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc")}) {
+                        f.compare(SlidingModeController(SmcParams::paper_hybrid(), "hybrid_smc"), "hybrid_smc")}) {
     // Robot 0 completes; 1 and 2 leave a joint range at different times, 3 diverges.
     EXPECT_EQ(r[0].status, RunStatus::Completed);
     EXPECT_EQ(r[1].status, RunStatus::JointLimit);
@@ -236,8 +236,9 @@ TEST(Batch, CampaignRowsEqualTheOneRobotPath) {
       EXPECT_EQ(lanes_csv, one_csv) << threads << " threads, shard " << shard.text();
     }
   // The kinds that gained lanes by being written as laws: their campaign rows too.
-  root["controllers"] = YAML::Load("[{name: st, kind: super_twisting}, {name: gst, kind: super_twisting, "
-                                   "super_twisting: {k3: 20, lipschitz: 100}}, {name: asmc, kind: adaptive_smc}]");
+  root["controllers"] = YAML::Load(
+      "[{name: st, kind: super_twisting}, {name: gst, kind: super_twisting, "
+      "super_twisting: {k3: 20, lipschitz: 100}}, {name: asmc, kind: adaptive_smc}]");
   const campaign::Campaign k = campaign::campaign_from_yaml(root, "paper_mc (short), super-twisting and adaptive SMC");
   EXPECT_EQ(campaign::runs_in_lanes(k), batch_enabled());
   campaign::RunOptions ro;

@@ -114,17 +114,23 @@ TEST(Campaign, FindsDistributionsWithPaths) {
 
 TEST(Campaign, DistributionErrorsNameThePath) {
   auto pr = problems_of("campaign: {runs: 2, seed: 1}\nuncertainty: {torso_mass_amplitude: {uniform: [0.3, 0.1]}}\n");
-  EXPECT_TRUE(any_contains(pr, "uncertainty.torso_mass_amplitude.uniform: needs a <= b")) << ::testing::PrintToString(pr);
-  pr = problems_of("campaign: {runs: 2, seed: 1}\nuncertainty: {mass_factor: [2, 2, 1, {normal: {mean: 2, std: -1}}, 2]}\n");
+  EXPECT_TRUE(any_contains(pr, "uncertainty.torso_mass_amplitude.uniform: needs a <= b"))
+      << ::testing::PrintToString(pr);
+  pr = problems_of(
+      "campaign: {runs: 2, seed: 1}\nuncertainty: {mass_factor: [2, 2, 1, {normal: {mean: 2, std: -1}}, 2]}\n");
   EXPECT_TRUE(any_contains(pr, "uncertainty.mass_factor[3].normal.std: must be >= 0")) << ::testing::PrintToString(pr);
   pr = problems_of("campaign: {runs: 2, seed: 1}\ngait: {step_length_m: {gaussian: {mean: 0.3, std: 0.01}}}\n");
   EXPECT_TRUE(any_contains(pr, "gait.step_length_m: unknown distribution 'gaussian'")) << ::testing::PrintToString(pr);
-  pr = problems_of("campaign: {runs: 2, seed: 1}\ngait: {step_length_m: {uniform: [0.2, 0.3], normal: {mean: 1, std: 1}}}\n");
-  EXPECT_TRUE(any_contains(pr, "gait.step_length_m: a distribution has exactly one key")) << ::testing::PrintToString(pr);
+  pr = problems_of(
+      "campaign: {runs: 2, seed: 1}\ngait: {step_length_m: {uniform: [0.2, 0.3], normal: {mean: 1, std: 1}}}\n");
+  EXPECT_TRUE(any_contains(pr, "gait.step_length_m: a distribution has exactly one key"))
+      << ::testing::PrintToString(pr);
   pr = problems_of("campaign: {runs: 2, seed: 1}\ngait: {step_length_m: {uniform: [0.2, 0.3], spread: 2}}\n");
-  EXPECT_TRUE(any_contains(pr, "gait.step_length_m: unknown distribution key 'spread'")) << ::testing::PrintToString(pr);
+  EXPECT_TRUE(any_contains(pr, "gait.step_length_m: unknown distribution key 'spread'"))
+      << ::testing::PrintToString(pr);
   pr = problems_of("campaign: {runs: 2, seed: 1}\ngait: {step_length_m: {uniform: [a, 0.3]}}\n");
-  EXPECT_TRUE(any_contains(pr, "gait.step_length_m.uniform[0]: must be a number, got 'a'")) << ::testing::PrintToString(pr);
+  EXPECT_TRUE(any_contains(pr, "gait.step_length_m.uniform[0]: must be a number, got 'a'"))
+      << ::testing::PrintToString(pr);
   pr = problems_of("campaign: {runs: 2, seed: 1}\ngait: {step_length_m: {normal: {mean: 0.3, sd: 0.1}}}\n");
   EXPECT_TRUE(any_contains(pr, "gait.step_length_m.normal.sd: unknown key")) << ::testing::PrintToString(pr);
   pr = problems_of("campaign: {runs: -2, seed: 1, thread: 2}\n");
@@ -136,7 +142,8 @@ TEST(Campaign, DistributionErrorsNameThePath) {
 
   // The CLI: exit 2, nothing written.
   const fs::path d = temp_dir("bad");
-  std::ofstream(d / "bad.yaml") << "campaign: {runs: 2, seed: 1}\nuncertainty: {torso_mass_amplitude: {uniform: [0.3, 0.1]}}\n";
+  std::ofstream(d / "bad.yaml")
+      << "campaign: {runs: 2, seed: 1}\nuncertainty: {torso_mass_amplitude: {uniform: [0.3, 0.1]}}\n";
   EXPECT_EQ(run_cli("mc " + (d / "bad.yaml").string() + " --out " + (d / "out").string()), 2);
   EXPECT_FALSE(fs::exists(d / "out"));
   fs::remove_all(d);
@@ -217,9 +224,9 @@ TEST(Campaign, CliShardMergeAndSampleReproduction) {
   ASSERT_EQ(run_cli("mc " + file + " --threads 2 --no-plots --out " + (d / "all").string()), 0);
   ASSERT_EQ(run_cli("mc " + file + " --threads 1 --no-plots --shard 0/2 --out " + (d / "a").string()), 0);
   ASSERT_EQ(run_cli("mc " + file + " --threads 2 --no-plots --shard 1/2 --out " + (d / "b").string()), 0);
-  ASSERT_EQ(run_cli("mc-merge " + (d / "b").string() + " " + (d / "a").string() + " --no-plots --out " +
-                    (d / "m").string()),
-            0);
+  ASSERT_EQ(
+      run_cli("mc-merge " + (d / "b").string() + " " + (d / "a").string() + " --no-plots --out " + (d / "m").string()),
+      0);
   const auto all = nlohmann::json::parse(slurp(d / "all" / "summary.json"));
   const auto m = nlohmann::json::parse(slurp(d / "m" / "summary.json"));
   EXPECT_EQ(all["statistics"], m["statistics"]);

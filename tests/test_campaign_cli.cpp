@@ -204,7 +204,9 @@ class CampaignCli : public ::testing::Test {
   static fs::path reference(const std::string& name) {
     const fs::path ref = root_ / (name + "_ref");
     if (!fs::exists(ref / "summary.json")) {
-      EXPECT_EQ(run({"mc", file(name), "--threads", "2", "--no-plots", "--out", ref.string()}, root_ / (name + "_ref")).code, 0);
+      EXPECT_EQ(
+          run({"mc", file(name), "--threads", "2", "--no-plots", "--out", ref.string()}, root_ / (name + "_ref")).code,
+          0);
     }
     return ref;
   }
@@ -215,7 +217,8 @@ class CampaignCli : public ::testing::Test {
   // Interrupts `biped mc short.yaml` with `sig` a random 0-100 ms after its
   // first row is on disk; returns the exit code.
   static int interrupted_short_run(const std::string& out, int sig, const std::string& threads) {
-    Cli p({"mc", file("short"), "--threads", threads, "--no-plots", "--out", out}, root_ / (fs::path(out).filename().string() + "_log"));
+    Cli p({"mc", file("short"), "--threads", threads, "--no-plots", "--out", out},
+          root_ / (fs::path(out).filename().string() + "_log"));
     const fs::path partial = fs::path(out) / "samples.partial.csv";
     EXPECT_TRUE(wait_for([&] { return lines_of(partial) >= 2; }));
     std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 100)(rng_)));
@@ -225,7 +228,8 @@ class CampaignCli : public ::testing::Test {
 
   // After a graceful stop: samples.csv is a prefix of the reference, the summary says so.
   static void expect_interrupted_prefix(const fs::path& out) {
-    EXPECT_EQ(names_in(out), (std::vector<std::string>{".biped-outputs.json", "resume.json", "samples.csv", "summary.json"}));
+    EXPECT_EQ(names_in(out),
+              (std::vector<std::string>{".biped-outputs.json", "resume.json", "samples.csv", "summary.json"}));
     const auto s = summary_of(out);
     EXPECT_EQ(s["campaign"]["status"], "interrupted");
     const std::uint64_t done = s["campaign"]["samples_done"];
@@ -261,7 +265,9 @@ TEST_F(CampaignCli, SigintThenResumeEqualsAnUninterruptedRun) {
   // A new campaign into this folder would lose the work: refused, with the way on.
   const Result again = run({"mc", file("short"), "--no-plots", "--out", out}, root_ / "again");
   EXPECT_EQ(again.code, 2);
-  EXPECT_NE(again.err.find("holds an unfinished Monte Carlo campaign (status interrupted) written by biped mc: continue it with `biped mc --resume " + out),
+  EXPECT_NE(again.err.find("holds an unfinished Monte Carlo campaign (status interrupted) written by biped mc: "
+                           "continue it with `biped mc --resume " +
+                           out),
             std::string::npos)
       << again.err;
   // Resumed on another thread count: the same bytes and the same statistics.
@@ -392,7 +398,8 @@ TEST_F(CampaignCli, OptionValuesGetOneClearLine) {
     EXPECT_EQ(r.err, "biped: " + message + "\n");
     EXPECT_FALSE(fs::exists(out)) << "nothing is written for bad input";
   }
-  const Result max_seed = run({"mc", file("tiny"), "--seed", "18446744073709551615", "--runs", "2", "--no-plots", "--out", out}, root_ / "opt");
+  const Result max_seed = run(
+      {"mc", file("tiny"), "--seed", "18446744073709551615", "--runs", "2", "--no-plots", "--out", out}, root_ / "opt");
   EXPECT_EQ(max_seed.code, 0) << max_seed.err;
   EXPECT_EQ(summary_of(out)["campaign"]["seed"], 18446744073709551615ull);
 }
@@ -419,9 +426,11 @@ TEST_F(CampaignCli, OutputFolderIsCheckedFirstAndOldOutputsCleared) {
   const fs::path runlike = root_ / "runlike";
   fs::create_directories(runlike);
   write(runlike / "summary.json", "{\"scenario\": \"paper\"}\n");
-  const Result refused = run({"mc", file("tiny"), "--runs", "2", "--no-plots", "--out", runlike.string()}, root_ / "runlike");
+  const Result refused =
+      run({"mc", file("tiny"), "--runs", "2", "--no-plots", "--out", runlike.string()}, root_ / "runlike");
   EXPECT_EQ(refused.code, 2);
-  EXPECT_NE(refused.err.find("holds a run's outputs; biped mc writes a Monte Carlo campaign"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("holds a run's outputs; biped mc writes a Monte Carlo campaign"), std::string::npos)
+      << refused.err;
   EXPECT_EQ(slurp(runlike / "summary.json"), "{\"scenario\": \"paper\"}\n");
 }
 
@@ -429,7 +438,8 @@ TEST_F(CampaignCli, OneCompletedRunHasNoSpread) {
   const fs::path out = root_ / "one";
   const Result r = run({"mc", file("tiny"), "--runs", "1", "--no-plots", "--out", out.string()}, root_ / "one");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("(1 completed run: std and the 95% interval need at least 2; shown as -)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(1 completed run: std and the 95% interval need at least 2; shown as -)"), std::string::npos)
+      << r.out;
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
   const auto m = summary_of(out)["statistics"]["controllers"]["ctc"]["metrics"]["max_abs_error[0]"];
   EXPECT_TRUE(m["std"].is_null());

@@ -222,15 +222,17 @@ TEST(CampaignStream, ReaderNamesFileLineAndColumn) {
     return line.replace(at, end - at, v);
   };
   // Column 4 is ctc.max_abs_error[0] (index, a.b, ctc.status, ...).
-  EXPECT_EQ(read_all(header + good + with_field(3, "nan")),
-            file + ":3: column 4 ('ctc.max_abs_error[0]'): a completed run's metric must be a finite number, got 'nan'");
+  EXPECT_EQ(
+      read_all(header + good + with_field(3, "nan")),
+      file + ":3: column 4 ('ctc.max_abs_error[0]'): a completed run's metric must be a finite number, got 'nan'");
   EXPECT_EQ(read_all(header + with_field(3, "1e999")),
             file + ":2: column 4 ('ctc.max_abs_error[0]'): out of the range of a double: '1e999'");
   EXPECT_EQ(read_all(header + with_field(0, "12x")),
             file + ":2: column 1 ('index'): not a sample index (an integer in 0..2^64-1): '12x'");
   EXPECT_EQ(read_all(header + with_field(0, "99999999999999999999")),
             file + ":2: column 1 ('index'): not a sample index (an integer in 0..2^64-1): '99999999999999999999'");
-  EXPECT_EQ(read_all(header + with_field(1, "inf")), file + ":2: column 2 ('a.b'): a sampled value must be a finite number, got 'inf'");
+  EXPECT_EQ(read_all(header + with_field(1, "inf")),
+            file + ":2: column 2 ('a.b'): a sampled value must be a finite number, got 'inf'");
   EXPECT_EQ(read_all(header + with_field(1, " 2")), file + ":2: column 2 ('a.b'): not a number: ' 2'");
   // The contact column follows the metrics: index, a.b, ctc.status, then the metrics.
   const std::size_t contact = 3 + metric_names().size();
@@ -285,7 +287,9 @@ TEST(CampaignStream, Sha256AndJsonErrors) {
   EXPECT_EQ(sha256_hex(std::string(1000, 'a')), "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3");
   const fs::path d = temp_dir("json");
   std::ofstream(d / "s.json") << "{\n  \"campaign\": {\"seed\": 1,\n    \"runs\": x}\n}\n";
-  EXPECT_EQ(message_of([&] { read_json_file(d / "s.json"); }).rfind((d / "s.json").string() + ":3:13: not valid JSON: ", 0), 0u)
+  EXPECT_EQ(
+      message_of([&] { read_json_file(d / "s.json"); }).rfind((d / "s.json").string() + ":3:13: not valid JSON: ", 0),
+      0u)
       << message_of([&] { read_json_file(d / "s.json"); });
   // A number beyond a double is nlohmann's out_of_range, not a parse_error: the same one-line refusal.
   EXPECT_EQ(message_of([&] { parse_json_text(R"({"campaign": {"runs": 1e309}})", "big.json"); }),
@@ -309,9 +313,11 @@ TEST(CampaignStream, CampaignSectionNamesTheKeyAsWritten) {
     return std::vector<std::string>{};
   };
   EXPECT_EQ(problems("campaign: {Runs: 5, seed: 1}\n"),
-            std::vector<std::string>{"campaign.Runs: unknown key (did you mean 'runs'?) (expected runs, seed, sweep), got 5"});
-  EXPECT_EQ(problems("campaign: {runs: 5, sed: 1}\n"),
-            std::vector<std::string>{"campaign.sed: unknown key (did you mean 'seed'?) (expected runs, seed, sweep), got 1"});
+            std::vector<std::string>{
+                "campaign.Runs: unknown key (did you mean 'runs'?) (expected runs, seed, sweep), got 5"});
+  EXPECT_EQ(
+      problems("campaign: {runs: 5, sed: 1}\n"),
+      std::vector<std::string>{"campaign.sed: unknown key (did you mean 'seed'?) (expected runs, seed, sweep), got 1"});
   EXPECT_EQ(problems("campaign: {runs: 5, runs: 6}\n"), std::vector<std::string>{"campaign.runs: duplicate key"});
   EXPECT_EQ(problems("campaign: {runs: 1e9}\n"),
             std::vector<std::string>{"campaign.runs: must be an integer in 1..1000000000 (digits only), got 1e9"});

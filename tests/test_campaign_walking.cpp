@@ -128,9 +128,14 @@ TEST(CampaignWalking, CliSummarySampleAndMerge) {
     EXPECT_TRUE(e["metrics"].contains("mean_speed_mps"));
     EXPECT_TRUE(e["metrics"]["min_normal_force_N"].contains("p5"));
   }
-  ASSERT_LE(run_cli({"mc", f.string(), "--threads", "1", "--no-plots", "--shard", "0/2", "--out", (d / "a").string()}).code, 1);
-  ASSERT_LE(run_cli({"mc", f.string(), "--threads", "1", "--no-plots", "--shard", "1/2", "--out", (d / "b").string()}).code, 1);
-  ASSERT_EQ(run_cli({"mc-merge", (d / "a").string(), (d / "b").string(), "--no-plots", "--out", (d / "m").string()}).code, 0);
+  ASSERT_LE(
+      run_cli({"mc", f.string(), "--threads", "1", "--no-plots", "--shard", "0/2", "--out", (d / "a").string()}).code,
+      1);
+  ASSERT_LE(
+      run_cli({"mc", f.string(), "--threads", "1", "--no-plots", "--shard", "1/2", "--out", (d / "b").string()}).code,
+      1);
+  ASSERT_EQ(
+      run_cli({"mc-merge", (d / "a").string(), (d / "b").string(), "--no-plots", "--out", (d / "m").string()}).code, 0);
   EXPECT_EQ(slurp(d / "all" / "samples.csv"), slurp(d / "m" / "samples.csv"));
   // Sample 2 as a normal walk of each controller: its steps match row 2.
   const auto k = run_cli({"mc", f.string(), "--sample", "2", "--out", (d / "k").string()});
@@ -146,8 +151,7 @@ TEST(CampaignWalking, CliSummarySampleAndMerge) {
   const auto quiet = run_cli({"mc", f.string(), "--sample", "2", "--no-plots", "--out", (d / "q").string()});
   ASSERT_LE(quiet.code, 1) << quiet.err;
   for (const auto& e : fs::recursive_directory_iterator(d / "q"))
-    for (const char* ext : {".png", ".svg", ".gp", ".gif"})
-      EXPECT_NE(e.path().extension(), ext) << e.path();
+    for (const char* ext : {".png", ".svg", ".gp", ".gif"}) EXPECT_NE(e.path().extension(), ext) << e.path();
   fs::remove_all(d);
 }
 

@@ -95,22 +95,23 @@ TEST(CliCompare, CampaignRowsAreTheCampaignsOwnStatistics) {
   const fs::path dir = fresh_test_dir("compare_mc");
   const std::string mc = std::string(BIPED_SOURCE_DIR) + "/scenarios/paper_mc.yaml";
   const std::string paper = std::string(BIPED_SOURCE_DIR) + "/scenarios/paper.yaml";
-  const auto r = run_cli({"compare", paper, mc, "--runs", "3", "--seed", "7", "--threads", "2", "--out",
-                          (dir / "cmp").string()});
+  const auto r =
+      run_cli({"compare", paper, mc, "--runs", "3", "--seed", "7", "--threads", "2", "--out", (dir / "cmp").string()});
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(slurp(dir / "cmp" / "benchmark.json"));
   EXPECT_EQ(j["rows"].size(), 3u);
   ASSERT_EQ(j["campaign_rows"].size(), 3u);
-  for (const char* f : {"error_vs_chattering.png", "campaign_success.png", "paper_mc_mc/samples.csv", "paper_mc_mc/summary.json"})
+  for (const char* f :
+       {"error_vs_chattering.png", "campaign_success.png", "paper_mc_mc/samples.csv", "paper_mc_mc/summary.json"})
     EXPECT_TRUE(fs::exists(dir / "cmp" / f)) << f;
   const std::string md = slurp(dir / "cmp" / "benchmark.md");
   EXPECT_NE(md.find("## Single step"), std::string::npos) << md;
   EXPECT_NE(md.find("| paper_mc | smc | 3 (7) | 3 | 3 | 100.0 % | [43.9 %, 100.0 %] |"), std::string::npos) << md;
   // biped mc with the same runs and seed (one thread: the statistics do not depend on it).
-  ASSERT_EQ(run_cli({"mc", mc, "--runs", "3", "--seed", "7", "--threads", "1", "--no-plots", "--out",
-                     (dir / "mc").string()})
-                .code,
-            0);
+  ASSERT_EQ(
+      run_cli({"mc", mc, "--runs", "3", "--seed", "7", "--threads", "1", "--no-plots", "--out", (dir / "mc").string()})
+          .code,
+      0);
   const auto s = nlohmann::json::parse(slurp(dir / "mc" / "summary.json"));
   EXPECT_EQ(slurp(dir / "mc" / "samples.csv"), slurp(dir / "cmp" / "paper_mc_mc" / "samples.csv"));
   for (const auto& row : j["campaign_rows"]) {
@@ -181,7 +182,8 @@ TEST(CliCompare, ARunThatFailedHasNoMetricsInTheTable) {
   const auto& st = j["rows"][1];
   EXPECT_EQ(st["status"], "non_finite");
   EXPECT_FALSE(st["reason"].get<std::string>().empty());
-  for (const char* k : {"max_abs_error_rad", "chattering_Nm", "peak_torque_Nm", "energy_J", "contact_valid", "swing_foot_clear"})
+  for (const char* k :
+       {"max_abs_error_rad", "chattering_Nm", "peak_torque_Nm", "energy_J", "contact_valid", "swing_foot_clear"})
     EXPECT_TRUE(st[k].is_null()) << k << " = " << st[k];
   EXPECT_TRUE(j["rows"][0]["max_abs_error_rad"].is_number());
   fs::remove_all(dir);

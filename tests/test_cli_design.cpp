@@ -51,26 +51,29 @@ TEST(CliDesign, RabbitDesignConvergesAndItsWalkWalks50StepsWithEveryController) 
 // its phase named, and the files written (what the solver reached).
 TEST(CliDesign, AnInfeasibleDesignNamesTheWorstConstraintAndWhere) {
   const fs::path root = fresh_test_dir("biped-design-infeasible");
-  std::ofstream(root / "f.yaml") << "name: infeasible\nmodel: paper\ndesign:\n  constraints: {min_normal_force_N: 5000}\n"
-                                    "  solver: {max_iterations: 30}\n  start: {hip_height_m: 0.58, clearance_m: 0.08}\n";
+  std::ofstream(root / "f.yaml")
+      << "name: infeasible\nmodel: paper\ndesign:\n  constraints: {min_normal_force_N: 5000}\n"
+         "  solver: {max_iterations: 30}\n  start: {hip_height_m: 0.58, clearance_m: 0.08}\n";
   const auto r = run_cli({"design", "f.yaml", "--out", "o"}, in_folder(root));
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("NOT CONVERGED: worst violated constraint normal_force at s = "), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(slurp(root / "o/summary.json"));
   EXPECT_FALSE(j["design"]["converged"].get<bool>());
-  EXPECT_NE(j["design"]["worst_violated_constraint"].get<std::string>().find("normal_force at s = "), std::string::npos);
+  EXPECT_NE(j["design"]["worst_violated_constraint"].get<std::string>().find("normal_force at s = "),
+            std::string::npos);
   fs::remove_all(root);
 }
 
 TEST(CliDesign, BadDesignFileNamesEveryKey) {
   const fs::path root = fresh_test_dir("biped-design-bad");
-  std::ofstream(root / "bad.yaml") << "name: bad\nmodel: rabbit\ndesign:\n  degree: 2\n  step_length: 0.3\n"
-                                      "  constraints: {mu: -1, joint_lower_rad: [0, 0, 0, 3], joint_upper_rad: [1, 1, 1, 1]}\n"
-                                      "walk: {mu: 0.4}\n";
+  std::ofstream(root / "bad.yaml")
+      << "name: bad\nmodel: rabbit\ndesign:\n  degree: 2\n  step_length: 0.3\n"
+         "  constraints: {mu: -1, joint_lower_rad: [0, 0, 0, 3], joint_upper_rad: [1, 1, 1, 1]}\n"
+         "walk: {mu: 0.4}\n";
   const auto r = run_cli({"design", "bad.yaml", "--out", "o"}, in_folder(root));
   EXPECT_EQ(r.code, 2) << r.out;
-  for (const char* key : {"design.degree", "design.step_length", "design.constraints.mu",
-                          "design.constraints.joint_upper_rad"})
+  for (const char* key :
+       {"design.degree", "design.step_length", "design.constraints.mu", "design.constraints.joint_upper_rad"})
     EXPECT_NE(r.err.find(key), std::string::npos) << key << "\n" << r.err;
   EXPECT_FALSE(fs::exists(root / "o" / "summary.json"));
   fs::remove_all(root);

@@ -269,10 +269,10 @@ TEST(Cli, GaitTimeOutsideTheStepIsBadInput) {
 }
 
 TEST(Cli, ModelNeverPrintsNulls) {
-  for (const Args& args : {Args{"model", "--theta", "0,0,0,0,0", "--dtheta", "1e200,0,0,0,0"},
-                           Args{"model", "--theta", "0,0,0,0,0", "--dtheta", "nan,0,0,0,0"},
-                           Args{"model", "--theta", "0,0,0,0,inf"}, Args{"model", "--theta", "0,0,0,0,0", "--t", "nan"},
-                           Args{"model", "--theta", "0,0,0,0,0,0"}}) {
+  for (const Args& args :
+       {Args{"model", "--theta", "0,0,0,0,0", "--dtheta", "1e200,0,0,0,0"},
+        Args{"model", "--theta", "0,0,0,0,0", "--dtheta", "nan,0,0,0,0"}, Args{"model", "--theta", "0,0,0,0,inf"},
+        Args{"model", "--theta", "0,0,0,0,0", "--t", "nan"}, Args{"model", "--theta", "0,0,0,0,0,0"}}) {
     const RunResult r = cli(args, true);
     EXPECT_EQ(r.exit_code, 2) << args.back() << ": " << r.out;
     EXPECT_EQ(r.out.find("null"), std::string::npos) << r.out;

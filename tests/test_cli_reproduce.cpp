@@ -80,7 +80,8 @@ TEST(CliReproduce, SwingFootPenetrationIsReported) {
   std::ofstream(f) << "controllers: [{kind: ctc}]\nsim: {contact: {swing_foot_tolerance_m: 0.003}}\n";
   const auto loose = run_cli({"run", f.string(), "--no-plots", "--out", (dir / "loose").string()});
   ASSERT_EQ(loose.code, 0) << loose.err;
-  EXPECT_NE(loose.out.find("swing foot: clear of the ground (lowest point -2.58 mm, tolerance 3 mm)"), std::string::npos)
+  EXPECT_NE(loose.out.find("swing foot: clear of the ground (lowest point -2.58 mm, tolerance 3 mm)"),
+            std::string::npos)
       << loose.out;
   fs::remove_all(dir);
 }

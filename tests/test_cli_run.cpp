@@ -51,7 +51,6 @@ class CliRun : public ::testing::Test {
   fs::path tmp_;
 };
 
-
 }  // namespace
 
 TEST_F(CliRun, ValidateAcceptsEveryShippedScenario) {
@@ -97,7 +96,7 @@ TEST_F(CliRun, MalformedFilesExit2AndSimulateNothing) {
 
 TEST_F(CliRun, ValidateReportsEachFileAndFailsIfAnyIsInvalid) {
   const Result r = cli({"validate", (kSource / "scenarios/paper.yaml").string(),
-                       (kSource / "tests/malformed/negative_mass.yaml").string()});
+                        (kSource / "tests/malformed/negative_mass.yaml").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("paper.yaml: ok"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("model.links.torso.mass_kg: must lie in (0, 1000], got -14.79"), std::string::npos) << r.err;
@@ -119,20 +118,22 @@ TEST_F(CliRun, RunWritesOutputsAndTheResolvedScenarioReproducesIt) {
   EXPECT_EQ(summary["wnn_seeds"]["hybrid_smc"], 1);
 
   const Scenario resolved = io::load_scenario_file(dir / "scenario.resolved.yaml");
-  const Scenario direct = io::load_scenario_file(kSource / "scenarios/paper.yaml",
-                                                 {"sim.mode=sampled", "controllers[2].smc.phi=0.05"});
+  const Scenario direct =
+      io::load_scenario_file(kSource / "scenarios/paper.yaml", {"sim.mode=sampled", "controllers[2].smc.phi=0.05"});
   EXPECT_EQ(io::scenario_to_yaml_text(resolved), io::scenario_to_yaml_text(direct));
   EXPECT_EQ(resolved.controllers[2].params_as<SmcParams>().phi, 0.05);
 
   // Running the resolved file gives the same numbers, bit for bit.
-  const Result r2 = cli({"run", (dir / "scenario.resolved.yaml").string(), "--no-plots", "--out", (tmp_ / "again").string()});
+  const Result r2 =
+      cli({"run", (dir / "scenario.resolved.yaml").string(), "--no-plots", "--out", (tmp_ / "again").string()});
   ASSERT_EQ(r2.code, 0) << r2.err;
   for (const char* f : {"ctc.csv", "smc.csv", "hybrid_smc.csv"})
     EXPECT_EQ(slurp(dir / f), slurp(tmp_ / "again" / f)) << f;
 }
 
 TEST_F(CliRun, JsonOutputIsTheSummary) {
-  const Result r = cli({"run", (kSource / "scenarios/no_uncertainty.yaml").string(), "--no-plots", "--json", "--out", "o"});
+  const Result r =
+      cli({"run", (kSource / "scenarios/no_uncertainty.yaml").string(), "--no-plots", "--json", "--out", "o"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["scenario"], "no_uncertainty");
@@ -141,8 +142,8 @@ TEST_F(CliRun, JsonOutputIsTheSummary) {
 }
 
 TEST_F(CliRun, BadOverridesExit2AndWriteNothing) {
-  for (const std::string set : {"sim.dt_s", "sim.dt_s=-1", "sim.dtt_s=0.1", "controllers[7].kind=ctc",
-                                "sim.mode=[1,2"}) {
+  for (const std::string set :
+       {"sim.dt_s", "sim.dt_s=-1", "sim.dtt_s=0.1", "controllers[7].kind=ctc", "sim.mode=[1,2"}) {
     const Result r = cli({"run", (kSource / "scenarios/paper.yaml").string(), "--no-plots", "--set", set});
     EXPECT_EQ(r.code, 2) << set << ": " << r.out << r.err;
     EXPECT_FALSE(r.err.empty()) << set;
@@ -175,8 +176,8 @@ controllers:
 }
 
 TEST_F(CliRun, TinyJointRangeEndsTheRunEarly) {
-  const Result r = cli({"run", (kSource / "scenarios/initial_error.yaml").string(), "--no-plots", "--out", "run", "--set",
-                        "sim.joint_limits.upper[2]=0.01", "--set", "sim.joint_limits.lower[2]=-0.01"});
+  const Result r = cli({"run", (kSource / "scenarios/initial_error.yaml").string(), "--no-plots", "--out", "run",
+                        "--set", "sim.joint_limits.upper[2]=0.01", "--set", "sim.joint_limits.lower[2]=-0.01"});
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("joint"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(tmp_ / "run/ctc.csv"));
@@ -287,7 +288,8 @@ TEST_F(CliAnimate, BadRunCsvIsNamedNotACrash) {
       {"truncated row", truncated, "a/run.csv:6:"},
       {"header only", rows(1), "a/run.csv: no samples"},
       {"empty file", {}, "a/run.csv: empty file"},
-      {"no swing_foot_y (was std::out_of_range)", drop_column("swing_foot_y"), "a/run.csv: missing column 'swing_foot_y'"},
+      {"no swing_foot_y (was std::out_of_range)", drop_column("swing_foot_y"),
+       "a/run.csv: missing column 'swing_foot_y'"},
   };
   for (const auto& c : cases) {
     const Result r = animate(c.lines);
@@ -304,8 +306,10 @@ TEST_F(CliAnimate, BadRunCsvIsNamedNotACrash) {
 
 TEST_F(CliAnimate, OptionsNameTheirValue) {
   walk_csv();
-  EXPECT_NE(cli({"animate", "w", "--fps", "0"}).err.find("--fps: must be a finite number > 0, got 0"), std::string::npos);
+  EXPECT_NE(cli({"animate", "w", "--fps", "0"}).err.find("--fps: must be a finite number > 0, got 0"),
+            std::string::npos);
   EXPECT_NE(cli({"animate", "w", "--fps", "inf"}).err.find("--fps: must be a finite number > 0, got inf"),
             std::string::npos);
-  EXPECT_NE(cli({"animate", "w", "--max-frames", "0"}).err.find("--max-frames: must be >= 1, got 0"), std::string::npos);
+  EXPECT_NE(cli({"animate", "w", "--max-frames", "0"}).err.find("--max-frames: must be >= 1, got 0"),
+            std::string::npos);
 }

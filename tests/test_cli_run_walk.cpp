@@ -50,7 +50,8 @@ TEST(CliRunWalk, SeveralControllersWalkIntoAFolderEach) {
   for (const char* name : {"ctc", "smc"}) {
     const fs::path sub = dir / "o" / name;
     ASSERT_TRUE(fs::exists(sub / "summary.json")) << sub;
-    EXPECT_NE(slurp(sub / "summary.json").find(std::string("\"controller_name\": \"") + name + "\""), std::string::npos);
+    EXPECT_NE(slurp(sub / "summary.json").find(std::string("\"controller_name\": \"") + name + "\""),
+              std::string::npos);
     const std::string resolved = slurp(sub / "scenario.resolved.yaml");
     EXPECT_NE(resolved.find(std::string("kind: ") + name), std::string::npos) << resolved;
     EXPECT_EQ(resolved.find(std::string("kind: ") + (std::string(name) == "ctc" ? "smc" : "ctc")), std::string::npos);
@@ -67,7 +68,8 @@ TEST(CliRunWalk, SeveralControllersWalkIntoAFolderEach) {
   const auto ga = run_cli({"gait-analysis", file.string(), "--max-iter", "1"});
   EXPECT_EQ(ga.code, 2);
   EXPECT_NE(ga.err.find("lists 2 controllers; gait-analysis studies one: pick it with --controller KIND"),
-            std::string::npos) << ga.err;
+            std::string::npos)
+      << ga.err;
   const auto cb = run_cli({"walk", file.string(), "--compare-blend", "0.4", "--out", (dir / "cb").string()});
   EXPECT_EQ(cb.code, 2);
   EXPECT_NE(cb.err.find("--compare-blend: compares one controller"), std::string::npos) << cb.err;
@@ -85,7 +87,8 @@ TEST(CliRunWalk, SetAppliesToAWalkingFile) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string resolved = slurp(dir / "o" / "scenario.resolved.yaml");
   EXPECT_NE(resolved.find("steps: 2"), std::string::npos) << resolved;
-  EXPECT_NE(resolved.find("kind: hybrid_smc"), std::string::npos) << resolved;  // the walking default, not the paper's ctc
+  EXPECT_NE(resolved.find("kind: hybrid_smc"), std::string::npos)
+      << resolved;  // the walking default, not the paper's ctc
   EXPECT_NE(resolved.find("phi: 0.05"), std::string::npos) << resolved;
   EXPECT_NE(slurp(dir / "o" / "summary.json").find("\"steps\": 2"), std::string::npos);
   // A bad path is named, nothing is written.

@@ -50,7 +50,8 @@ class CliView : public ::testing::Test {
 
 TEST_F(CliView, EveryKindOfFolderGetsAPage) {
   ok(cli({"reproduce", "--out", "rep", "--no-plots"}));
-  ok(cli({"walk", (kSource / "scenarios/walk.yaml").string(), "--steps", "3", "--out", "walk", "--quiet", "--no-plots"}));
+  ok(cli(
+      {"walk", (kSource / "scenarios/walk.yaml").string(), "--steps", "3", "--out", "walk", "--quiet", "--no-plots"}));
   ok(cli({"walk", (kSource / "scenarios/walk_learning.yaml").string(), "--steps", "1", "--out", "two", "--quiet",
           "--no-plots"}));
   ok(cli({"mc", (kSource / "scenarios/paper_mc.yaml").string(), "--runs", "3", "--threads", "1", "--out", "mc",
@@ -61,7 +62,8 @@ TEST_F(CliView, EveryKindOfFolderGetsAPage) {
     const char* folder;
     const char* kind;
     std::size_t tracks;
-  } cases[] = {{"rep", "run", 3}, {"walk", "walk", 1}, {"two", "walk", 2}, {"mc", "campaign", 0}, {"cmp", "compare", 0}};
+  } cases[] = {
+      {"rep", "run", 3}, {"walk", "walk", 1}, {"two", "walk", 2}, {"mc", "campaign", 0}, {"cmp", "compare", 0}};
   for (const auto& c : cases) {
     const auto r = cli({"view", c.folder});
     ok(r);

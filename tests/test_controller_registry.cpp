@@ -41,7 +41,8 @@ class PdGravity final : public Controller {
                std::span<double>) const override {
     out = ControlOutput{};
     for (int j = 1; j < 5; ++j)
-      out.tau_q[j] = ctx.nominal->G[j] - p_.kp * ((*ctx.q)[j] - ctx.ref->q[j]) - p_.kd * ((*ctx.dq)[j] - ctx.ref->dq[j]);
+      out.tau_q[j] =
+          ctx.nominal->G[j] - p_.kp * ((*ctx.q)[j] - ctx.ref->q[j]) - p_.kd * ((*ctx.dq)[j] - ctx.ref->dq[j]);
   }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<PdGravity>(*this); }
 
@@ -57,8 +58,7 @@ ControllerType pd_gravity_type() {
   t.doc = "test toy: joint PD with nominal gravity compensation";
   t.style = {{"#112233", "#445566"}, "dt (4,4)", 1.5};
   return make_controller_type<PdGravityParams>(
-      t, PdGravityParams{}, describe,
-      [](const PdGravityParams& p, const std::string&) -> std::unique_ptr<Controller> {
+      t, PdGravityParams{}, describe, [](const PdGravityParams& p, const std::string&) -> std::unique_ptr<Controller> {
         return std::make_unique<PdGravity>(p);
       });
 }
@@ -143,7 +143,9 @@ TEST(ControllerRegistry, ToyWalks) {
   const WalkScenario sc = walk_scenario_from_yaml(io::parse_yaml_text(R"(
 controllers: [{kind: pd_gravity, pd: {kp: 900, kd: 60}}]
 walk: {steps: 2}
-)", "<toy>"), "<toy>");
+)",
+                                                                      "<toy>"),
+                                                  "<toy>");
   EXPECT_EQ(sc.controllers.at(0).kind, "pd_gravity");
   const WalkRun run = run_walk(sc);
   ASSERT_FALSE(run.result.rows.empty());
@@ -159,7 +161,9 @@ TEST(ControllerRegistry, ToyRunsInACampaignWithSampledGains) {
 campaign: {runs: 3, seed: 5}
 controllers:
   - {name: pd, kind: pd_gravity, pd: {kp: {uniform: [800, 1000]}, kd: 60}}
-)", "<toy>"), "<toy>");
+)",
+                                                                                "<toy>"),
+                                                            "<toy>");
   ASSERT_EQ(c.controllers, std::vector<std::string>{"pd"});
   ASSERT_EQ(campaign::value_paths(c), std::vector<std::string>{"controllers[0].pd.kp"});
   for (std::uint64_t i = 0; i < 3; ++i) {

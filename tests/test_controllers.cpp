@@ -101,7 +101,7 @@ TEST(Smc, SlidingVariableStaysInBoundaryLayerAfterReaching) {
   const double phi = smc.phi, k = smc.k[0];
   double s0 = 0.0;
   for (int l = 0; l < 4; ++l) s0 = std::max(s0, std::abs(samples.front().s[l]));
-  ASSERT_GT(s0, phi);  // starts outside the layer
+  ASSERT_GT(s0, phi);                    // starts outside the layer
   const double t_reach = s0 / k + 0.01;  // |s| falls at least at rate k outside the layer
   double worst = 0.0;
   for (const auto& s : samples)

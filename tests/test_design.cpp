@@ -140,7 +140,8 @@ TEST(Design, CtcWalksTheDesignedOrbitPeriodicAndAsPredicted) {
   }
   // zeta- of the simulation: the state just before each impact is the one mapped to q_plus; zeta
   // is kept by the impact up to delta^2: zeta+ = delta^2 zeta-.
-  for (const StepStats& s : w.steps) zeta_err = std::max(zeta_err, std::abs(zeta_of(m, s.q_plus, s.dq_plus) / z.slope - z.zeta_minus) / z.zeta_minus);
+  for (const StepStats& s : w.steps)
+    zeta_err = std::max(zeta_err, std::abs(zeta_of(m, s.q_plus, s.dq_plus) / z.slope - z.zeta_minus) / z.zeta_minus);
   // The last two steps: the closed loop's own orbit, the start's transient decayed.
   const std::size_t n = w.steps.size();
   const double last = std::max((w.steps[n - 1].q_plus - w.steps[n - 2].q_plus).lpNorm<Eigen::Infinity>(),

@@ -34,8 +34,8 @@ namespace fs = std::filesystem;
 const fs::path kRoot = fs::weakly_canonical(BIPED_SOURCE_DIR);
 
 // Top-level folders whose names start a reference written from the root.
-const std::set<std::string> kTopFolders = {"apps",  "bench",   "docs",  "fuzz",  "include",
-                                           "scenarios", "scripts", "src", "tests", "tools"};
+const std::set<std::string> kTopFolders = {"apps",      "bench",   "docs", "fuzz",  "include",
+                                           "scenarios", "scripts", "src",  "tests", "tools"};
 // Library modules, for references relative to include/biped/ or src/.
 const std::set<std::string> kModules = {"model", "plant", "gait", "control", "sim", "walk", "campaign", "io"};
 // Named but not shipped: the folder of fuzzer crash inputs is created by the
@@ -106,8 +106,10 @@ std::vector<Finding> check_text(const fs::path& root, const fs::path& file, cons
         if (target.find("://") != std::string::npos || target.rfind("mailto:", 0) == 0 || target[0] == '#') continue;
         target = target.substr(0, target.find('#'));
         const fs::path p = dir / target;
-        if (!inside(root, p)) out.push_back({where, "link '" + target + "' leads outside the repository"});
-        else if (!fs::exists(p)) out.push_back({where, "link '" + target + "' names a file that does not exist"});
+        if (!inside(root, p))
+          out.push_back({where, "link '" + target + "' leads outside the repository"});
+        else if (!fs::exists(p))
+          out.push_back({where, "link '" + target + "' names a file that does not exist"});
       }
       line = std::regex_replace(line, md_link, "]()");  // checked as links, not again as text
     }

@@ -67,8 +67,8 @@ TEST(DoubleSupport, KktAndProjectedFormsAgree) {
     worst = std::max({worst, (a.ddtheta - b.ddtheta).cwiseAbs().maxCoeff() / (1 + a.ddtheta.cwiseAbs().maxCoeff()),
                       (a.front_force - b.front_force).cwiseAbs().maxCoeff() / (1 + a.front_force.norm())});
     // The front foot does not accelerate: J theta_dd + Jdot theta_d = 0.
-    const Vec2 acc = m.jacobian(Point::SwingFoot, th) * a.ddtheta +
-                     m.jacobian_dot_times_velocity(Point::SwingFoot, th, dth);
+    const Vec2 acc =
+        m.jacobian(Point::SwingFoot, th) * a.ddtheta + m.jacobian_dot_times_velocity(Point::SwingFoot, th, dth);
     EXPECT_LT(acc.cwiseAbs().maxCoeff(), 1e-9) << k;
     // With the constraint force added as an external force, the single-support model gives the same motion.
     const Vec5 free = m.forward_dynamics(th, dth, tau + m.jacobian(Point::SwingFoot, th).transpose() * a.front_force);
@@ -93,10 +93,10 @@ TEST(DoubleSupport, RearFootForceIsWhatTheOtherFootsModelFinds) {
       // The swapped posture puts its front foot where our rear foot is, relative to the other.
       const Vec2 front = m.position(Point::SwingFoot, th);
       EXPECT_LT((m.position(Point::SwingFoot, swap_legs(th)) + front).cwiseAbs().maxCoeff(), 1e-12);
-      worst = std::max({worst, (there.front_force - here.rear_force).cwiseAbs().maxCoeff() / (1 + here.rear_force.norm()),
-                        (there.rear_force - here.front_force).cwiseAbs().maxCoeff() / (1 + here.front_force.norm()),
-                        (there.ddtheta - swap_legs(here.ddtheta)).cwiseAbs().maxCoeff() /
-                            (1 + here.ddtheta.cwiseAbs().maxCoeff())});
+      worst = std::max(
+          {worst, (there.front_force - here.rear_force).cwiseAbs().maxCoeff() / (1 + here.rear_force.norm()),
+           (there.rear_force - here.front_force).cwiseAbs().maxCoeff() / (1 + here.front_force.norm()),
+           (there.ddtheta - swap_legs(here.ddtheta)).cwiseAbs().maxCoeff() / (1 + here.ddtheta.cwiseAbs().maxCoeff())});
     }
     report("other_foot_model", worst);
     EXPECT_LT(worst, 1e-12);
@@ -171,7 +171,6 @@ TEST(DoubleSupport, TouchdownVelocityStopsTheFrontFootAndIsTheNearestInH) {
   EXPECT_LT((double_support_velocity(m, th, plus) - plus).cwiseAbs().maxCoeff(), 1e-13);
 }
 
-
 // The two-foot touchdown against the extended coordinates of model/impact.hpp:
 // q_e = (theta, x_b, y_b), De the 7x7 kinetic-energy matrix, and two stops, the
 // front foot ([J_f, I2] dq_e+ = 0) and the rear foot (v_b+ = 0), solved as one
@@ -217,8 +216,8 @@ TEST(DoubleSupport, TouchdownImpulsesMatchTheExtendedCoordinatesWithBothFeetStop
     worst_L = std::max(worst_L, std::abs(dL_rear - cross_f) / (1 + std::abs(cross_f)));
     // Carnot: a plastic impact loses the kinetic energy of the velocity jump.
     const Vec5 jump = r.dtheta_plus - dth;
-    worst_carnot = std::max(worst_carnot, std::abs(r.ke_before_J - r.ke_after_J - 0.5 * jump.dot(H * jump)) /
-                                              (1 + r.ke_before_J));
+    worst_carnot =
+        std::max(worst_carnot, std::abs(r.ke_before_J - r.ke_after_J - 0.5 * jump.dot(H * jump)) / (1 + r.ke_before_J));
     EXPECT_LT((Jf * r.dtheta_plus).norm(), 1e-12) << k;
     EXPECT_LE(r.ke_after_J, r.ke_before_J + 1e-12) << k;
   }

@@ -23,9 +23,9 @@ std::vector<double> values_of(const RunMetrics& m) {
   for (const Vec4* x : {&m.max_abs_error, &m.rms_error, &m.final_abs_error, &m.max_abs_torque, &m.chattering,
                         &m.observer_correlation, &m.observer_explained, &m.max_abs_upsilon, &m.time_saturated})
     v.insert(v.end(), x->data(), x->data() + 4);
-  for (double d : {m.ankle_drift, m.final_ankle_drift, m.min_normal_force, m.max_friction_ratio,
-                   m.time_normal_violated, m.time_friction_violated, m.first_contact_violation_t,
-                   m.min_swing_foot_height, m.contact_valid ? 1.0 : 0.0})
+  for (double d :
+       {m.ankle_drift, m.final_ankle_drift, m.min_normal_force, m.max_friction_ratio, m.time_normal_violated,
+        m.time_friction_violated, m.first_contact_violation_t, m.min_swing_foot_height, m.contact_valid ? 1.0 : 0.0})
     v.push_back(d);
   return v;
 }
@@ -116,13 +116,32 @@ TEST(EngineMetrics, StoppingOnAContactViolationGivesTheSameMetricsWhateverIsReco
 
 // Every number of a step's statistics.
 std::vector<double> values_of(const StepStats& s) {
-  std::vector<double> v{double(s.index), s.t_start_s, s.duration_s, s.length_m, s.speed_mps, s.impulse[0],
-                        s.impulse[1], s.ke_before_J, s.ke_after_J, double(s.impact_valid), s.max_abs_y,
-                        s.max_abs_y_late, s.min_foot_before_mid_m, double(s.scuffed), s.min_normal_force_N,
-                        s.max_normal_force_N, s.max_friction_ratio, s.time_normal_violated_s,
-                        s.time_friction_violated_s, double(s.contact_valid), double(s.first_violation.step),
-                        s.first_violation.t_s, s.first_violation.tau, s.first_violation.value,
-                        s.x_stance_world_m, s.momentum_error};
+  std::vector<double> v{double(s.index),
+                        s.t_start_s,
+                        s.duration_s,
+                        s.length_m,
+                        s.speed_mps,
+                        s.impulse[0],
+                        s.impulse[1],
+                        s.ke_before_J,
+                        s.ke_after_J,
+                        double(s.impact_valid),
+                        s.max_abs_y,
+                        s.max_abs_y_late,
+                        s.min_foot_before_mid_m,
+                        double(s.scuffed),
+                        s.min_normal_force_N,
+                        s.max_normal_force_N,
+                        s.max_friction_ratio,
+                        s.time_normal_violated_s,
+                        s.time_friction_violated_s,
+                        double(s.contact_valid),
+                        double(s.first_violation.step),
+                        s.first_violation.t_s,
+                        s.first_violation.tau,
+                        s.first_violation.value,
+                        s.x_stance_world_m,
+                        s.momentum_error};
   v.insert(v.end(), s.q_plus.data(), s.q_plus.data() + 5);
   v.insert(v.end(), s.dq_plus.data(), s.dq_plus.data() + 5);
   return v;

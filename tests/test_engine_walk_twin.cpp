@@ -79,11 +79,14 @@ class WalkTwin {
     TwinState o = s;
     o.q += (h / 6.0) * (s.dq + 2.0 * s2.dq + 2.0 * s3.dq + s4.dq);
     o.dq += (h / 6.0) * (e1.ddq + 2.0 * e2.ddq + 2.0 * e3.ddq + e4.ddq);
-    for (std::size_t i = 0; i < o.x.size(); ++i) o.x[i] += (h / 6.0) * (e1.dx[i] + 2.0 * e2.dx[i] + 2.0 * e3.dx[i] + e4.dx[i]);
+    for (std::size_t i = 0; i < o.x.size(); ++i)
+      o.x[i] += (h / 6.0) * (e1.dx[i] + 2.0 * e2.dx[i] + 2.0 * e3.dx[i] + e4.dx[i]);
     return o;
   }
 
-  double foot_height(const Vec5& q) const { return rig_.plant.model_at_zero().position(Point::SwingFoot, to_absolute(q))[1]; }
+  double foot_height(const Vec5& q) const {
+    return rig_.plant.model_at_zero().position(Point::SwingFoot, to_absolute(q))[1];
+  }
   double hip_x(const Vec5& q) const { return rig_.plant.model_at_zero().position(Point::Hip, to_absolute(q))[0]; }
 
   // One step from s (recording every sample and the touchdown), then the impact:
@@ -125,9 +128,7 @@ class WalkTwin {
   }
 
  private:
-  TwinRow row(double ts, const TwinState& s) const {
-    return {t0_ + ts, s.q, s.dq, evaluate(ts, s).tau_q.tail<4>()};
-  }
+  TwinRow row(double ts, const TwinState& s) const { return {t0_ + ts, s.q, s.dq, evaluate(ts, s).tau_q.tail<4>()}; }
 
   const WalkRig& rig_;
   WalkOptions o_;
@@ -148,7 +149,8 @@ double max_abs_diff(const V& a, const V& b) {
 // restarted at the post-impact state, both fail (the second step's length
 // changes: 969 or 988 rows instead of 989).
 TEST(EngineWalkTwin, TwoStepsMatchAPlainRk4OnThePhaseReference) {
-  for (const char* file : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml", "/scenarios/walk_uncertain_blend.yaml"}) {
+  for (const char* file :
+       {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml", "/scenarios/walk_uncertain_blend.yaml"}) {
     SCOPED_TRACE(file);
     WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + file);
     sc.walk.max_steps = 2;

@@ -260,8 +260,8 @@ TEST(Environment, OnASlopeTheFootLandsOnTheInclinedLineThroughTheStanceFoot) {
     }
     // The next step's stance foot is the landing point.
     const WalkRow& first = td[0];
-    const auto next = std::find_if(run.result.rows.begin(), run.result.rows.end(),
-                                   [](const WalkRow& r) { return r.step == 1; });
+    const auto next =
+        std::find_if(run.result.rows.begin(), run.result.rows.end(), [](const WalkRow& r) { return r.step == 1; });
     ASSERT_NE(next, run.result.rows.end());
     EXPECT_NEAR((next->stance_foot - first.swing_foot).norm(), 0.0, 1e-9);
   }

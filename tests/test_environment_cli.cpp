@@ -91,9 +91,9 @@ TEST(EnvironmentCli, TerrainIsIdenticalForEveryThreadCountAndSharding) {
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--out", (d / "t2").string()}).code, 0);
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--shard", "1/2", "--out", (d / "s1").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()})
-                .code,
-            0);
+  ASSERT_EQ(
+      run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()}).code,
+      0);
   const std::string one = slurp(d / "t1" / "samples.csv");
   EXPECT_EQ(one, slurp(d / "t2" / "samples.csv"));
   EXPECT_EQ(one, slurp(d / "m" / "samples.csv"));
@@ -107,8 +107,9 @@ TEST(EnvironmentCli, TerrainIsIdenticalForEveryThreadCountAndSharding) {
 
 TEST(EnvironmentCli, APushedWalkRunsAndDumpsItsEnvironment) {
   const fs::path d = fresh_test_dir("environment-cli");
-  write(d / "w.yaml", slurp(kWalk) + "environment:\n  slope_rad: 0.02\n  pushes: [{magnitude_N: 40, angle_rad: 0, "
-                                     "step: 2, phase: 0.3, duration_s: 0.05}]\n");
+  write(d / "w.yaml", slurp(kWalk) +
+                          "environment:\n  slope_rad: 0.02\n  pushes: [{magnitude_N: 40, angle_rad: 0, "
+                          "step: 2, phase: 0.3, duration_s: 0.05}]\n");
   std::string yaml = slurp(d / "w.yaml");
   yaml.replace(yaml.find("steps: 50"), 9, "steps: 5");
   write(d / "w.yaml", yaml);

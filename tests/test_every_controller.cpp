@@ -80,7 +80,7 @@ TEST_P(EveryController, CloneAndRepeatAreBitIdentical) {
     const ControlContext ctx{0.3, &p.q, &p.dq, &p.ref, &p.rd};
     ControlOutput a, b, d;
     c->compute(ctx, x, a, dx1);
-    c->compute(ctx, x, b, dx2);   // determinism: the same inputs, the same bits
+    c->compute(ctx, x, b, dx2);     // determinism: the same inputs, the same bits
     twin->compute(ctx, x, d, dx3);  // the clone is the same controller
     EXPECT_TRUE(same_bits(a, b));
     EXPECT_TRUE(same_bits(a, d));

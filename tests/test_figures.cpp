@@ -23,10 +23,18 @@ using biped::test_support::slurp;
 
 namespace {
 
-const std::vector<std::string> kAllFigures{
-    "fig5_tracking",   "fig6_abs_error_hybrid", "fig7_abs_error_ctc", "errors_all",      "torques",        "sliding",
-    "observer",        "ground_reaction",       "wnn_weights",        "fig4_stick_diagram", "fig6_paper_form",
-    "fig7_paper_form"};
+const std::vector<std::string> kAllFigures{"fig5_tracking",
+                                           "fig6_abs_error_hybrid",
+                                           "fig7_abs_error_ctc",
+                                           "errors_all",
+                                           "torques",
+                                           "sliding",
+                                           "observer",
+                                           "ground_reaction",
+                                           "wnn_weights",
+                                           "fig4_stick_diagram",
+                                           "fig6_paper_form",
+                                           "fig7_paper_form"};
 
 fs::path temp_dir(const std::string& tag) {
   const fs::path d = fs::temp_directory_path() / ("biped-test-figures-" + tag + "-" + std::to_string(::getpid()));
@@ -34,7 +42,6 @@ fs::path temp_dir(const std::string& tag) {
   fs::create_directories(d);
   return d;
 }
-
 
 void expect_png(const fs::path& p) {
   ASSERT_TRUE(fs::exists(p)) << p;
@@ -232,7 +239,10 @@ TEST(Figures, ControllerNamesFromASummaryRunNothing) {
   const fs::path dir = temp_dir("hostile-names");
   const std::vector<std::string> names{"obs\nsystem('touch MARKER')", "x'.system('touch MARKER').'y", "'lead",
                                        "a\"`touch MARKER`\"b"};
-  write_fake_run(dir, {{names[0], "hybrid_smc"}, {names[1], "hybrid_smc"}, {names[2], "ctc"}, {names[3], "smc"},
+  write_fake_run(dir, {{names[0], "hybrid_smc"},
+                       {names[1], "hybrid_smc"},
+                       {names[2], "ctc"},
+                       {names[3], "smc"},
                        {"../escape", "ctc", FakeController::Missing}});
   std::vector<std::string> warnings;
   FigureOptions opt;

@@ -23,8 +23,9 @@ using namespace biped::test_support;
 namespace {
 
 const char* kOne = "name: one\nsim: {duration_s: 0.05}\ncontrollers:\n  - {name: ctc, kind: ctc}\n";
-const char* kCampaign = "name: mc\ncampaign: {runs: 2, seed: 1}\nuncertainty:\n  mass_factor: [{uniform: [1.5, 2.5]}, 2, 1, 2, 2]\n"
-                        "sim: {duration_s: 0.05}\ncontrollers:\n  - {name: ctc, kind: ctc}\n";
+const char* kCampaign =
+    "name: mc\ncampaign: {runs: 2, seed: 1}\nuncertainty:\n  mass_factor: [{uniform: [1.5, 2.5]}, 2, 1, 2, 2]\n"
+    "sim: {duration_s: 0.05}\ncontrollers:\n  - {name: ctc, kind: ctc}\n";
 const char* kTune = R"(name: tune
 campaign: {seed: 3}
 tune:
@@ -43,9 +44,9 @@ controllers:
 )";
 
 struct Command {
-  std::string name, kind;  // kind: io::FolderKind's name
+  std::string name, kind;         // kind: io::FolderKind's name
   std::vector<std::string> args;  // before "--out DIR"
-  std::string holds;  // what a refusal says the folder holds ("holds a tuning run written by biped tune")
+  std::string holds;              // what a refusal says the folder holds ("holds a tuning run written by biped tune")
 };
 
 // Every command that writes a folder, as the second command; %R is the test's root.
@@ -56,13 +57,22 @@ std::vector<Command> seconds() {
       {"run", "run", {"run", "%R/one.yaml", "--no-plots"}, "holds a run's outputs written by biped run"},
       {"walk", "run", {"walk", walk, "--steps", "1", "--no-plots"}, "holds a run's outputs written by biped walk"},
       {"reproduce", "run", {"reproduce", "--no-plots"}, "holds a run's outputs written by biped reproduce"},
-      {"mc_sample", "run", {"mc", "%R/mc.yaml", "--sample", "1", "--no-plots"},
+      {"mc_sample",
+       "run",
+       {"mc", "%R/mc.yaml", "--sample", "1", "--no-plots"},
        "holds a run's outputs written by biped mc --sample"},
-      {"mc", "campaign", {"mc", "%R/mc.yaml", "--threads", "1", "--no-plots"},
+      {"mc",
+       "campaign",
+       {"mc", "%R/mc.yaml", "--threads", "1", "--no-plots"},
        "holds a Monte Carlo campaign written by biped mc"},
-      {"mc_merge", "campaign", {"mc-merge", "%R/shard0", "%R/shard1", "--no-plots"},
+      {"mc_merge",
+       "campaign",
+       {"mc-merge", "%R/shard0", "%R/shard1", "--no-plots"},
        "holds a Monte Carlo campaign written by biped mc-merge"},
-      {"tune", "tune", {"tune", "%R/tune.yaml", "--threads", "1", "--no-plots"}, "holds a tuning run written by biped tune"},
+      {"tune",
+       "tune",
+       {"tune", "%R/tune.yaml", "--threads", "1", "--no-plots"},
+       "holds a tuning run written by biped tune"},
       {"compare", "compare", {"compare", "%R/one.yaml", "--no-plots"}, "holds a comparison written by biped compare"},
       {"design", "design", {"design", design}, "holds a gait design written by biped design"},
   };
@@ -90,8 +100,10 @@ class FolderOwners : public ::testing::TestWithParam<std::string> {
     std::ofstream(root_ / "mc.yaml") << kCampaign;
     std::ofstream(root_ / "tune.yaml") << kTune;
     for (const char* s : {"0", "1"})
-      ASSERT_EQ(cli({"mc", "mc.yaml", "--shard", std::string(s) + "/2", "--no-plots", "--out", std::string("shard") + s}).code,
-                0);
+      ASSERT_EQ(
+          cli({"mc", "mc.yaml", "--shard", std::string(s) + "/2", "--no-plots", "--out", std::string("shard") + s})
+              .code,
+          0);
   }
   void TearDown() override { fs::remove_all(root_); }
   CliResult cli(std::vector<std::string> args) {
@@ -169,8 +181,10 @@ TEST(FolderOwnersResume, ResumeOnAnotherCommandsFolderNamesItsOwner) {
   for (const char* cmd : {"plot", "animate"}) {
     const auto r = run_cli({cmd, "t"}, in_folder(root));
     EXPECT_EQ(r.code, 2) << cmd;
-    EXPECT_NE(r.err.find(std::string(cmd) + ": t: holds a tuning run written by biped tune, not a run's outputs: nothing "
-                                             "there for `biped " + cmd + "`"),
+    EXPECT_NE(r.err.find(std::string(cmd) +
+                         ": t: holds a tuning run written by biped tune, not a run's outputs: nothing "
+                         "there for `biped " +
+                         cmd + "`"),
               std::string::npos)
         << r.err;
   }
@@ -178,7 +192,8 @@ TEST(FolderOwnersResume, ResumeOnAnotherCommandsFolderNamesItsOwner) {
   for (const auto& args : {std::vector<std::string>{"mc", "tune.yaml"}, {"compare", "tune.yaml", "--out", "c"}}) {
     const auto r = run_cli(args, in_folder(root));
     EXPECT_EQ(r.code, 2) << args[0];
-    EXPECT_NE(r.err.find("a tune file (it has tune:): tune it with `biped tune tune.yaml`"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("a tune file (it has tune:): tune it with `biped tune tune.yaml`"), std::string::npos)
+        << r.err;
   }
   fs::remove_all(root);
 }

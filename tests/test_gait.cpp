@@ -142,9 +142,10 @@ TEST(Gait, StepStartsAndEndsOnTheGround) {
   const Vec2 foot1 = f.model.position(Point::SwingFoot, g1.theta);
   const Vec2 hip0 = f.model.position(Point::Hip, g0.theta);
   const Vec2 hip1 = f.model.position(Point::Hip, g1.theta);
-  const double err = std::max({(foot0 - Vec2(-S, 0.0)).cwiseAbs().maxCoeff(), (foot1 - Vec2(S, 0.0)).cwiseAbs().maxCoeff(),
-                               (hip0 - Vec2(-S / 2.0, f.gp.hip_height_m)).cwiseAbs().maxCoeff(),
-                               (hip1 - Vec2(S / 2.0, f.gp.hip_height_m)).cwiseAbs().maxCoeff()});
+  const double err =
+      std::max({(foot0 - Vec2(-S, 0.0)).cwiseAbs().maxCoeff(), (foot1 - Vec2(S, 0.0)).cwiseAbs().maxCoeff(),
+                (hip0 - Vec2(-S / 2.0, f.gp.hip_height_m)).cwiseAbs().maxCoeff(),
+                (hip1 - Vec2(S / 2.0, f.gp.hip_height_m)).cwiseAbs().maxCoeff()});
   report("max |foot/hip at t = 0, T - expected| (m)", err);
   EXPECT_LT(err, 1e-12);
   // swing foot at rest at both ends, peak clearance at mid-step

@@ -80,7 +80,8 @@ const std::vector<std::string> kCtcFigures{"fig5_tracking",   "fig7_abs_error_ct
 class HostilePath : public ::testing::TestWithParam<Hostile> {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() / ("biped-hostile-" + std::string(GetParam().id) + "-" + std::to_string(::getpid()));
+    root_ =
+        fs::temp_directory_path() / ("biped-hostile-" + std::string(GetParam().id) + "-" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_ / name());
     std::ofstream(root_ / in("scenario")) << kOneController;
@@ -136,11 +137,12 @@ TEST_P(HostilePath, Reproduce) {
   const auto r = cli({"reproduce", "--out=" + out("repro")});
   expect_ok(r);
   EXPECT_NE(r.out.find("wrote 4 files to " + display_path(fs::path(out("repro")) / "")), std::string::npos) << r.out;
-  for (const char* f : {"ctc.csv", "smc.csv", "hybrid_smc.csv", "summary.json"}) expect_file(fs::path(out("repro")) / f);
-  expect_pngs(fs::path(out("repro")) / "figures", {"fig5_tracking", "fig6_abs_error_hybrid", "fig7_abs_error_ctc",
-                                                   "errors_all", "torques", "sliding", "observer", "ground_reaction",
-                                                   "wnn_weights", "fig4_stick_diagram", "fig6_paper_form",
-                                                   "fig7_paper_form"});
+  for (const char* f : {"ctc.csv", "smc.csv", "hybrid_smc.csv", "summary.json"})
+    expect_file(fs::path(out("repro")) / f);
+  expect_pngs(
+      fs::path(out("repro")) / "figures",
+      {"fig5_tracking", "fig6_abs_error_hybrid", "fig7_abs_error_ctc", "errors_all", "torques", "sliding", "observer",
+       "ground_reaction", "wnn_weights", "fig4_stick_diagram", "fig6_paper_form", "fig7_paper_form"});
 }
 
 TEST_P(HostilePath, RunThenPlot) {
@@ -201,10 +203,12 @@ TEST_P(HostilePath, View) {
   // The page links run.csv through the hostile folder's name, percent-encoded.
   const std::string html = slurp(root_ / page);
   EXPECT_NE(html.find("/run.csv\""), std::string::npos);
-  if (name().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.~") != std::string::npos)
+  if (name().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.~") !=
+      std::string::npos)
     EXPECT_EQ(html.find("../" + name() + "vwalk/run.csv"), std::string::npos) << "a raw name in a link";
 
-  const auto m = cli({"mc", "--runs", "2", "--threads", "1", "--no-plots", "--out=" + out("vmc"), "--", in("campaign")});
+  const auto m =
+      cli({"mc", "--runs", "2", "--threads", "1", "--no-plots", "--out=" + out("vmc"), "--", in("campaign")});
   expect_ok(m);
   const auto vm = cli({"view", "--", out("vmc")});
   expect_ok(vm);
@@ -212,8 +216,8 @@ TEST_P(HostilePath, View) {
 }
 
 TEST_P(HostilePath, WalkCompareBlend) {
-  const auto w = cli({"walk", "--steps", "2", "--quiet", "--compare-blend", "0.4", "--out=" + out("blend"), "--",
-                      in("walk")});
+  const auto w =
+      cli({"walk", "--steps", "2", "--quiet", "--compare-blend", "0.4", "--out=" + out("blend"), "--", in("walk")});
   expect_ok(w);
   const fs::path dir = out("blend");
   for (const char* sub : {"before", "after"}) expect_file(dir / sub / "run.csv");
@@ -242,7 +246,8 @@ TEST_P(HostilePath, McThenMerge) {
 TEST_P(HostilePath, Compare) {
   const auto r = cli({"compare", "--out=" + out("cmp"), "--", in("scenario")});
   expect_ok(r);
-  for (const char* f : {"benchmark.md", "benchmark.json", "error_vs_chattering.png"}) expect_file(fs::path(out("cmp")) / f);
+  for (const char* f : {"benchmark.md", "benchmark.json", "error_vs_chattering.png"})
+    expect_file(fs::path(out("cmp")) / f);
   const auto j = nlohmann::json::parse(slurp(root_ / out("cmp") / "benchmark.json"));
   EXPECT_EQ(j["rows"].size(), 1u);
 }
@@ -252,7 +257,8 @@ TEST_P(HostilePath, CompareWalkAndCampaign) {
   std::string walk = slurp(root_ / in("walk"));
   walk.replace(walk.find("steps: 50"), 9, "steps: 2");
   std::ofstream(root_ / in("walk2")) << walk;
-  const auto r = cli({"compare", "--runs", "2", "--threads", "1", "--out=" + out("cmpk"), "--", in("walk2"), in("campaign")});
+  const auto r =
+      cli({"compare", "--runs", "2", "--threads", "1", "--out=" + out("cmpk"), "--", in("walk2"), in("campaign")});
   expect_ok(r);
   const fs::path dir = out("cmpk");
   for (const char* f : {"benchmark.md", "benchmark.json", "error_vs_chattering.png", "campaign_success.png",

@@ -122,7 +122,8 @@ TEST(Layering, CheckerFindsAWrongWayInclude) {
   fs::remove_all(root);
   ASSERT_EQ(problems.size(), 2u);
   std::string all = problems[0] + "\n" + problems[1];
-  const std::string wrong_way = (fs::path("src") / "low" / "l.cpp").string() + ":3: includes biped/high/ (module low may use: low)";
+  const std::string wrong_way =
+      (fs::path("src") / "low" / "l.cpp").string() + ":3: includes biped/high/ (module low may use: low)";
   EXPECT_NE(all.find(wrong_way), std::string::npos) << all;
   EXPECT_NE(all.find("stray: folder is not a module"), std::string::npos) << all;
 }

@@ -58,8 +58,10 @@ std::vector<std::string> words(const std::string& line) {
   bool quoted = false, any = false;
   for (char c : line) {
     if (quoted) {
-      if (c == '\'') quoted = false;
-      else cur += c;
+      if (c == '\'')
+        quoted = false;
+      else
+        cur += c;
     } else if (c == '\'') {
       quoted = any = true;
     } else if (c == '#' && cur.empty() && !any) {
@@ -84,15 +86,19 @@ std::vector<std::string> glob(const std::string& word, const fs::path& cwd) {
   const fs::path rel(word);
   std::string rx;
   for (const char c : rel.filename().string()) {
-    if (c == '*') rx += ".*";
-    else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') rx += c;
-    else rx += std::string("\\") + c;
+    if (c == '*')
+      rx += ".*";
+    else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')
+      rx += c;
+    else
+      rx += std::string("\\") + c;
   }
   const std::regex re(rx);
   std::vector<std::string> out;
   if (fs::is_directory(cwd / rel.parent_path()))
     for (const auto& e : fs::directory_iterator(cwd / rel.parent_path()))
-      if (std::regex_match(e.path().filename().string(), re)) out.push_back((rel.parent_path() / e.path().filename()).string());
+      if (std::regex_match(e.path().filename().string(), re))
+        out.push_back((rel.parent_path() / e.path().filename()).string());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -140,8 +146,8 @@ class LoaderDocs : public ::testing::Test {
     }
     const std::string sub = w.size() > 1 ? w[1] : "";
     // --sample K reruns one sample and --resume takes its settings from the folder: neither takes --runs.
-    const bool one_or_resume = std::find(w.begin(), w.end(), "--sample") != w.end() ||
-                               std::find(w.begin(), w.end(), "--resume") != w.end();
+    const bool one_or_resume =
+        std::find(w.begin(), w.end(), "--sample") != w.end() || std::find(w.begin(), w.end(), "--resume") != w.end();
     if (sub == "mc" && !has_runs && !one_or_resume) args.insert(args.end(), {"--runs", "8"});
     if (sub == "mc" || sub == "mc-merge" || sub == "run") args.push_back("--no-plots");
     if (sub == "mc-merge") make_missing_shards(args);

@@ -70,9 +70,9 @@ TEST_F(LoaderLimits, AliasBombIsRejectedAtOnceByEveryCommand) {
   const fs::path f = write("bomb.yaml", bomb);
   const fs::path s = write("bomb_scenario.yaml", alias_bomb("name: bomb"));
   for (const auto& args : std::vector<std::vector<std::string>>{{"mc", f.string(), "--out", (dir_ / "o").string()},
-                                                                 {"validate", f.string()},
-                                                                 {"run", s.string(), "--no-plots"},
-                                                                 {"walk", s.string()}}) {
+                                                                {"validate", f.string()},
+                                                                {"run", s.string(), "--no-plots"},
+                                                                {"walk", s.string()}}) {
     SCOPED_TRACE(args[0]);
     double t = 0;
     const auto r = cli(args, &t);
@@ -102,9 +102,8 @@ TEST_F(LoaderLimits, OnlyRegularFilesOfAtMostOneMebibyte) {
 
 TEST_F(LoaderLimits, DeepNestingNamesTheLimit) {
   for (const int depth : {100, 5000}) {  // within yaml-cpp's own limit, and beyond it ("bad file")
-    const fs::path f =
-        write("deep.yaml", "description: " + std::string(static_cast<std::size_t>(depth), '[') +
-                               std::string(static_cast<std::size_t>(depth), ']') + "\n");
+    const fs::path f = write("deep.yaml", "description: " + std::string(static_cast<std::size_t>(depth), '[') +
+                                              std::string(static_cast<std::size_t>(depth), ']') + "\n");
     expect_rejected(cli({"validate", f.string()}), "nested more than 64 levels deep");
   }
 }

@@ -37,7 +37,8 @@ const Case kCases[] = {
      "uncertainty.disturbance[4].phase_rad: must be finite, got .nan"},
     {Loader::Scenario, "uncertainty: {disturbance: [{}, {amplitude_Nm: -.inf}, {}, {}, {}]}",
      "uncertainty.disturbance[1].amplitude_Nm: must be finite, got -.inf"},
-    {Loader::Scenario, "sim: {torque_limit: [1, 2, 0, 4]}", "sim.torque_limit[2]: must be > 0 (use .inf for none), got 0"},
+    {Loader::Scenario, "sim: {torque_limit: [1, 2, 0, 4]}",
+     "sim.torque_limit[2]: must be > 0 (use .inf for none), got 0"},
     {Loader::Scenario, "sim: {torque_limit: -1}", "sim.torque_limit: must be > 0 (use .inf for none), got -1"},
     {Loader::Scenario, "model: {gravity_mps2: 1e300}", "model.gravity_mps2: must lie in (0, 100], got 1e300"},
     {Loader::Scenario, "model: {gravity_mps2: 0}", "model.gravity_mps2: must lie in (0, 100], got 0"},
@@ -51,7 +52,8 @@ const Case kCases[] = {
      "model.links.torso.com_m: must lie in [0, length_m = 0.486], got 0.9"},
     {Loader::Scenario, "uncertainty: {mass_factor: [1, 1, 1, 1, 0]}",
      "uncertainty.mass_factor[4]: must lie in (0, 100], got 0"},
-    {Loader::Scenario, "uncertainty: {length_factor: .inf}", "uncertainty.length_factor: must lie in (0, 10], got .inf"},
+    {Loader::Scenario, "uncertainty: {length_factor: .inf}",
+     "uncertainty.length_factor: must lie in (0, 10], got .inf"},
     {Loader::Scenario, "uncertainty: {torso_mass_period_s: 0}", "uncertainty.torso_mass_period_s: must be > 0, got 0"},
     {Loader::Scenario, "uncertainty: {torso_mass_amplitude: -1}",
      "uncertainty.torso_mass_amplitude: must lie in (-1, 1) so the mass stays positive, got -1"},
@@ -95,11 +97,14 @@ const Case kCases[] = {
     // Walking: the walking keys, the walking names.
     {Loader::Walk, "uncertainty: {disturbance: [{}, {}, {}, {}, {phase_rad: .nan}]}",
      "uncertainty.disturbance[4].phase_rad: must be finite, got .nan"},
-    {Loader::Walk, "uncertainty: {mass_factor: [1, 1, 1, 1, -2]}", "uncertainty.mass_factor[4]: must lie in (0, 100], got -2"},
+    {Loader::Walk, "uncertainty: {mass_factor: [1, 1, 1, 1, -2]}",
+     "uncertainty.mass_factor[4]: must lie in (0, 100], got -2"},
     {Loader::Walk, "uncertainty: {disturbance_scale: -1}", "uncertainty.disturbance_scale: unknown key"},
     {Loader::Walk, "uncertainty: {base: strong}", "uncertainty.base: must be 'paper' or 'none', got 'strong'"},
-    {Loader::Walk, "model: {links: [{}, {}, {}, {}, {mass_kg: 0}]}", "model.links[4].mass_kg: must lie in (0, 1000], got 0"},
-    {Loader::Walk, "model: {links: {stance_shank: {length_m: 0.1}}}", "model.links.stance_shank.com_m: must lie in [0, length_m = 0.1]"},
+    {Loader::Walk, "model: {links: [{}, {}, {}, {}, {mass_kg: 0}]}",
+     "model.links[4].mass_kg: must lie in (0, 1000], got 0"},
+    {Loader::Walk, "model: {links: {stance_shank: {length_m: 0.1}}}",
+     "model.links.stance_shank.com_m: must lie in [0, length_m = 0.1]"},
     {Loader::Walk, "model: {gravity_mps2: 1e300}", "model.gravity_mps2: must lie in (0, 100], got 1e300"},
     // Walking takes every single-step controller key, at the same paths.
     {Loader::Walk, "controllers: [{kind: hybrid_smc, smc: {wnn: {seed: -1}}}]",
@@ -110,7 +115,8 @@ const Case kCases[] = {
      "controllers[0].smc.wnn.nodes: must lie in 1..256, got 0"},
     {Loader::Walk, "controllers: [{kind: smc, smc: {phi: \"0.1\"}}]",
      "controllers[0].smc.phi: must be a number, got string '0.1' (remove the quotes)"},
-    {Loader::Walk, "controllers: [{kind: ctc, ctc: {kp: [1, -2, 3, 4]}}]", "controllers[0].ctc.kp[1]: must be >= 0, got -2"},
+    {Loader::Walk, "controllers: [{kind: ctc, ctc: {kp: [1, -2, 3, 4]}}]",
+     "controllers[0].ctc.kp[1]: must be >= 0, got -2"},
     // The known kinds are the registry's (in this binary also the toy of test_controller_registry.cpp).
     {Loader::Walk, "controllers: [{kind: pid}]", "controllers[0].kind: must be one of ctc, smc, hybrid_smc"},
     {Loader::Walk, "controllers: [{smc: {phi: 0.1}}]", "controllers[0].kind: required (one of ctc, smc, hybrid_smc"},
@@ -118,7 +124,8 @@ const Case kCases[] = {
     {Loader::Walk, "gait: {kind: phase, period_s: 0.6}",
      "gait.period_s: unknown key; known keys here: kind, step_length_m, hip_height_m, clearance_m, torso_angle_rad, "
      "hip_bob_m"},
-    {Loader::Walk, "walk: {}\ngait: {kind: clock, hip_bob_m: 0.1}", "gait.hip_bob_m: unknown key; known keys here: kind, "
+    {Loader::Walk, "walk: {}\ngait: {kind: clock, hip_bob_m: 0.1}",
+     "gait.hip_bob_m: unknown key; known keys here: kind, "
      "step_length_m, period_s"},
     {Loader::Walk, "gait: {kind: time}", "gait.kind: must be one of phase, clock, bezier, got 'time'"},
     {Loader::Walk, "gait: {hip_bob_m: 0.4}", "gait.hip_bob_m: need |hip_bob_m| < hip_height_m / 2"},
@@ -139,8 +146,10 @@ const Case kCases[] = {
     {Loader::Walk, "walk: {max_time_s: 9000, steps: 10000, dt_s: 0.001}",
      "walk.record_every: at most 1e+06 recorded rows per walk"},
     {Loader::Walk, "walk: {scuff_fall_m: 1e-5}", "walk.scuff_fall_m: need scuff_fall_m >= scuff_report_m"},
-    {Loader::Walk, "walk: {reset_integral_at_impact: yes}", "walk.reset_integral_at_impact: must be true or false, got 'yes'"},
-    {Loader::Walk, "walk: {post_impact_blend_tau: 2}", "walk.post_impact_blend_tau: must be in [0, 1] (0 = off), got 2"},
+    {Loader::Walk, "walk: {reset_integral_at_impact: yes}",
+     "walk.reset_integral_at_impact: must be true or false, got 'yes'"},
+    {Loader::Walk, "walk: {post_impact_blend_tau: 2}",
+     "walk.post_impact_blend_tau: must be in [0, 1] (0 = off), got 2"},
     {Loader::Walk, "reference: phase", "reference: unknown key"},
     {Loader::Walk, "controllers: []", "controllers: at least one controller is required"},
     // Campaign distributions: each bound and parameter at its own path.
@@ -192,8 +201,10 @@ TEST(LoaderMessages, ProblemsAreCappedAndCounted) {
   for (const Loader l : {Loader::Scenario, Loader::Walk}) {
     try {
       const YAML::Node root = io::parse_yaml_text(text, "<many>");
-      if (l == Loader::Scenario) (void)io::scenario_from_yaml(root, "<many>");
-      else (void)walk_scenario_from_yaml(root, "<many>");
+      if (l == Loader::Scenario)
+        (void)io::scenario_from_yaml(root, "<many>");
+      else
+        (void)walk_scenario_from_yaml(root, "<many>");
       FAIL() << "accepted";
     } catch (const io::ScenarioError& e) {
       EXPECT_EQ(e.problems().size(), io::kMaxListedProblems);
@@ -208,7 +219,9 @@ TEST(LoaderMessages, ProblemsAreCappedAndCounted) {
 
 // Bytes that are not UTF-8 reach messages as \xNN (one line, printable).
 TEST(LoaderMessages, NonUtf8ValuesArePrintedEscaped) {
-  const auto pr = problems_of(Loader::Scenario, "name: \"a\xff" "b\"\nsim: {mode: \"\xfe\"}\n");
+  const auto pr = problems_of(Loader::Scenario,
+                              "name: \"a\xff"
+                              "b\"\nsim: {mode: \"\xfe\"}\n");
   ASSERT_EQ(pr.size(), 2u);
   EXPECT_NE(pr[0].find("got 'a\\xffb'"), std::string::npos) << pr[0];
   EXPECT_EQ(pr[1], "sim.mode: must be 'continuous' or 'sampled', got string '\\xfe'");

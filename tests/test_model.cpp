@@ -217,8 +217,7 @@ TEST(Model, KinematicsMatchPaperEquation1) {
     const Vec2 foot = sknee + down(4, L[4].length_m);
     // link COMs: d_i above the lower joint in upright posture (docs/MODEL.md §1)
     const Vec2 com[5] = {up(0, L[0].com_m), knee + up(1, L[1].com_m), hip + up(2, L[2].com_m),
-                         hip + down(3, L[3].length_m - L[3].com_m),
-                         sknee + down(4, L[4].length_m - L[4].com_m)};
+                         hip + down(3, L[3].length_m - L[3].com_m), sknee + down(4, L[4].length_m - L[4].com_m)};
     Vec2 total = Vec2::Zero();
     for (int i = 0; i < 5; ++i) {
       total += L[i].mass_kg * com[i];
@@ -302,9 +301,8 @@ TEST(Model, JacobianDotTimesVelocityMatchesFiniteDifferences) {
   for (int n = 0; n < 500; ++n) {
     const Vec5 theta = uniform_vec(rng, -kPi, kPi);
     const Vec5 dtheta = uniform_vec(rng, -3.0, 3.0);
-    for (Point p :
-         {Point::StanceFoot, Point::StanceKnee, Point::Hip, Point::TorsoTop, Point::SwingKnee, Point::SwingFoot,
-          Point::Com}) {
+    for (Point p : {Point::StanceFoot, Point::StanceKnee, Point::Hip, Point::TorsoTop, Point::SwingKnee,
+                    Point::SwingFoot, Point::Com}) {
       const Mat25 Jp = model.jacobian(p, theta + dtheta * dt);
       const Mat25 Jm = model.jacobian(p, theta - dtheta * dt);
       const Vec2 fd = (Jp - Jm) / (2.0 * dt) * dtheta;
@@ -437,9 +435,7 @@ struct State {
   Vec5 th, dth;
 };
 
-State deriv(const Model& m, const State& s) {
-  return {s.dth, m.forward_dynamics(s.th, s.dth, Vec5::Zero())};
-}
+State deriv(const Model& m, const State& s) { return {s.dth, m.forward_dynamics(s.th, s.dth, Vec5::Zero())}; }
 
 State axpy(const State& s, double a, const State& k) { return {s.th + a * k.th, s.dth + a * k.dth}; }
 

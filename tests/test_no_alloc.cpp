@@ -176,7 +176,8 @@ TEST(NoAlloc, BatchAllocatesPerRunNotPerStep) {
     for (int k = 0; k < 2; ++k) {
       SimOptions opt = p.sc.sim;
       opt.duration_s = k == 0 ? 0.05 : 0.2;
-      const ReferenceTable table(p.gait, opt.dt_s, static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s)), true);
+      const ReferenceTable table(p.gait, opt.dt_s, static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s)),
+                                 true);
       const long before = allocations();
       simulate_batch(p.nominal, table, *c, plants, initial_state_on_reference(p.gait), opt, out);
       count[k] = allocations() - before;

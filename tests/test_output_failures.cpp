@@ -31,9 +31,7 @@ using Args = std::vector<std::string>;
 
 class OutputFailure : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fresh_test_dir("biped-output");
-  }
+  void SetUp() override { root_ = fresh_test_dir("biped-output"); }
   void TearDown() override {
     for (const auto& m : mounts_) ::umount2(m.c_str(), MNT_DETACH);
     fs::remove_all(root_);
@@ -77,7 +75,8 @@ class OutputFailure : public ::testing::Test {
 
 TEST_F(OutputFailure, AFileInTheWay) {
   std::ofstream(root_ / "file") << "x\n";
-  expect_output_error(cli({"reproduce", "--no-plots", "--out", "file"}), {"biped: error: file: exists and is not a directory"});
+  expect_output_error(cli({"reproduce", "--no-plots", "--out", "file"}),
+                      {"biped: error: file: exists and is not a directory"});
   expect_output_error(cli({"reproduce", "--no-plots", "--out", "file/sub"}),
                       {"biped: error: file: is not a directory (in the output path file/sub)"});
   expect_output_error(cli({"walk", (kSource / "scenarios/walk.yaml").string(), "--steps", "1", "--out", "file"}),
@@ -100,7 +99,8 @@ TEST_F(OutputFailure, TheFolderIsCheckedBeforeComputing) {
   std::ofstream(root_ / "file") << "x\n";
   CliOptions o;
   o.wrapper = {"timeout", "20"};
-  expect_output_error(cli({"walk", "long.yaml", "--quiet", "--out", "file"}, o), {"file: exists and is not a directory"});
+  expect_output_error(cli({"walk", "long.yaml", "--quiet", "--out", "file"}, o),
+                      {"file: exists and is not a directory"});
 }
 
 TEST_F(OutputFailure, ReadOnlyFileSystem) {
@@ -172,12 +172,12 @@ TEST_F(OutputFailure, ARerunThatFailsLeavesNoSummary) {
 TEST_F(OutputFailure, FullStdout) {
   CliOptions o;
   o.stdout_path = "/dev/full";
-  for (const Args& args : {Args{"model", "--theta", "0,0,0,0,0"}, Args{"gait", "--t", "0.3"},
-                           Args{"validate", "--resolved", (kSource / "scenarios/paper.yaml").string()},
-                           Args{"reproduce", "--json", "--no-plots", "--out", "run"},
-                           Args{"run", (kSource / "scenarios/no_uncertainty.yaml").string(), "--json", "--no-plots",
-                                "--out", "run2"},
-                           Args{"--version"}}) {
+  for (const Args& args :
+       {Args{"model", "--theta", "0,0,0,0,0"}, Args{"gait", "--t", "0.3"},
+        Args{"validate", "--resolved", (kSource / "scenarios/paper.yaml").string()},
+        Args{"reproduce", "--json", "--no-plots", "--out", "run"},
+        Args{"run", (kSource / "scenarios/no_uncertainty.yaml").string(), "--json", "--no-plots", "--out", "run2"},
+        Args{"--version"}}) {
     SCOPED_TRACE(args[0]);
     expect_output_error(cli(args, o), {"biped: error: stdout: cannot write (No space left on device)"});
   }

@@ -43,8 +43,8 @@ class OutputOwnership : public ::testing::Test {
 TEST_F(OutputOwnership, ARerunWithFewerControllersLeavesNoneOfTheOld) {
   const std::string three = (kSource / "scenarios/paper.yaml").string();
   ASSERT_EQ(cli({"run", three, "--out", "dir", "--set", "sim.duration_s=0.05"}).code, 0);
-  for (const char* f : {"dir/smc.csv", "dir/hybrid_smc.csv", "dir/figures/fig6_abs_error_hybrid.png",
-                        "dir/figures/sliding.png"})
+  for (const char* f :
+       {"dir/smc.csv", "dir/hybrid_smc.csv", "dir/figures/fig6_abs_error_hybrid.png", "dir/figures/sliding.png"})
     ASSERT_TRUE(exists(f)) << f;
   std::ofstream(root_ / "dir/notes.txt") << "mine\n";
   std::ofstream(root_ / "dir/figures/my_figure.png") << "mine\n";
@@ -55,8 +55,8 @@ TEST_F(OutputOwnership, ARerunWithFewerControllersLeavesNoneOfTheOld) {
                         "dir/figures/fig6_abs_error_hybrid.gp", "dir/figures/sliding.svg", "dir/figures/observer.png",
                         "dir/figures/wnn_weights.png"})
     EXPECT_FALSE(exists(f)) << f << " of the previous run is still there";
-  for (const char* f : {"dir/ctc.csv", "dir/summary.json", "dir/scenario.resolved.yaml", "dir/figures/fig5_tracking.png",
-                        "dir/notes.txt", "dir/figures/my_figure.png"})
+  for (const char* f : {"dir/ctc.csv", "dir/summary.json", "dir/scenario.resolved.yaml",
+                        "dir/figures/fig5_tracking.png", "dir/notes.txt", "dir/figures/my_figure.png"})
     EXPECT_TRUE(exists(f)) << f;
 
   // plot draws from the current summary only: the CTC figures, nothing of the old run.
@@ -65,8 +65,9 @@ TEST_F(OutputOwnership, ARerunWithFewerControllersLeavesNoneOfTheOld) {
   for (const auto& e : fs::directory_iterator(root_ / "dir/figures"))
     if (e.path().extension() == ".png") figures.push_back(e.path().stem().string());
   std::sort(figures.begin(), figures.end());
-  EXPECT_EQ(figures, (std::vector<std::string>{"errors_all", "fig4_stick_diagram", "fig5_tracking", "fig7_abs_error_ctc",
-                                               "fig7_paper_form", "ground_reaction", "my_figure", "torques"}));
+  EXPECT_EQ(figures,
+            (std::vector<std::string>{"errors_all", "fig4_stick_diagram", "fig5_tracking", "fig7_abs_error_ctc",
+                                      "fig7_paper_form", "ground_reaction", "my_figure", "torques"}));
 }
 
 TEST_F(OutputOwnership, AnotherCommandInTheSameFolderReplacesTheRun) {
@@ -87,8 +88,8 @@ TEST_F(OutputOwnership, AnotherCommandInTheSameFolderReplacesTheRun) {
 
   // A single-support run there: the walk's files and animate's drawings go.
   ASSERT_EQ(cli({"run", "one.yaml", "--no-plots", "--out", "dir"}).code, 0);
-  for (const char* f : {"dir/run.csv", "dir/steps.csv", "dir/walk.gif", "dir/anim_frames.dat", "dir/limit_cycle.png",
-                        "dir/view.html"})
+  for (const char* f :
+       {"dir/run.csv", "dir/steps.csv", "dir/walk.gif", "dir/anim_frames.dat", "dir/limit_cycle.png", "dir/view.html"})
     EXPECT_FALSE(exists(f)) << f;
   EXPECT_TRUE(exists("dir/ctc.csv"));
   EXPECT_TRUE(exists("dir/after/mine.txt"));

@@ -66,7 +66,8 @@ std::vector<Block> read_blocks(const fs::path& p) {
     }
     blank = 0;
     if (line[0] == '#') {
-      if (const auto p = line.find(": controller "); p != std::string::npos) blocks.back().controller = line.substr(p + 13);
+      if (const auto p = line.find(": controller "); p != std::string::npos)
+        blocks.back().controller = line.substr(p + 13);
       continue;
     }
     auto f = split(line);
@@ -178,10 +179,12 @@ TEST_F(PaperFiguresFromReproduce, StickDiagramIsTheModelsKinematicsAtTheReferenc
   const auto csv = read_csv(*dir_ / "ctc.csv");
   const auto& t = csv.at("t");
   const biped::Model model(biped::ModelParams::paper());
-  const std::vector<std::pair<std::string, biped::Point>> points{
-      {"stance_foot", biped::Point::StanceFoot}, {"stance_knee", biped::Point::StanceKnee},
-      {"hip", biped::Point::Hip},                {"torso_top", biped::Point::TorsoTop},
-      {"swing_knee", biped::Point::SwingKnee},   {"swing_foot", biped::Point::SwingFoot}};
+  const std::vector<std::pair<std::string, biped::Point>> points{{"stance_foot", biped::Point::StanceFoot},
+                                                                 {"stance_knee", biped::Point::StanceKnee},
+                                                                 {"hip", biped::Point::Hip},
+                                                                 {"torso_top", biped::Point::TorsoTop},
+                                                                 {"swing_knee", biped::Point::SwingKnee},
+                                                                 {"swing_foot", biped::Point::SwingFoot}};
   auto reference_at = [&](double time) {
     std::size_t i = 0;
     while (i < t.size() && t[i] != time) ++i;

@@ -34,8 +34,10 @@ void expect_link(const LinkParams& l, const Published& p, const char* what) {
   EXPECT_DOUBLE_EQ(l.mass_kg, p.mass_kg);
   EXPECT_DOUBLE_EQ(l.inertia_kgm2, p.inertia_kgm2);
   EXPECT_DOUBLE_EQ(l.length_m, p.length_m);
-  if (std::isnan(p.com_from_upper_joint_m)) EXPECT_DOUBLE_EQ(l.com_m, p.com_from_lower_joint_m);
-  else EXPECT_NEAR(l.length_m - l.com_m, p.com_from_upper_joint_m, 1e-15);
+  if (std::isnan(p.com_from_upper_joint_m))
+    EXPECT_DOUBLE_EQ(l.com_m, p.com_from_lower_joint_m);
+  else
+    EXPECT_NEAR(l.length_m - l.com_m, p.com_from_upper_joint_m, 1e-15);
 }
 
 // Links in chain order 0 stance shank .. 4 swing shank: the stance leg's lower joint
@@ -133,9 +135,8 @@ TEST(Presets, BadRotorsAreRefusedNamingTheKey) {
   // The struct's own check, for a robot built in code.
   ModelParams p = ModelParams::rabbit_book();
   p.rotor = {-1.0, 0.0};
-  test_support::expect_throw_with<InvalidModel>([&] { Model m(p); },
-                                                {"model.rotor.inertia_kgm2: must be >= 0, got -1",
-                                                 "model.rotor.gear_ratio: must be > 0, got 0"});
+  test_support::expect_throw_with<InvalidModel>([&] { Model m(p); }, {"model.rotor.inertia_kgm2: must be >= 0, got -1",
+                                                                      "model.rotor.gear_ratio: must be > 0, got 0"});
   p.rotor = {1e300, 1e300};
   test_support::expect_throw_with<InvalidModel>([&] { Model m(p); }, {"model.rotor: the reflected inertia"});
 }
@@ -150,9 +151,9 @@ TEST(Presets, ModelFromYamlIsTheScenarioReader) {
                                 {"model.rotor.inertia_kgm2=3.32e-4", "model.rotor.gear_ratio=50"}, "x"),
             want);
   EXPECT_EQ(io::model_from_yaml(YAML::Node("paper"), {"model=rabbit_book"}, "x"), ModelParams::rabbit_book());
-  EXPECT_EQ(io::model_from_yaml(YAML::Load("{base: rabbit_book, rotor: {inertia_kgm2: 3.32e-4, gear_ratio: 50}}"),
-                                {}, "x"),
-            want);
+  EXPECT_EQ(
+      io::model_from_yaml(YAML::Load("{base: rabbit_book, rotor: {inertia_kgm2: 3.32e-4, gear_ratio: 50}}"), {}, "x"),
+      want);
   test_support::expect_throw_with<io::ScenarioError>(
       [] { io::model_from_yaml(YAML::Node("rabbit_book"), {"model.rotor.gear_ratio=0"}, "biped model"); },
       {"biped model", "model.rotor.gear_ratio: must lie in (0, 1000], got 0"});

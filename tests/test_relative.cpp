@@ -201,14 +201,16 @@ TEST(Relative, RelabelSwapsTheLegsGeometrically) {
     const Vec5 thp = R * th;
     const Vec2 foot = model.position(Point::SwingFoot, th);
     // in the new frame (origin at the old swing foot) the hip is at hip - foot
-    geo = std::max(geo, (model.position(Point::Hip, thp) - (model.position(Point::Hip, th) - foot)).cwiseAbs().maxCoeff());
+    geo = std::max(geo,
+                   (model.position(Point::Hip, thp) - (model.position(Point::Hip, th) - foot)).cwiseAbs().maxCoeff());
     geo = std::max(geo, (model.position(Point::SwingFoot, thp) + foot).cwiseAbs().maxCoeff());
-    geo = std::max(geo, (model.position(Point::TorsoTop, thp) - (model.position(Point::TorsoTop, th) - foot))
-                            .cwiseAbs()
-                            .maxCoeff());
+    geo = std::max(
+        geo,
+        (model.position(Point::TorsoTop, thp) - (model.position(Point::TorsoTop, th) - foot)).cwiseAbs().maxCoeff());
     // heights are now measured from the old swing foot: V+ = V - M g y_foot
-    dyn = std::max(dyn, std::abs(model.potential_energy(thp) -
-                                 (model.potential_energy(th) - model.total_mass() * model.params().gravity_mps2 * foot[1])));
+    dyn = std::max(dyn,
+                   std::abs(model.potential_energy(thp) -
+                            (model.potential_energy(th) - model.total_mass() * model.params().gravity_mps2 * foot[1])));
   }
   report("max geometric error after relabel (m)", geo);
   report("max |V(R th) - (V(th) - M g y_foot)| (J)", dyn);

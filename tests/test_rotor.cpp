@@ -77,10 +77,10 @@ TEST(Rotor, MassMatrixIsTheLinksPlusTheReflectedInertiaOfEachJoint) {
   D(0, 0) = 0.0;
   double ke_err = 0.0, h_err = 0.0;
   for (const ModelParams& p : {book_with_rotors(), book_with_rotors(0.01, 20.0), [] {
-         ModelParams q = ModelParams::paper();
-         q.rotor = {2e-4, 80.0};
-         return q;
-       }()}) {
+                                 ModelParams q = ModelParams::paper();
+                                 q.rotor = {2e-4, 80.0};
+                                 return q;
+                               }()}) {
     const Model m(p);
     const double JN2 = p.rotor.inertia_kgm2 * p.rotor.gear_ratio * p.rotor.gear_ratio;
     for (int n = 0; n < 500; ++n) {

@@ -122,7 +122,6 @@ void expect_same(const Scenario& a, const Scenario& b) {
 
 Scenario round_trip(const Scenario& sc) { return from_text(io::scenario_to_yaml_text(sc)); }
 
-
 }  // namespace
 
 TEST(ScenarioYaml, EmptyMapIsThePaperExperiment) {
@@ -243,8 +242,8 @@ TEST(ScenarioYaml, MalformedFilesAreRejectedWithPathAndValue) {
       ADD_FAILURE() << f << " was accepted";
     } catch (const ScenarioError& e) {
       for (const auto& x : expects)
-        EXPECT_TRUE(any_contains(e.problems(), x)) << f.filename() << ": no problem contains '" << x << "'; got:"
-                                                   << joined(e.problems());
+        EXPECT_TRUE(any_contains(e.problems(), x))
+            << f.filename() << ": no problem contains '" << x << "'; got:" << joined(e.problems());
     }
   }
 }
@@ -393,9 +392,7 @@ TEST(ScenarioYaml, LoadWithOverridesReportsAllBadOnesAndNamesTheFile) {
 TEST(ScenarioYaml, NameDefaultsToTheFileStem) {
   const fs::path dir = fs::temp_directory_path() / ("biped_yaml_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  {
-    std::ofstream(dir / "my-case.yaml") << "gait: {clearance_m: 0.05}\n";
-  }
+  { std::ofstream(dir / "my-case.yaml") << "gait: {clearance_m: 0.05}\n"; }
   EXPECT_EQ(io::load_scenario_file(dir / "my-case.yaml").name, "my-case");
   EXPECT_EQ(from_text("{}").name, "paper");
   fs::remove_all(dir);

@@ -24,8 +24,11 @@ std::string doc_tables(const std::string& doc_name, const std::string& section) 
 }
 
 TEST(SchemaDoc, EveryDocsKeyTablesAreTheSchema) {
-  for (const auto& [doc, section] : {std::pair{"SCENARIO.md", "scenario"}, {"WALKING.md", "walk"},
-                                     {"MONTE_CARLO.md", "campaign"}, {"TUNING.md", "tune"}, {"DESIGN.md", "design"}}) {
+  for (const auto& [doc, section] : {std::pair{"SCENARIO.md", "scenario"},
+                                     {"WALKING.md", "walk"},
+                                     {"MONTE_CARLO.md", "campaign"},
+                                     {"TUNING.md", "tune"},
+                                     {"DESIGN.md", "design"}}) {
     const auto r = run_cli({"schema", "--section", section});
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(doc_tables(doc, section), r.out)
@@ -48,7 +51,9 @@ TEST(SchemaDoc, EverySectionAndEveryRegisteredKindHasATable) {
     EXPECT_NE(r.out.find(row), std::string::npos) << row;
   const auto bad = run_cli({"schema", "--section", "walking"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--section: must be all, scenario, walk, campaign, tune, design, got 'walking'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--section: must be all, scenario, walk, campaign, tune, design, got 'walking'"),
+            std::string::npos)
+      << bad.err;
 }
 
 }  // namespace

@@ -101,8 +101,8 @@ TEST(SchemaSet, AnInvalidDrawNamesItsPathAndValue) {
   for (int seed = 1; !c && seed < 100; ++seed) {
     try {
       c = campaign::campaign_from_yaml(
-          YAML::Load(fmt::format("{{campaign: {{runs: 50, seed: {}}}, sim: {{contact: {{mu: {{uniform: [-0.5, 1]}}}}}}}}",
-                                 seed)),
+          YAML::Load(fmt::format(
+              "{{campaign: {{runs: 50, seed: {}}}, sim: {{contact: {{mu: {{uniform: [-0.5, 1]}}}}}}}}", seed)),
           "c.yaml");
     } catch (const io::ScenarioError&) {
     }

@@ -139,7 +139,7 @@ TEST(Actuation, RateLimitThenFirstOrderMotorSolvedExactly) {
   m.command(Vec5::Constant(10.0));  // the first command passes; the motor starts there
   EXPECT_EQ(m.torque_at(0.0)[1], 10.0);
   EXPECT_EQ(m.torque_at(0.0)[0], 0.0);  // the ankle has no motor
-  m.command(Vec5::Constant(100.0));  // rate-limited to 11
+  m.command(Vec5::Constant(100.0));     // rate-limited to 11
   const double at_half = 11.0 + (10.0 - 11.0) * std::exp(-0.0005 / 0.002);
   EXPECT_DOUBLE_EQ(m.torque_at(0.0005)[2], at_half);
   EXPECT_DOUBLE_EQ(m.torque_at(0.0)[2], 10.0);
@@ -169,8 +169,9 @@ Scenario short_sampled() {
 TEST(SensingRun, ExplicitDefaultsAreTheExactLoopBitForBit) {
   const Scenario a = short_sampled();
   const Scenario b = io::scenario_from_yaml(
-      YAML::Load("{sim: {mode: sampled, duration_s: 0.1}, sensing: {counts_per_rev: 0, delay_s: 0, dq_source: measured},"
-                 " actuation: {rate_limit_Nmps: .inf, time_constant_s: 0, coulomb_Nm: 0}}"),
+      YAML::Load(
+          "{sim: {mode: sampled, duration_s: 0.1}, sensing: {counts_per_rev: 0, delay_s: 0, dq_source: measured},"
+          " actuation: {rate_limit_Nmps: .inf, time_constant_s: 0, coulomb_Nm: 0}}"),
       "<test>");
   const auto ra = run_scenario(a), rb = run_scenario(b);
   ASSERT_EQ(ra.runs.size(), rb.runs.size());

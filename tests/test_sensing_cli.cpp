@@ -81,8 +81,10 @@ TEST(SensingCli, SweepBadValuesAreNamedWithExit2) {
       {"sweep: {key: sensing.delay_s, values: []}", "campaign.sweep.values: required"},
       {"sweep: {key: sensing.delay_s, values: [0, 0]}", "campaign.sweep.values[1]: duplicate"},
       {"sweep: {key: sensing.delay_s, values: [.nan]}", "campaign.sweep.values[0]: must be a finite number"},
-      {"sweep: {key: sensing.nothing, values: [1]}", "campaign.sweep (sensing.nothing = 1): sensing.nothing: not a number key"},
-      {"sweep: {key: sim.dt_s, values: [0.001, -1]}", "campaign.sweep.values[1]: campaign.sweep (sim.dt_s = -1): sim.dt_s: must be > 0"},
+      {"sweep: {key: sensing.nothing, values: [1]}",
+       "campaign.sweep (sensing.nothing = 1): sensing.nothing: not a number key"},
+      {"sweep: {key: sim.dt_s, values: [0.001, -1]}",
+       "campaign.sweep.values[1]: campaign.sweep (sim.dt_s = -1): sim.dt_s: must be > 0"},
       {"sweep: {keys: sensing.delay_s, values: [1]}", "campaign.sweep.keys: unknown key"},
   };
   for (const auto& [yaml, want] : cases) {
@@ -103,9 +105,9 @@ TEST(SensingCli, NoiseIsIdenticalForEveryThreadCountAndSharding) {
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--out", (d / "t2").string()}).code, 0);
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--shard", "1/2", "--out", (d / "s1").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()})
-                .code,
-            0);
+  ASSERT_EQ(
+      run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()}).code,
+      0);
   const std::string one = slurp(d / "t1" / "samples.csv");
   EXPECT_EQ(one, slurp(d / "t2" / "samples.csv"));
   EXPECT_EQ(one, slurp(d / "m" / "samples.csv"));
@@ -159,9 +161,14 @@ TEST(SensingCli, SweepHasPerValueStatisticsMarginsAndAFragilityCurve) {
   }
   EXPECT_TRUE(fs::exists(d / "o" / "figures" / "fragility.gp") || !biped::io::gnuplot::available());
   // mc-merge of a sweep's shards gives the same rows and the same sweep block.
-  ASSERT_EQ(run_cli({"mc", (d / "sweep.yaml").string(), "--no-plots", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", (d / "sweep.yaml").string(), "--no-plots", "--shard", "1/2", "--out", (d / "s1").string()}).code, 0);
-  const auto m = run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()});
+  ASSERT_EQ(
+      run_cli({"mc", (d / "sweep.yaml").string(), "--no-plots", "--shard", "0/2", "--out", (d / "s0").string()}).code,
+      0);
+  ASSERT_EQ(
+      run_cli({"mc", (d / "sweep.yaml").string(), "--no-plots", "--shard", "1/2", "--out", (d / "s1").string()}).code,
+      0);
+  const auto m =
+      run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()});
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_EQ(slurp(d / "o" / "samples.csv"), slurp(d / "m" / "samples.csv"));
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "m" / "summary.json"))["sweep"], sw);

@@ -34,9 +34,11 @@ std::string error_of(const std::string& text) {
 
 // The paper's plant (the default uncertainty) with the classical SMC and the super-twisting SMC.
 std::string paper_with(const std::string& mode, const std::string& st) {
-  return "sim: {mode: " + mode + ", dt_s: 0.001}\ncontrollers:\n"
+  return "sim: {mode: " + mode +
+         ", dt_s: 0.001}\ncontrollers:\n"
          "  - {name: smc, kind: smc}\n"
-         "  - {name: st, kind: super_twisting" + st + "}\n";
+         "  - {name: st, kind: super_twisting" +
+         st + "}\n";
 }
 
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
@@ -68,7 +70,8 @@ TEST(SuperTwisting, GainsFollowLevantsRuleUnlessGiven) {
 }
 
 TEST(SuperTwisting, KeysAndTheirChecks) {
-  const Scenario sc = scenario_of(paper_with("continuous", ", super_twisting: {lipschitz: [1000, 2000, 3000, 4000], k1: 50}"));
+  const Scenario sc =
+      scenario_of(paper_with("continuous", ", super_twisting: {lipschitz: [1000, 2000, 3000, 4000], k1: 50}"));
   const auto& p = sc.controllers[1].params_as<SuperTwistingParams>();
   EXPECT_EQ(p.lipschitz[3], 4000.0);
   EXPECT_EQ(p.k1_used()[2], 50.0);
@@ -92,7 +95,8 @@ TEST(SuperTwisting, OnThePaperPlantTheIntegratorBecomesTheUncertainty) {
   for (const std::string mode : {"continuous", "sampled"}) {
     const ScenarioResult r = run_scenario(scenario_of(paper_with(mode, "")));
     ASSERT_EQ(r.runs.size(), 2u);
-    for (const auto& run : r.runs) ASSERT_TRUE(run.result.ok()) << mode << " " << run.spec.name << ": " << run.result.reason;
+    for (const auto& run : r.runs)
+      ASSERT_TRUE(run.result.ok()) << mode << " " << run.spec.name << ": " << run.result.reason;
     const auto& smc = r.runs[0].result.trajectory.samples;
     const auto& st = r.runs[1].result.trajectory.samples;
     for (int l = 0; l < 4; ++l) {
@@ -171,10 +175,10 @@ TEST(SuperTwisting, GeneralizedLawIsMorenoOsoriosWithLevantAtK3Zero) {
 // error over the step, and after the reaching phase its error is 10x below the
 // SMC's; Levant's law alone (k3 = 0, L = 100) never reaches the surface.
 TEST(SuperTwisting, GeneralizedLawAt1kHzChattersLessThanTheSmcAtLowerRmsError) {
-  const ScenarioResult r = run_scenario(scenario_of(
-      "sim: {mode: sampled, dt_s: 0.001}\ncontrollers:\n  - {name: smc, kind: smc}\n"
-      "  - {name: gst, kind: super_twisting, super_twisting: {k3: 20, lipschitz: 100}}\n"
-      "  - {name: st, kind: super_twisting, super_twisting: {lipschitz: 100}}\n"));
+  const ScenarioResult r =
+      run_scenario(scenario_of("sim: {mode: sampled, dt_s: 0.001}\ncontrollers:\n  - {name: smc, kind: smc}\n"
+                               "  - {name: gst, kind: super_twisting, super_twisting: {k3: 20, lipschitz: 100}}\n"
+                               "  - {name: st, kind: super_twisting, super_twisting: {lipschitz: 100}}\n"));
   for (const auto& run : r.runs) ASSERT_TRUE(run.result.ok()) << run.spec.name << ": " << run.result.reason;
   const RunMetrics& smc = r.runs[0].metrics;
   const RunMetrics& gst = r.runs[1].metrics;

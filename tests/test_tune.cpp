@@ -51,7 +51,9 @@ controllers:
 )";
 
 YAML::Node tree(const std::string& text = kTune) { return YAML::Load(text); }
-tune::TuneProblem problem(const std::string& text = kTune) { return tune::tune_problem_from_yaml(tree(text), "t.yaml"); }
+tune::TuneProblem problem(const std::string& text = kTune) {
+  return tune::tune_problem_from_yaml(tree(text), "t.yaml");
+}
 
 // The problems a tune file with `edit` applied reports (empty when it loads).
 std::string problems_of(const std::function<void(YAML::Node&)>& edit) {
@@ -96,20 +98,33 @@ TEST(TuneSpec, EveryProblemNamesItsPath) {
     std::string expect;
   } cases[] = {
       {[](YAML::Node& t) { t["tune"]["budjet"] = 3; }, "tune.budjet: unknown key"},
-      {[](YAML::Node& t) { t["tune"]["controller"] = "ctcc"; }, "tune.controller: no controller named 'ctcc' (did you mean 'ctc'?)"},
-      {[](YAML::Node& t) { t["tune"]["algorithm"] = "psso"; }, "tune.algorithm: unknown algorithm 'psso' (did you mean 'pso'?)"},
-      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "p95(max_abs_eror)"; }, "tune.objectives[0]: unknown metric 'max_abs_eror'"},
-      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "p99(max_abs_error)"; }, "tune.objectives[0]: unknown statistic 'p99'"},
-      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "max_abs_error"; }, "tune.objectives[0]: must be STATISTIC(METRIC)"},
-      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "mean(ise[1])"; }, "'ise' is one number per run, not per joint"},
-      {[](YAML::Node& t) { t["tune"]["objectives"].push_back("mean(chattering)"); }, "tune.objectives: 2 objectives need algorithm nsga2"},
-      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["min"] = -1; }, "tune.parameters.ctc.kp.min: must be > 0 for scale log, got -1"},
-      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["max"] = 50; }, "tune.parameters.ctc.kp: min must be < max"},
-      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["min"] = 2000; }, "the file's value 1000 lies outside [min, max]"},
-      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kq"] = YAML::Load("{min: 1, max: 2}"); }, "tune.parameters.ctc.kq: not a number key"},
-      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["scale"] = "log2"; }, "tune.parameters.ctc.kp.scale: must be linear or log"},
+      {[](YAML::Node& t) { t["tune"]["controller"] = "ctcc"; },
+       "tune.controller: no controller named 'ctcc' (did you mean 'ctc'?)"},
+      {[](YAML::Node& t) { t["tune"]["algorithm"] = "psso"; },
+       "tune.algorithm: unknown algorithm 'psso' (did you mean 'pso'?)"},
+      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "p95(max_abs_eror)"; },
+       "tune.objectives[0]: unknown metric 'max_abs_eror'"},
+      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "p99(max_abs_error)"; },
+       "tune.objectives[0]: unknown statistic 'p99'"},
+      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "max_abs_error"; },
+       "tune.objectives[0]: must be STATISTIC(METRIC)"},
+      {[](YAML::Node& t) { t["tune"]["objectives"][0] = "mean(ise[1])"; },
+       "'ise' is one number per run, not per joint"},
+      {[](YAML::Node& t) { t["tune"]["objectives"].push_back("mean(chattering)"); },
+       "tune.objectives: 2 objectives need algorithm nsga2"},
+      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["min"] = -1; },
+       "tune.parameters.ctc.kp.min: must be > 0 for scale log, got -1"},
+      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["max"] = 50; },
+       "tune.parameters.ctc.kp: min must be < max"},
+      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["min"] = 2000; },
+       "the file's value 1000 lies outside [min, max]"},
+      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kq"] = YAML::Load("{min: 1, max: 2}"); },
+       "tune.parameters.ctc.kq: not a number key"},
+      {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kp"]["scale"] = "log2"; },
+       "tune.parameters.ctc.kp.scale: must be linear or log"},
       {[](YAML::Node& t) { t["tune"]["parameters"]["ctc.kd"].remove("max"); }, "tune.parameters.ctc.kd.max: required"},
-      {[](YAML::Node& t) { t["tune"]["constraints"]["max_torque_Nm"] = -5; }, "tune.constraints.max_torque_Nm: must be > 0"},
+      {[](YAML::Node& t) { t["tune"]["constraints"]["max_torque_Nm"] = -5; },
+       "tune.constraints.max_torque_Nm: must be > 0"},
       {[](YAML::Node& t) { t["tune"]["budget"] = 10; }, "tune.budget: must be at least 2 x population = 16"},
       {[](YAML::Node& t) { t["tune"]["robots"] = 0; }, "tune.robots: must lie in 1..100000, got 0"},
       {[](YAML::Node& t) { t["controllers"][1]["ctc"]["kp"] = YAML::Load("{uniform: [900, 1100]}"); },
@@ -300,25 +315,29 @@ TEST(TuneOutput, HistoryReadsBackExactly) {
   const std::size_t last = text.rfind('\n', text.size() - 2) + 1;
   std::string edited = text;
   edited.replace(edited.find(',', edited.find(',', last) + 1) + 1, 1, "9");
-  EXPECT_NE(refused(edited).find("bad.csv:33: the row is not what biped tune wrote"), std::string::npos) << refused(edited);
+  EXPECT_NE(refused(edited).find("bad.csv:33: the row is not what biped tune wrote"), std::string::npos)
+      << refused(edited);
   edited = text;
   const std::size_t row3 = edited.find("\n2,") + 1;
   edited.replace(edited.find(',', row3) + 1, 1, "7");
-  EXPECT_NE(refused(edited).find("bad.csv:4: the row is not what biped tune wrote"), std::string::npos) << refused(edited);
+  EXPECT_NE(refused(edited).find("bad.csv:4: the row is not what biped tune wrote"), std::string::npos)
+      << refused(edited);
   // Rows whose check is right (the documented chain) but whose fields are not biped's: each named.
   const auto one_row = [&](const std::string& fields) {
     const std::string check = campaign::sha256_hex(tune::history_chain_start(p.spec) + "\n" + fields).substr(0, 16);
     return tune::history_header(p.spec) + fields + "," + check + "\n";
   };
-  const std::string good = text.substr(tune::history_header(p.spec).size(), text.find('\n', tune::history_header(p.spec).size()) -
-                                                                            tune::history_header(p.spec).size());
+  const std::string good =
+      text.substr(tune::history_header(p.spec).size(),
+                  text.find('\n', tune::history_header(p.spec).size()) - tune::history_header(p.spec).size());
   EXPECT_EQ(refused(one_row(good.substr(0, good.rfind(',')))), "accepted");
   EXPECT_NE(refused(one_row("0,1,x,3,1,0,nan,")).find("bad.csv:2: not a finite number: 'x'"), std::string::npos);
   EXPECT_NE(refused(one_row("0,1000,500,0.5,0,-1,nan,")).find("violating_robots must be an integer in 0..4, got '-1'"),
             std::string::npos)
       << refused(one_row("0,1000,500,0.5,0,-1,nan,"));
   EXPECT_NE(refused(one_row("0,1000,500,0.5,1,0,0.25,")).find("best_cost is not the lowest"), std::string::npos);
-  EXPECT_NE(refused(one_row("0,1000,500,0.5,1,2,0.5,")).find("feasible and violating_robots disagree"), std::string::npos);
+  EXPECT_NE(refused(one_row("0,1000,500,0.5,1,2,0.5,")).find("feasible and violating_robots disagree"),
+            std::string::npos);
   fs::create_directories(dir / "folder");
   for (const fs::path& not_a_file : {dir / "folder", fs::path("/dev/zero")}) {
     try {
@@ -394,8 +413,8 @@ TEST(TuneCli, BestYamlReproducesTheBestCostAndResumeContinues) {
 TEST(TuneCli, ShippedTuneSmcImprovesWithBudget200) {
   const fs::path dir = fs::temp_directory_path() / ("biped-tune-smc-" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const auto r = run_cli({"tune", std::string(BIPED_SOURCE_DIR) + "/scenarios/tune_smc.yaml", "--budget", "200", "--seed",
-                          "1", "--out", dir.string(), "--no-plots"});
+  const auto r = run_cli({"tune", std::string(BIPED_SOURCE_DIR) + "/scenarios/tune_smc.yaml", "--budget", "200",
+                          "--seed", "1", "--out", dir.string(), "--no-plots"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto s = nlohmann::json::parse(slurp(dir / "summary.json"))["tune"];
   EXPECT_EQ(s["evaluations"], 192);  // 16 + 11 generations of 16: the last 8 would not make a generation

@@ -160,7 +160,8 @@ TEST_F(TuneHostile, PagmosPreconditionsAreCheckedUpFront) {
   EXPECT_NE(refusal(replaced(one, "population: 8", "population: 4\n  algorithm: cmaes"))
                 .find("tune.population: cmaes needs a population of at least 5, got 4"),
             std::string::npos);
-  const std::string two = replaced(one, "objectives: [p95(max_abs_error)]", "objectives: [p95(max_abs_error), p95(chattering)]");
+  const std::string two =
+      replaced(one, "objectives: [p95(max_abs_error)]", "objectives: [p95(max_abs_error), p95(chattering)]");
   EXPECT_NE(refusal(replaced(two, "population: 8", "population: 4\n  algorithm: nsga2"))
                 .find("tune.population: nsga2 needs a population of at least 8, got 4"),
             std::string::npos);
@@ -174,13 +175,15 @@ TEST_F(TuneHostile, PagmosPreconditionsAreCheckedUpFront) {
 TEST_F(TuneHostile, IntegerParametersAreSearchedAsIntegers) {
   std::string t = replaced(kTune, "controller: ctc", "controller: h");
   t = replaced(t, "ctc.kp: {min: 100, max: 100000, scale: log}", "smc.wnn.nodes: {min: 2, max: 8}");
-  write("t.yaml", replaced(t, "  - {name: ctc, kind: ctc, ctc: {kp: 1000, kd: 500}}", "  - {name: h, kind: hybrid_smc}"));
+  write("t.yaml",
+        replaced(t, "  - {name: ctc, kind: ctc, ctc: {kp: 1000, kd: 500}}", "  - {name: h, kind: hybrid_smc}"));
   const auto r = tune("d");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = lines_of(slurp(root_ / "d/history.csv"));
   ASSERT_EQ(rows.size(), 17u);
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    const std::string nodes = rows[i].substr(rows[i].find(',') + 1, rows[i].find(',', rows[i].find(',') + 1) - rows[i].find(',') - 1);
+    const std::string nodes =
+        rows[i].substr(rows[i].find(',') + 1, rows[i].find(',', rows[i].find(',') + 1) - rows[i].find(',') - 1);
     EXPECT_EQ(nodes.find_first_not_of("0123456789"), std::string::npos) << rows[i];
     EXPECT_EQ(rows[i].find("must be an integer"), std::string::npos) << rows[i];
   }
@@ -190,11 +193,12 @@ TEST_F(TuneHostile, IntegerParametersAreSearchedAsIntegers) {
 }
 
 TEST_F(TuneHostile, EveryRobotsDrawIsChecked) {
-  const std::string bad = replaced(replaced(kTune, "robots: 2", "robots: 8"), "{uniform: [1.5, 2.5]}",
-                                   "{normal: {mean: 0.3, std: 0.3}}");
+  const std::string bad =
+      replaced(replaced(kTune, "robots: 2", "robots: 8"), "{uniform: [1.5, 2.5]}", "{normal: {mean: 0.3, std: 0.3}}");
   const std::string why = refusal(bad);
-  EXPECT_NE(why.find("tune.robots: robot 4 (campaign sample 4): uncertainty.mass_factor[0]: must lie in (0, 100], got -0.2"),
-            std::string::npos)
+  EXPECT_NE(
+      why.find("tune.robots: robot 4 (campaign sample 4): uncertainty.mass_factor[0]: must lie in (0, 100], got -0.2"),
+      std::string::npos)
       << why;
 }
 

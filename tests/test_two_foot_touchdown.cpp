@@ -62,7 +62,8 @@ TEST(TwoFootTouchdown, ExactlyOneCaseIsConsistentAtEveryLanding) {
         ++lifts;
         EXPECT_LT(t.both.rear_impulse[1], 0.0);
         // The landing foot at rest, the old stance foot moving up.
-        EXPECT_LT((m.jacobian(Point::SwingFoot, theta) * t.lifts.dtheta_plus + t.lifts.base_velocity_plus).norm(), 1e-12);
+        EXPECT_LT((m.jacobian(Point::SwingFoot, theta) * t.lifts.dtheta_plus + t.lifts.base_velocity_plus).norm(),
+                  1e-12);
       }
     }
     std::printf("%s: %d landings (%d within 78.75 deg of vertical): %d keep the stance foot down, %d lift it\n",
@@ -82,7 +83,8 @@ TEST(TwoFootTouchdown, ACaseOutsideTheConeIsNotConsistent) {
   const Vec5 theta = gait.at(1.0 - 0.5 * g.double_support_fraction).theta;
   Vec5 dth = Vec5::Zero();
   dth[4] = -1.0;  // the swing shank swept: the foot lands at an angle
-  const TwoFootTouchdown loose = two_foot_touchdown(m, theta, dth, 1e9), tight = two_foot_touchdown(m, theta, dth, 1e-3);
+  const TwoFootTouchdown loose = two_foot_touchdown(m, theta, dth, 1e9),
+                         tight = two_foot_touchdown(m, theta, dth, 1e-3);
   ASSERT_NE(loose.outcome, TwoFootOutcome::Invalid);
   EXPECT_EQ(tight.outcome, TwoFootOutcome::Invalid);
   EXPECT_NE(tight.problem().find("with the stance foot held: "), std::string::npos) << tight.problem();

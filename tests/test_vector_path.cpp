@@ -132,7 +132,8 @@ TEST(VectorPath, CliOutputsAreByteIdenticalOnBothPathsAndRecordThePath) {
   for (const char* path : {"x86-64", "x86-64-v3"}) {
     const fs::path d = root / path;
     ASSERT_EQ(run_cli(path, {"reproduce", "--no-plots", "--out", (d / "reproduce").string()}), 0);
-    ASSERT_EQ(run_cli(path, {"mc", mc, "--runs", "24", "--threads", "2", "--no-plots", "--out", (d / "mc").string()}), 0);
+    ASSERT_EQ(run_cli(path, {"mc", mc, "--runs", "24", "--threads", "2", "--no-plots", "--out", (d / "mc").string()}),
+              0);
     EXPECT_NE(slurp(d / "reproduce" / "summary.json").find(std::string("\"vector_path\": \"") + path + "\""),
               std::string::npos);
     EXPECT_NE(slurp(d / "mc" / "summary.json").find(std::string("\"vector_path\": \"") + path + "\""),
@@ -161,8 +162,8 @@ TEST(VectorPath, EightLanesGiveTheRowsOfFourAndOfOneRobot) {
          "  - {name: hybrid_smc, kind: hybrid_smc}\n  - {name: st, kind: super_twisting}\n"
          "  - {name: asmc, kind: adaptive_smc}\n";
   std::ofstream(root / "all.yaml") << yaml;
-  const std::vector<std::string> args = {"mc", (root / "all.yaml").string(), "--runs", "21", "--threads", "2",
-                                         "--no-plots", "--out"};
+  const std::vector<std::string> args = {
+      "mc", (root / "all.yaml").string(), "--runs", "21", "--threads", "2", "--no-plots", "--out"};
   for (const char* path : {"x86-64-v4", "x86-64-v3"}) {
     auto a = args;
     a.push_back((root / path).string());

@@ -62,8 +62,8 @@ TEST(DoubleSupportControl, TorqueRealisesTheNearestConstrainedAccelerationWithEq
     r[0] = 0.0;
     worst_opt = std::max(worst_opt, (N.transpose() * r).cwiseAbs().maxCoeff() / (1 + U.norm()));
     if (t.front_force[1] > 0.0 && t.rear_force[1] > 0.0)
-      worst_ratio = std::max(worst_ratio, std::abs(t.front_force[0] / t.front_force[1] -
-                                                   t.rear_force[0] / t.rear_force[1]));
+      worst_ratio =
+          std::max(worst_ratio, std::abs(t.front_force[0] / t.front_force[1] - t.rear_force[0] / t.rear_force[1]));
   }
   report("distribution_vs_kkt", worst);
   report("distribution_optimality", worst_opt);
@@ -330,7 +330,8 @@ TEST(DoubleSupportWalk, TorqueLimitsHoldInBothPhases) {
   ASSERT_EQ(free.result.status, WalkStatus::Completed) << free.result.reason;
   Vec4 peak_ss = Vec4::Zero(), peak_ds = Vec4::Zero();
   for (const WalkRow& w : free.result.rows)
-    for (int l = 0; l < 4; ++l) (w.double_support ? peak_ds : peak_ss)[l] = std::max((w.double_support ? peak_ds : peak_ss)[l], std::abs(w.u[l]));
+    for (int l = 0; l < 4; ++l)
+      (w.double_support ? peak_ds : peak_ss)[l] = std::max((w.double_support ? peak_ds : peak_ss)[l], std::abs(w.u[l]));
   ASSERT_GT(peak_ds.maxCoeff(), 0.0);
   // A limit on the swing knee (q4) at 0.8 of its peak in both phases; the others
   // free (the walk still completes: on the stance joints or the swing hip such a
@@ -354,7 +355,8 @@ TEST(DoubleSupportWalk, TorqueLimitsHoldInBothPhases) {
   inf.walk.torque_limit.setConstant(std::numeric_limits<double>::infinity());
   const WalkRun same = run_walk(inf);
   ASSERT_EQ(same.result.rows.size(), free.result.rows.size());
-  for (std::size_t i = 0; i < free.result.rows.size(); ++i) ASSERT_EQ(same.result.rows[i].q, free.result.rows[i].q) << i;
+  for (std::size_t i = 0; i < free.result.rows.size(); ++i)
+    ASSERT_EQ(same.result.rows[i].q, free.result.rows[i].q) << i;
 }
 
 TEST(DoubleSupportWalk, ZeroFractionIsTheWalkWithoutIt) {
@@ -370,10 +372,12 @@ TEST(DoubleSupportWalk, ZeroFractionIsTheWalkWithoutIt) {
 
 TEST(DoubleSupportWalk, LoaderChecksTheKeys) {
   auto load = [](const std::string& text) { return walk_scenario_from_yaml(YAML::Load(text), "t.yaml"); };
-  EXPECT_NO_THROW(load("gait: {kind: phase, double_support_fraction: 0.1, double_support_hip_speed_mps: 0.6}\n"
-                       "walk: {double_support_pull_tol_Ns: 0.05}"));
-  for (const char* bad : {"gait: {kind: phase, double_support_fraction: 0.5}", "gait: {kind: phase, double_support_fraction: -0.1}",
-                          "gait: {kind: phase, double_support_hip_speed_mps: -1}", "walk: {double_support_pull_tol_Ns: -1}"}) {
+  EXPECT_NO_THROW(
+      load("gait: {kind: phase, double_support_fraction: 0.1, double_support_hip_speed_mps: 0.6}\n"
+           "walk: {double_support_pull_tol_Ns: 0.05}"));
+  for (const char* bad :
+       {"gait: {kind: phase, double_support_fraction: 0.5}", "gait: {kind: phase, double_support_fraction: -0.1}",
+        "gait: {kind: phase, double_support_hip_speed_mps: -1}", "walk: {double_support_pull_tol_Ns: -1}"}) {
     try {
       load(bad);
       ADD_FAILURE() << bad;
@@ -398,9 +402,10 @@ TEST(DoubleSupportGait, AnUnreachableFractionIsNamed) {
     ADD_FAILURE() << "accepted";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("with gait.double_support_fraction = 0.45 (the gait is reachable without double support): lower "
-                        "gait.double_support_fraction"),
-              std::string::npos)
+    EXPECT_NE(
+        what.find("with gait.double_support_fraction = 0.45 (the gait is reachable without double support): lower "
+                  "gait.double_support_fraction"),
+        std::string::npos)
         << what;
     EXPECT_EQ(what.find("change gait.hip_height_m"), std::string::npos) << what;
   }

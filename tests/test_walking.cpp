@@ -89,19 +89,22 @@ TEST(PhaseIndexedControl, WalkingOnAClockReferenceGivesTheSingleSupportTorquesBi
   for (const auto& spec : sc.controllers) {
     const auto ctrl = spec.build();
     std::vector<double> x(ctrl->state_size(), 0.0), dx1(x.size()), dx2(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] = 1e-3 * std::sin(1.0 + static_cast<double>(i));  // non-trivial adaptive state
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] = 1e-3 * std::sin(1.0 + static_cast<double>(i));  // non-trivial adaptive state
     for (std::size_t n = 0; n <= 600; n += 37) {
       const double t = static_cast<double>(n) * sc.sim.dt_s;
       const GaitSample walk_ref = clock_walk_reference(gait, t);
       const GaitSample& single_ref = table.start(n);
       EXPECT_FALSE(walk_ref.phase_indexed);
-      const Vec5 q = single_ref.q + Vec5(0.01, -0.02, 0.015, 0.01, -0.01), dq = single_ref.dq + Vec5(0.1, 0.2, -0.1, 0.05, 0.3);
+      const Vec5 q = single_ref.q + Vec5(0.01, -0.02, 0.015, 0.01, -0.01),
+                 dq = single_ref.dq + Vec5(0.1, 0.2, -0.1, 0.05, 0.3);
       const RelativeDynamics nom = relative_dynamics(m, q, dq);
       ControlOutput a, b;
       ctrl->compute({t, &q, &dq, &walk_ref, &nom}, x, a, dx1);
       ctrl->compute({t, &q, &dq, &single_ref, &nom}, x, b, dx2);
       EXPECT_EQ(std::memcmp(a.tau_q.data(), b.tau_q.data(), sizeof(double) * 5), 0) << spec.name << " t = " << t;
-      EXPECT_TRUE(std::equal(dx1.begin(), dx1.end(), dx2.begin(), [](double u, double v) { return std::memcmp(&u, &v, sizeof u) == 0; }))
+      EXPECT_TRUE(std::equal(dx1.begin(), dx1.end(), dx2.begin(),
+                             [](double u, double v) { return std::memcmp(&u, &v, sizeof u) == 0; }))
           << spec.name << " t = " << t;
     }
   }
@@ -212,8 +215,7 @@ TEST(Walking, ShippedNominalHybridSmcWalks50StepsOntoAStableLimitCycle) {
   // Converging: the last steps repeat (speed settled to 1e-4 m/s).
   EXPECT_NEAR(walk.steps[48].speed_mps, walk.steps[49].speed_mps, 1e-4);
   const ReturnMap map{&setup, sc.walk};
-  const FixedPointResult fp =
-      find_fixed_point(map, ReturnMap::project(walk.steps[19].q_plus, walk.steps[19].dq_plus));
+  const FixedPointResult fp = find_fixed_point(map, ReturnMap::project(walk.steps[19].q_plus, walk.steps[19].dq_plus));
   ASSERT_TRUE(fp.converged) << fp.message;
   EXPECT_LT(fp.spectral_radius, 1.0);  // measured 0.888
   // The walk reached the fixed point.
@@ -235,13 +237,14 @@ walk: {steps: 10, speed: 3}
     const std::string m = e.what();
     EXPECT_NE(m.find("uncertainty.base: must be 'paper' or 'none', got 'sometimes'"), std::string::npos) << m;
     EXPECT_NE(m.find("gait.colour: unknown key"), std::string::npos) << m;
-    EXPECT_NE(m.find("controllers[0].kind: must be one of ctc, smc, hybrid_smc"), std::string::npos) << m;  // and any kind registered
+    EXPECT_NE(m.find("controllers[0].kind: must be one of ctc, smc, hybrid_smc"), std::string::npos)
+        << m;  // and any kind registered
     EXPECT_NE(m.find("walk.speed: unknown key"), std::string::npos) << m;
   }
   // The controller takes every key of a single-step controller, with the same paths.
   try {
-    (void)walk_scenario_from_yaml(YAML::Load("controllers: [{kind: hybrid_smc, smc: {phi: x, sigma: -1, wnn: {nodes: 0}}}]"),
-                                  "c.yaml");
+    (void)walk_scenario_from_yaml(
+        YAML::Load("controllers: [{kind: hybrid_smc, smc: {phi: x, sigma: -1, wnn: {nodes: 0}}}]"), "c.yaml");
     FAIL() << "should have thrown";
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
@@ -254,9 +257,9 @@ walk: {steps: 10, speed: 3}
 }
 
 TEST(WalkScenario, ShippedScenariosLoad) {
-  for (const char* f : {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml", "/scenarios/walk_uncertain_blend.yaml",
-                        "/scenarios/walk_learning.yaml", "/scenarios/rabbit_walk.yaml",
-                        "/scenarios/walk_double_support.yaml"}) {
+  for (const char* f :
+       {"/scenarios/walk.yaml", "/scenarios/walk_uncertain.yaml", "/scenarios/walk_uncertain_blend.yaml",
+        "/scenarios/walk_learning.yaml", "/scenarios/rabbit_walk.yaml", "/scenarios/walk_double_support.yaml"}) {
     const WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + f);
     EXPECT_GE(sc.walk.max_steps, 50);
     const std::string text = walk_scenario_to_yaml_text(sc);
@@ -283,8 +286,8 @@ TEST(WalkScenario, ResolvedYamlRoundTrips) {
     sc.walk.post_impact_blend_tau = 0.25;
     sc.walk.stop_on_contact_violation = !clock;  // the clock gait pulls on the ground at its touchdown
     const WalkRun run = run_walk(sc);
-    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                                      fmt::format("walk_roundtrip_{}", sc.name);
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / fmt::format("walk_roundtrip_{}", sc.name);
     (void)write_walk_results(dir, sc, run.result);
     const WalkScenario back = load_walk_scenario(dir / "scenario.resolved.yaml");
     EXPECT_EQ(walk_scenario_to_yaml_text(back), walk_scenario_to_yaml_text(sc)) << f;
@@ -443,7 +446,7 @@ TEST(Walking, PostImpactBlendKeepsContactFor50StepsUnderPaperUncertainty) {
   ASSERT_EQ(run.result.steps.size(), 50u);
   const WalkContact c = run.result.contact();
   EXPECT_TRUE(c.valid) << walk_contact_verdict(run.result, sc.walk.mu);
-  EXPECT_GT(c.min_normal_force_N, 100.0);  // measured 286.8 N
+  EXPECT_GT(c.min_normal_force_N, 100.0);       // measured 286.8 N
   EXPECT_LT(c.max_friction_ratio, sc.walk.mu);  // measured 0.502
   for (const auto& s : run.result.steps) {
     EXPECT_TRUE(s.impact_valid) << s.impact_problem;
@@ -561,7 +564,8 @@ TEST(Walking, StopOnContactViolationLetsTheBlendedWalkComplete50Steps) {
 
 TEST(WalkScenario, StopOnContactViolationKeyIsChecked) {
   EXPECT_FALSE(walk_scenario_from_yaml(YAML::Load("walk: {steps: 3}")).walk.stop_on_contact_violation);
-  EXPECT_TRUE(walk_scenario_from_yaml(YAML::Load("walk: {stop_on_contact_violation: true}")).walk.stop_on_contact_violation);
+  EXPECT_TRUE(
+      walk_scenario_from_yaml(YAML::Load("walk: {stop_on_contact_violation: true}")).walk.stop_on_contact_violation);
   try {
     (void)walk_scenario_from_yaml(YAML::Load("walk: {stop_on_contact_violation: maybe}"));
     FAIL() << "should have thrown";

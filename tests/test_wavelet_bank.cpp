@@ -74,11 +74,11 @@ TEST(WaveletBank, MatchesThePaperFormulaAndEachNetworkForEverySize) {
               // Gamma is O(1) at most (|phi| <= e^-1/2): absolute error, scaled by the factors' size.
               const double scale = std::max(std::abs(ref), 1e-300);
               worst_formula = std::max(worst_formula, std::abs(g - ref) / std::max(scale, 1e-3));
-              worst_network = std::max(worst_network, std::abs(g - own[static_cast<std::size_t>(j)]) /
-                                                          std::max(scale, 1e-3));
+              worst_network =
+                  std::max(worst_network, std::abs(g - own[static_cast<std::size_t>(j)]) / std::max(scale, 1e-3));
               ASSERT_NEAR(g, ref, 1e-13 * std::max(std::abs(ref), 1e-3))
-                  << networks << " networks, " << inputs << " inputs, " << nodes << " nodes: network " << l
-                  << " node " << j;
+                  << networks << " networks, " << inputs << " inputs, " << nodes << " nodes: network " << l << " node "
+                  << j;
               ASSERT_NEAR(g, own[static_cast<std::size_t>(j)], 5e-14 * std::max(std::abs(ref), 1e-3));
             }
           }

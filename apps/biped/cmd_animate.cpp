@@ -24,9 +24,9 @@ struct Csv {
   double at(std::size_t r, const std::string& name) const { return rows[r][static_cast<std::size_t>(col.at(name))]; }
 };
 
-const char* const kNeeded[] = {"t",           "step",          "q0",    "dq0",   "stance_foot_x", "stance_foot_y",
-                               "stance_knee_x", "stance_knee_y", "hip_x", "hip_y", "torso_top_x",   "torso_top_y",
-                               "swing_knee_x",  "swing_knee_y",  "swing_foot_x",   "swing_foot_y"};
+const char* const kNeeded[] = {
+    "t",     "step",  "q0",          "dq0",         "stance_foot_x", "stance_foot_y", "stance_knee_x", "stance_knee_y",
+    "hip_x", "hip_y", "torso_top_x", "torso_top_y", "swing_knee_x",  "swing_knee_y",  "swing_foot_x",  "swing_foot_y"};
 
 // A full-cell number: "1.5" yes, "1.5x", "" no.
 bool parse_number(const std::string& cell, double& v) {
@@ -106,7 +106,8 @@ Command register_animate(CLI::App& root) {
   return {app, [=]() {
             if (!(*fps > 0.0) || !std::isfinite(*fps))
               throw std::invalid_argument(fmt::format("--fps: must be a finite number > 0, got {}", *fps));
-            if (*max_frames < 1) throw std::invalid_argument(fmt::format("--max-frames: must be >= 1, got {}", *max_frames));
+            if (*max_frames < 1)
+              throw std::invalid_argument(fmt::format("--max-frames: must be >= 1, got {}", *max_frames));
             const std::filesystem::path d(*dir);
             io::require_folder_kind(d, io::FolderKind::Run, "biped animate", "animate: " + io::display_path(d));
             const Csv c = read_csv(d / "run.csv");
@@ -145,10 +146,12 @@ Command register_animate(CLI::App& root) {
                   "'anim_frames.dat' index {} w lp lw 4 pt 7 ps 0.8 lc rgb '#2050a0' notitle\n",
                   xh - 0.8, xh + 0.8, t, static_cast<int>(c.at(r, "step")), t, i);
             };
-            std::string sc = "set size ratio -1\nset yrange [-0.05:1.2]\nset grid\nunset key\nset xlabel 'x (m)'\n"
-                             "set ylabel 'y (m)'\n";
-            std::string gif = sc + fmt::format("set terminal gif animate delay {} size 640,480\nset output 'walk.gif'\n",
-                                               std::max(1, static_cast<int>(std::lround(100.0 / *fps))));
+            std::string sc =
+                "set size ratio -1\nset yrange [-0.05:1.2]\nset grid\nunset key\nset xlabel 'x (m)'\n"
+                "set ylabel 'y (m)'\n";
+            std::string gif =
+                sc + fmt::format("set terminal gif animate delay {} size 640,480\nset output 'walk.gif'\n",
+                                 std::max(1, static_cast<int>(std::lround(100.0 / *fps))));
             for (std::size_t i = 0; i < frames.size(); ++i) gif += frame_cmd(i);
             gif += "unset output\n";
             std::string png = sc + "set terminal png size 640,480\nset output 'frame.png'\n" +

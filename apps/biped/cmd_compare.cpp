@@ -45,9 +45,10 @@ std::vector<Input> load_inputs(const CompareOpts& o, std::uint64_t& runs_of_camp
   for (const auto& f : o.files) {
     const YAML::Node root = io::load_yaml_file(f);
     if (root.IsMap() && root["tune"])
-      throw std::invalid_argument(fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}`, then compare "
-                                              "its best.yaml (docs/TUNING.md)",
-                                              io::display_path(f), io::display_path(f)));
+      throw std::invalid_argument(
+          fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}`, then compare "
+                      "its best.yaml (docs/TUNING.md)",
+                      io::display_path(f), io::display_path(f)));
     Input i{f, "", Scenario{}};
     if (root.IsMap() && root["campaign"]) {
       campaign::Campaign c = campaign::load_campaign_file(f);
@@ -66,19 +67,19 @@ std::vector<Input> load_inputs(const CompareOpts& o, std::uint64_t& runs_of_camp
     }
     for (const auto& prev : in)
       if (prev.name == i.name)
-        throw std::invalid_argument(fmt::format("{}: named '{}', as {} is: the rows would not tell them apart (rename one)",
-                                                io::display_path(f), i.name, io::display_path(prev.file)));
+        throw std::invalid_argument(
+            fmt::format("{}: named '{}', as {} is: the rows would not tell them apart (rename one)",
+                        io::display_path(f), i.name, io::display_path(prev.file)));
     in.push_back(std::move(i));
   }
-  const bool any_campaign = std::any_of(in.begin(), in.end(), [](const Input& i) {
-    return std::holds_alternative<campaign::Campaign>(i.what);
-  });
+  const bool any_campaign = std::any_of(
+      in.begin(), in.end(), [](const Input& i) { return std::holds_alternative<campaign::Campaign>(i.what); });
   for (const auto& [opt, v] : {std::pair{"--runs", o.runs}, {"--seed", o.seed}, {"--threads", o.threads}})
     if (!v.empty() && !any_campaign) {
       std::string files;
       for (const auto& i : in) files += (files.empty() ? "" : ", ") + io::display_path(i.file);
-      throw std::invalid_argument(fmt::format("{}: applies to campaign files (a `campaign:` section), and none of {} is one",
-                                              opt, files));
+      throw std::invalid_argument(
+          fmt::format("{}: applies to campaign files (a `campaign:` section), and none of {} is one", opt, files));
     }
   runs_of_campaigns = o.runs.empty() ? 0 : parse_count("--runs", o.runs, 1, campaign::kMaxRuns);
   (void)thread_count(o.threads);  // a bad value fails now
@@ -120,7 +121,8 @@ int run_compare(const CompareOpts& o) {
       for (const char* f : {"error_vs_chattering.dat", "error_vs_chattering.gp", "error_vs_chattering.png"})
         planned.emplace_back(f);
     if (any_campaign)
-      for (const char* f : {"campaign_success.dat", "campaign_success.gp", "campaign_success.png"}) planned.emplace_back(f);
+      for (const char* f : {"campaign_success.dat", "campaign_success.gp", "campaign_success.png"})
+        planned.emplace_back(f);
   }
   // Every campaign's folder is claimed before any is cleared: an unfinished campaign of biped mc, or another
   // command's outputs, under one of their names stops the comparison with nothing removed.
@@ -163,7 +165,8 @@ int run_compare(const CompareOpts& o) {
   std::cout << md << "\nwrote " << io::display_path(dir / "benchmark.md") << ", "
             << io::display_path(dir / "benchmark.json");
   for (const auto& i : inputs)
-    if (std::holds_alternative<campaign::Campaign>(i.what)) std::cout << ", " << io::display_path(dir / (i.name + "_mc")) << "/";
+    if (std::holds_alternative<campaign::Campaign>(i.what))
+      std::cout << ", " << io::display_path(dir / (i.name + "_mc")) << "/";
   bool ok = true;
   auto figure = [&](const std::function<fs::path()>& draw) {
     try {
@@ -189,8 +192,9 @@ int run_compare(const CompareOpts& o) {
 }  // namespace
 
 Command register_compare(CLI::App& root) {
-  auto* app = root.add_subcommand("compare", "Every controller of several scenarios, walks and campaigns under the same "
-                                             "metrics: benchmark.md, benchmark.json and figures (docs/BENCHMARK.md)");
+  auto* app = root.add_subcommand("compare",
+                                  "Every controller of several scenarios, walks and campaigns under the same "
+                                  "metrics: benchmark.md, benchmark.json and figures (docs/BENCHMARK.md)");
   auto o = std::make_shared<CompareOpts>();
   app->add_option("files", o->files, "scenario YAML files: single-step, walking or campaign")->required();
   app->add_option("--out", o->out, "output directory")->required();

@@ -19,9 +19,12 @@ Command register_gait_analysis(CLI::App& root) {
   auto json = std::make_shared<bool>(false);
   auto max_iter = std::make_shared<int>(12);
   app->add_option("file", *file, "walk scenario YAML")->required();
-  app->add_option("--max-iter", *max_iter, "Newton iterations at most, 1..100 (each walks 19 steps)")->capture_default_str();
+  app->add_option("--max-iter", *max_iter, "Newton iterations at most, 1..100 (each walks 19 steps)")
+      ->capture_default_str();
   app->add_option("--warmup", *warmup, "steps walked first to get near the limit cycle")->capture_default_str();
-  app->add_option("--controller", *kind, "study only this controller kind: ctc, smc, hybrid_smc, ... (the listed one of that kind, else the first made that kind)");
+  app->add_option("--controller", *kind,
+                  "study only this controller kind: ctc, smc, hybrid_smc, ... (the listed one of that kind, else the "
+                  "first made that kind)");
   app->add_flag("--json", *json, "print JSON");
   return {app, [=]() {
             WalkScenario sc = load_walk_scenario(*file);
@@ -29,9 +32,10 @@ Command register_gait_analysis(CLI::App& root) {
               throw std::invalid_argument(fmt::format("--controller: must be one of {}, got '{}'",
                                                       io::yaml::list_of(controller_kinds()), *kind));
             if (sc.controllers.size() > 1)
-              throw std::invalid_argument(fmt::format("{}: lists {} controllers; gait-analysis studies one: pick it "
-                                                      "with --controller KIND",
-                                                      io::display_path(*file), sc.controllers.size()));
+              throw std::invalid_argument(
+                  fmt::format("{}: lists {} controllers; gait-analysis studies one: pick it "
+                              "with --controller KIND",
+                              io::display_path(*file), sc.controllers.size()));
             if (*warmup < 1) throw std::invalid_argument(fmt::format("--warmup: must be >= 1, got {}", *warmup));
             if (*max_iter < 1 || *max_iter > 100)
               throw std::invalid_argument(fmt::format("--max-iter: must lie in 1..100, got {}", *max_iter));
@@ -62,8 +66,10 @@ Command register_gait_analysis(CLI::App& root) {
               j["eigenvalues"] = ev;
               j["spectral_radius"] = fp.spectral_radius;
               j["stable"] = fp.stable();
-              j["step"] = {{"duration_s", fp.step.duration_s}, {"length_m", fp.step.length_m},
-                           {"speed_mps", fp.step.speed_mps}, {"impulse_Ns", io::to_json_vector(fp.step.impulse)},
+              j["step"] = {{"duration_s", fp.step.duration_s},
+                           {"length_m", fp.step.length_m},
+                           {"speed_mps", fp.step.speed_mps},
+                           {"impulse_Ns", io::to_json_vector(fp.step.impulse)},
                            {"energy_lost_J", fp.step.ke_before_J - fp.step.ke_after_J}};
               j["message"] = fp.message;
               std::cout << io::json_text(j) << "\n";
@@ -76,10 +82,11 @@ Command register_gait_analysis(CLI::App& root) {
                                        fp.message.empty() ? "" : " (" + fp.message + ")");
               std::cout << "fixed point z* = (q1..q4, dq0..dq4) post-impact:\n ";
               for (int i = 0; i < 9; ++i) std::cout << fmt::format(" {:.6f}", fp.z[i]);
-              std::cout << fmt::format("\nperiodic step: T = {:.5f} s, L = {:.5f} m, v = {:.5f} m/s, impulse = ({:.4f}, "
-                                       "{:.4f}) N s, energy lost {:.4f} J\n",
-                                       fp.step.duration_s, fp.step.length_m, fp.step.speed_mps, fp.step.impulse[0],
-                                       fp.step.impulse[1], fp.step.ke_before_J - fp.step.ke_after_J);
+              std::cout << fmt::format(
+                  "\nperiodic step: T = {:.5f} s, L = {:.5f} m, v = {:.5f} m/s, impulse = ({:.4f}, "
+                  "{:.4f}) N s, energy lost {:.4f} J\n",
+                  fp.step.duration_s, fp.step.length_m, fp.step.speed_mps, fp.step.impulse[0], fp.step.impulse[1],
+                  fp.step.ke_before_J - fp.step.ke_after_J);
               std::cout << "eigenvalues of dP/dz:\n";
               for (int i = 0; i < 9; ++i)
                 std::cout << fmt::format("  {:+.6e} {:+.6e}i   |{:.6e}|\n", fp.eigenvalues[i].real(),

@@ -35,7 +35,6 @@ namespace biped::cli {
 namespace {
 namespace fs = std::filesystem;
 
-
 struct McOpts {
   std::string file;
   std::string runs, threads, seed, sample;  // checked by parse_count (CLI11's range messages are unreadable)
@@ -119,8 +118,8 @@ void print_failures(const nlohmann::ordered_json& statistics) {
                                f["reason"].get<std::string>());
     }
     if (failures > 10)
-      std::cout << fmt::format(" ... and {} more (the first {} in summary.json, every one in samples.csv)", failures - 10,
-                               e["failed"].size());
+      std::cout << fmt::format(" ... and {} more (the first {} in summary.json, every one in samples.csv)",
+                               failures - 10, e["failed"].size());
     std::cout << "\n";
   }
 }
@@ -132,14 +131,16 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
   const bool tty = ::isatty(2) != 0;
   int last_decile = static_cast<int>(10 * ro.skip / std::max<std::uint64_t>(1, meta.samples_total));
   ro.progress = [&, skip = ro.skip](std::uint64_t d, std::uint64_t t, double el) {
-    if (!StopOnSignals::stopping()) progress_line(d, t, el, tty, last_decile, skip);  // once stopping, the end message says it
+    if (!StopOnSignals::stopping())
+      progress_line(d, t, el, tty, last_decile, skip);  // once stopping, the end message says it
   };
   const StopOnSignals signals(
       "\nbiped mc: stopping: finishing the samples in progress, then writing what is done (again to exit at once)\n");
   ro.stop = &StopOnSignals::token();
-  std::cerr << fmt::format("biped mc: {} samples x {} controllers of {} (seed {}, shard {}, {} threads, {} distributions){}\n",
-                           meta.samples_total, c.controllers.size(), io::display_path(meta.file), meta.seed, meta.shard, ro.threads,
-                           c.dists.size(), ro.skip ? fmt::format(", resuming after {} done", ro.skip) : "");
+  std::cerr << fmt::format(
+      "biped mc: {} samples x {} controllers of {} (seed {}, shard {}, {} threads, {} distributions){}\n",
+      meta.samples_total, c.controllers.size(), io::display_path(meta.file), meta.seed, meta.shard, ro.threads,
+      c.dists.size(), ro.skip ? fmt::format(", resuming after {} done", ro.skip) : "");
   const auto [run, summary] = campaign::run_campaign_into_dir(c, meta, ro, dir, keep_bytes);
   if (tty) std::fprintf(stderr, "\n");
   if (!run.thread_error.empty())
@@ -147,17 +148,18 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
                              ro.threads, run.thread_error, run.threads);
   if (const int code = signals.exit_code()) {
     std::cerr << fmt::format("biped mc: {} after {} of {} samples; wrote {}/samples.csv and summary.json (status {})",
-                             code == kExitTerminated ? "terminated" : "interrupted", run.done, run.total, io::display_path(dir),
-                             meta.status);
+                             code == kExitTerminated ? "terminated" : "interrupted", run.done, run.total,
+                             io::display_path(dir), meta.status);
     if (run.interrupted()) std::cerr << fmt::format("; continue with: biped mc --resume {}", io::display_path(dir));
     std::cerr << "\n";
     return code;
   }
   std::size_t nfig = 0;
   if (plots)
-    nfig = campaign::render_campaign_figures(dir, meta.value_paths.size(), c.controllers, c.metrics(),
-                                             [](const std::string& w) { std::cerr << "biped mc: warning: " << w << "\n"; })
-               .size();
+    nfig =
+        campaign::render_campaign_figures(dir, meta.value_paths.size(), c.controllers, c.metrics(),
+                                          [](const std::string& w) { std::cerr << "biped mc: warning: " << w << "\n"; })
+            .size();
   if (plots && summary.contains("sweep"))
     nfig += campaign::render_fragility_figure(dir, summary["sweep"], [](const std::string& w) {
               std::cerr << "biped mc: warning: " << w << "\n";
@@ -173,8 +175,9 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
       run.wall_time_s > 0 ? static_cast<double>(this_session * c.controllers.size()) / run.wall_time_s : 0.0,
       run.threads, ro.skip ? fmt::format(" after {} done before", ro.skip) : "", io::display_path(dir), nfig);
   // Robots that fall are the campaign's data (counted in the summary): exit 0 unless asked otherwise.
-  const bool any_failed = std::any_of(summary["statistics"]["controllers"].begin(), summary["statistics"]["controllers"].end(),
-                                      [](const auto& e) { return e["failures"].template get<std::uint64_t>() > 0; });
+  const bool any_failed =
+      std::any_of(summary["statistics"]["controllers"].begin(), summary["statistics"]["controllers"].end(),
+                  [](const auto& e) { return e["failures"].template get<std::uint64_t>() > 0; });
   return any_failed && fail_on_failed_sample ? kExitRunFailed : kExitOk;
 }
 
@@ -225,7 +228,8 @@ int run_mc(const McOpts& o) {
 // from DIR/resume.json; the rows done are those of samples.partial.csv (a hard
 // stop; a cut last line is dropped) or of samples.csv (a graceful stop).
 int resume_mc(const McOpts& o) {
-  for (const auto& [opt, v] : {std::pair{"--runs", o.runs}, {"--seed", o.seed}, {"--sample", o.sample}, {"--out", o.out}})
+  for (const auto& [opt, v] :
+       {std::pair{"--runs", o.runs}, {"--seed", o.seed}, {"--sample", o.sample}, {"--out", o.out}})
     if (!v.empty())
       throw std::invalid_argument(fmt::format("--resume: {} cannot be given: the campaign's settings come from {}", opt,
                                               io::display_path(fs::path(o.resume) / campaign::kResumeFile)));
@@ -236,8 +240,8 @@ int resume_mc(const McOpts& o) {
   const std::string rfile = io::display_path(dir / campaign::kResumeFile);
   io::require_folder_kind(dir, io::FolderKind::Campaign, "biped mc --resume", "--resume " + io::display_path(dir));
   if (!fs::exists(dir / campaign::kResumeFile))
-    throw std::invalid_argument(fmt::format("--resume {}: no {} there: not a folder written by biped mc", io::display_path(dir),
-                                            campaign::kResumeFile));
+    throw std::invalid_argument(fmt::format("--resume {}: no {} there: not a folder written by biped mc",
+                                            io::display_path(dir), campaign::kResumeFile));
   const auto rec = campaign::read_json_file(dir / campaign::kResumeFile);
   const std::string path = o.file.empty() ? campaign::json_string(rec, "path", rfile) : o.file;
   const std::string want_sha = campaign::json_string(rec, "sha256", rfile);
@@ -251,11 +255,12 @@ int resume_mc(const McOpts& o) {
   c.seed = campaign::json_u64(rec, "seed", rfile);
   campaign::RunOptions ro;
   ro.runs = campaign::json_u64(rec, "runs", rfile);
-  if (ro.runs < 1 || ro.runs > campaign::kMaxRuns || !campaign::parse_shard(campaign::json_string(rec, "shard", rfile), ro.shard))
+  if (ro.runs < 1 || ro.runs > campaign::kMaxRuns ||
+      !campaign::parse_shard(campaign::json_string(rec, "shard", rfile), ro.shard))
     throw std::invalid_argument(rfile + ": runs or shard out of range");
   ro.threads = thread_count(o.threads);
-  campaign::CampaignMeta meta =
-      campaign::campaign_meta(c, campaign::json_string(rec, "file", rfile), campaign::json_string(rec, "name", rfile), ro.runs, ro.shard);
+  campaign::CampaignMeta meta = campaign::campaign_meta(c, campaign::json_string(rec, "file", rfile),
+                                                        campaign::json_string(rec, "name", rfile), ro.runs, ro.shard);
   meta.file_path = fs::canonical(path).string();
   meta.file_sha256 = sha;
 
@@ -264,20 +269,22 @@ int resume_mc(const McOpts& o) {
     std::error_code ec;
     const auto st = fs::symlink_status(f, ec);
     if (fs::exists(st) && !fs::is_regular_file(st))
-      throw std::invalid_argument(io::display_path(f) + ": is not a regular file (a link, device or pipe cannot be a campaign's rows)");
+      throw std::invalid_argument(io::display_path(f) +
+                                  ": is not a regular file (a link, device or pipe cannot be a campaign's rows)");
   }
   const std::string status = campaign::campaign_status(dir);
   if (!fs::exists(partial)) {
     if (status == "complete") {
-      std::cout << fmt::format("{}: the campaign is complete ({} samples): nothing to resume\n", io::display_path(dir), meta.samples_total);
+      std::cout << fmt::format("{}: the campaign is complete ({} samples): nothing to resume\n", io::display_path(dir),
+                               meta.samples_total);
       return kExitOk;
     }
     if (fs::exists(samples) && ::rename(samples.c_str(), partial.c_str()) != 0)
       throw io::OutputError(partial, "cannot move samples.csv back to continue it", errno);
   }
   if (status == "interrupted")  // the time of the sessions so far (one stopped hard wrote no summary)
-    meta.wall_time_s = campaign::json_double(campaign::read_json_file(dir / campaign::kSummaryFile), "campaign.wall_time_s",
-                                             io::display_path(dir / campaign::kSummaryFile));
+    meta.wall_time_s = campaign::json_double(campaign::read_json_file(dir / campaign::kSummaryFile),
+                                             "campaign.wall_time_s", io::display_path(dir / campaign::kSummaryFile));
   // The rows done: exactly this shard's first samples, in order, under this campaign's header.
   const std::string header = campaign::samples_csv_header(meta.value_paths, c.controllers, c.metrics());
   std::uint64_t keep = 0;
@@ -287,9 +294,9 @@ int resume_mc(const McOpts& o) {
       throw std::invalid_argument(io::display_path(partial) + ":1: the columns differ from this campaign's");
     for (campaign::SampleRow r; in.next(r); ++ro.skip)
       if (r.index != ro.shard.index(ro.skip))
-        throw std::invalid_argument(fmt::format("{}:{}: sample {} where sample {} was expected (rows of shard {} in order)",
-                                                io::display_path(partial), in.line_number(), r.index,
-                                                ro.shard.index(ro.skip), meta.shard));
+        throw std::invalid_argument(
+            fmt::format("{}:{}: sample {} where sample {} was expected (rows of shard {} in order)",
+                        io::display_path(partial), in.line_number(), r.index, ro.shard.index(ro.skip), meta.shard));
     keep = in.complete_bytes();
   }
   return run_session(c, meta, ro, dir, keep, o.plots, o.fail_on_failed_sample);
@@ -305,7 +312,8 @@ int run_campaign_file(const std::string& file, const std::string& out, bool plot
 }
 
 Command register_mc(CLI::App& root) {
-  auto* app = root.add_subcommand("mc", "Monte Carlo campaign over a scenario file with distributions (docs/MONTE_CARLO.md)");
+  auto* app =
+      root.add_subcommand("mc", "Monte Carlo campaign over a scenario file with distributions (docs/MONTE_CARLO.md)");
   auto o = std::make_shared<McOpts>();
   app->add_option("file", o->file, "campaign YAML file (a scenario file + distributions + campaign: {runs, seed})");
   app->add_option("--runs", o->runs, "number of samples, 1..1000000000 (default campaign.runs)");

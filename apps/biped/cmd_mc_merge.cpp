@@ -49,11 +49,13 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
   const std::string file = io::display_path(path);
   const campaign::ShardSummary s = campaign::read_shard_summary(path);  // a shard without its summary cannot be checked
   if (s.status != "complete")
-    throw std::invalid_argument(fmt::format("{}: campaign.status is '{}', not 'complete': finish the shard first (biped mc --resume {})",
-                                            file, s.status, io::display_path(dir)));
+    throw std::invalid_argument(
+        fmt::format("{}: campaign.status is '{}', not 'complete': finish the shard first (biped mc --resume {})", file,
+                    s.status, io::display_path(dir)));
   campaign::Shard shard;
   if (!campaign::parse_shard(s.shard, shard))
-    throw std::invalid_argument(fmt::format("{}: campaign.shard: must be i/N (a shard written by biped mc --shard), got '{}'", file, s.shard));
+    throw std::invalid_argument(
+        fmt::format("{}: campaign.shard: must be i/N (a shard written by biped mc --shard), got '{}'", file, s.shard));
   const std::string& sha = s.file_sha256;
   const std::uint64_t seed = s.seed, runs = s.runs;
   const double wall = s.wall_time_s;
@@ -71,7 +73,8 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
   } else {
     auto differ = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b)
-        throw std::invalid_argument(fmt::format("{}: {} {} differs from {} in {}: shards of different campaigns", file, what, a, b, io::display_path(first_dir)));
+        throw std::invalid_argument(fmt::format("{}: {} {} differs from {} in {}: shards of different campaigns", file,
+                                                what, a, b, io::display_path(first_dir)));
     };
     differ("campaign.file_sha256 (the campaign file's content)", sha, meta.file_sha256);
     differ("campaign.seed", std::to_string(seed), std::to_string(meta.seed));
@@ -89,9 +92,12 @@ void check_out_is_not_an_input(const MergeOpts& o) {
   for (const auto& d : o.dirs) {
     std::error_code ec;
     const fs::path in = fs::canonical(d, ec);
-    if (ec) throw std::invalid_argument(fmt::format("{}: cannot read the shard folder ({})", io::display_path(d), ec.message()));
+    if (ec)
+      throw std::invalid_argument(
+          fmt::format("{}: cannot read the shard folder ({})", io::display_path(d), ec.message()));
     if (in == out)
-      throw std::invalid_argument(fmt::format("--out {}: is the input shard {}: choose another folder", io::display_path(o.out), io::display_path(d)));
+      throw std::invalid_argument(fmt::format("--out {}: is the input shard {}: choose another folder",
+                                              io::display_path(o.out), io::display_path(d)));
   }
 }
 
@@ -107,13 +113,17 @@ std::vector<ShardInput> open_shards(const MergeOpts& o, campaign::CampaignMeta& 
                                               io::display_path(in.front().dir), in.front().shard.n));
     for (const auto& prev : in)
       if (prev.shard.i == s.shard.i)
-        throw std::invalid_argument(fmt::format("{} and {} are both shard {}", io::display_path(prev.dir), io::display_path(d), s.shard.text()));
+        throw std::invalid_argument(fmt::format("{} and {} are both shard {}", io::display_path(prev.dir),
+                                                io::display_path(d), s.shard.text()));
     s.rows = std::make_unique<campaign::SamplesReader>(fs::path(d) / campaign::kSamplesFile);
     if (!in.empty() && s.rows->header() != in.front().rows->header())
-      throw std::invalid_argument(fmt::format("{}: columns differ from {}", io::display_path(fs::path(d) / "samples.csv"),
+      throw std::invalid_argument(fmt::format("{}: columns differ from {}",
+                                              io::display_path(fs::path(d) / "samples.csv"),
                                               io::display_path(fs::path(in.front().dir) / "samples.csv")));
     s.advance();
-    if (!s.has_row) throw std::invalid_argument(fmt::format("{}: no samples (an empty shard cannot be merged)", io::display_path(fs::path(d) / "samples.csv")));
+    if (!s.has_row)
+      throw std::invalid_argument(fmt::format("{}: no samples (an empty shard cannot be merged)",
+                                              io::display_path(fs::path(d) / "samples.csv")));
     in.push_back(std::move(s));
   }
   return in;
@@ -136,9 +146,10 @@ std::uint64_t merge_rows(std::vector<ShardInput>& in, const campaign::CampaignMe
     if (!next) break;
     const std::uint64_t want = next->shard.index(next->count);
     if (next->row.index != want)
-      throw std::invalid_argument(fmt::format("{}/samples.csv:{}: sample {} where {} was expected (shard {} holds {}, {}, ... in order)",
-                                              next->dir, next->rows->line_number(), next->row.index, want,
-                                              next->shard.text(), next->shard.i, next->shard.i + next->shard.n));
+      throw std::invalid_argument(
+          fmt::format("{}/samples.csv:{}: sample {} where {} was expected (shard {} holds {}, {}, ... in order)",
+                      next->dir, next->rows->line_number(), next->row.index, want, next->shard.text(), next->shard.i,
+                      next->shard.i + next->shard.n));
     out.append(next->text + "\n");
     ++next->count;
     ++written;
@@ -147,8 +158,8 @@ std::uint64_t merge_rows(std::vector<ShardInput>& in, const campaign::CampaignMe
   const std::uint64_t total = sample_total(meta);
   for (const auto& s : in)
     if (s.count != s.shard.size(total))
-      throw std::invalid_argument(fmt::format("{}/samples.csv: {} samples, shard {} of a {}-sample campaign has {}", s.dir,
-                                              s.count, s.shard.text(), total, s.shard.size(total)));
+      throw std::invalid_argument(fmt::format("{}/samples.csv: {} samples, shard {} of a {}-sample campaign has {}",
+                                              s.dir, s.count, s.shard.text(), total, s.shard.size(total)));
   return written;
 }
 
@@ -182,24 +193,26 @@ int run_merge(const MergeOpts& o) {
   // Shards missing: a labelled preview, not the campaign's result.
   meta.status = rows == meta.samples_total ? "complete" : "partial";
   if (rows != meta.samples_total)
-    std::cerr << fmt::format("biped mc-merge: warning: {} of the campaign's {} samples present (status partial)\n", rows,
-                             meta.samples_total);
+    std::cerr << fmt::format("biped mc-merge: warning: {} of the campaign's {} samples present (status partial)\n",
+                             rows, meta.samples_total);
   const std::vector<std::string> controllers = in.front().rows->controllers();
   const campaign::MetricSet& metrics = in.front().rows->metrics();
   in.clear();
   const auto summary = campaign::finish_campaign_dir(dir, meta, ncontrollers);
   std::size_t nfig = 0;
   if (o.plots)
-    nfig = campaign::render_campaign_figures(dir, meta.value_paths.size(), controllers, metrics,
-                                             [](const std::string& w) { std::cerr << "biped mc-merge: warning: " << w << "\n"; })
-               .size();
+    nfig =
+        campaign::render_campaign_figures(dir, meta.value_paths.size(), controllers, metrics, [](const std::string& w) {
+          std::cerr << "biped mc-merge: warning: " << w << "\n";
+        }).size();
   if (o.plots && summary.contains("sweep"))
     nfig += campaign::render_fragility_figure(dir, summary["sweep"], [](const std::string& w) {
               std::cerr << "biped mc-merge: warning: " << w << "\n";
             }).size();
   std::cout << campaign::statistics_table_text(summary["statistics"]);
   if (summary.contains("sweep")) std::cout << "\n" << campaign::sweep_table_text(summary["sweep"]);
-  std::cout << fmt::format("\nmerged {} samples from {} shards into {}/ ({} figures)\n", rows, o.dirs.size(), io::display_path(dir), nfig);
+  std::cout << fmt::format("\nmerged {} samples from {} shards into {}/ ({} figures)\n", rows, o.dirs.size(),
+                           io::display_path(dir), nfig);
   return kExitOk;
 }
 }  // namespace

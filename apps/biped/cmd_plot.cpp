@@ -25,8 +25,10 @@ void print_figure_list(const std::filesystem::path& dir, const std::vector<std::
 bool render_figures_cli(const std::filesystem::path& dir, bool print_list) {
   try {
     const auto files = io::render_figures(dir, {});
-    if (print_list) print_figure_list(dir, files);
-    else std::cerr << "biped: " << files.size() << " figures in " << io::display_path(dir / "figures" / "") << "\n";
+    if (print_list)
+      print_figure_list(dir, files);
+    else
+      std::cerr << "biped: " << files.size() << " figures in " << io::display_path(dir / "figures" / "") << "\n";
     return true;
   } catch (const io::OutputError&) {
     throw;
@@ -39,7 +41,8 @@ bool render_figures_cli(const std::filesystem::path& dir, bool print_list) {
 }
 
 Command register_plot(CLI::App& root) {
-  auto* app = root.add_subcommand("plot", "Draw the figures of a finished run (DIR/figures/*.png, *.svg, *.gp) with gnuplot");
+  auto* app =
+      root.add_subcommand("plot", "Draw the figures of a finished run (DIR/figures/*.png, *.svg, *.gp) with gnuplot");
   auto o = std::make_shared<PlotOpts>();
   app->add_option("DIR", o->dir, "run directory (holds summary.json and the controllers' CSVs)")->required();
   app->add_option("--format", o->format, "png, svg or both")
@@ -54,8 +57,8 @@ Command register_plot(CLI::App& root) {
             // Another command's folder (a campaign's, a tuning's) is named, not misread (exit 2).
             io::require_folder_kind(o->dir, io::FolderKind::Run, "biped plot", "plot: " + io::display_path(o->dir));
             if (!fs::exists(fs::path(o->dir) / "summary.json")) {
-              std::cerr << "biped: plot: " << io::display_path(fs::path(o->dir) / "summary.json")
-                        << ": not found (is " << io::display_path(o->dir) << " a finished run?)\n";
+              std::cerr << "biped: plot: " << io::display_path(fs::path(o->dir) / "summary.json") << ": not found (is "
+                        << io::display_path(o->dir) << " a finished run?)\n";
               return kExitBadInput;
             }
             io::FigureOptions opt;

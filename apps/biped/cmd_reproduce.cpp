@@ -59,9 +59,10 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
     for (const auto& run : result.runs) {
       const RunMetrics& m = run.metrics;
       std::cout << run.spec.name << ": contact "
-                << (m.contact_valid ? "valid" : "VIOLATED from t = " + std::to_string(m.first_contact_violation_t) + " s")
-                << " (min normal force " << m.min_normal_force << " N, max |Fx|/Fy " << m.max_friction_ratio
-                << ", mu " << sc.sim.contact.mu << ")";
+                << (m.contact_valid ? "valid"
+                                    : "VIOLATED from t = " + std::to_string(m.first_contact_violation_t) + " s")
+                << " (min normal force " << m.min_normal_force << " N, max |Fx|/Fy " << m.max_friction_ratio << ", mu "
+                << sc.sim.contact.mu << ")";
       if (!run.result.ok()) std::cout << "; run ended: " << run.result.reason;
       std::cout << "; " << io::swing_foot_text(run.metrics, sc.sim.contact.swing_foot_tolerance_m) << "\n";
     }
@@ -73,7 +74,8 @@ int run_reproduce(const std::string& mode, const std::string& out_dir, bool json
 }
 
 Command register_reproduce(CLI::App& root) {
-  auto* app = root.add_subcommand("reproduce", "Run the paper's experiment (CTC, SMC, hybrid WNN-SMC): Table 2, Figs. 4-7");
+  auto* app =
+      root.add_subcommand("reproduce", "Run the paper's experiment (CTC, SMC, hybrid WNN-SMC): Table 2, Figs. 4-7");
   auto o = std::make_shared<ReproduceOpts>();
   app->add_option("--mode", o->mode, "continuous (controller inside every RK4 stage) or sampled (1 kHz, held)")
       ->check(CLI::IsMember({"continuous", "sampled"}))

@@ -43,7 +43,8 @@ std::string contact_verdict(const ControllerRun& run, double mu) {
 
 // A walking scenario runs as `biped walk FILE --out DIR` does (DIR default out/<name>).
 int run_walking_file(const RunOpts& o) {
-  if (o.json) throw std::invalid_argument("--json: not for a walking scenario (its summary.json is in the output folder)");
+  if (o.json)
+    throw std::invalid_argument("--json: not for a walking scenario (its summary.json is in the output folder)");
   WalkArgs a;
   a.file = o.file;
   a.out = o.out;
@@ -57,7 +58,8 @@ int run_walking_file(const RunOpts& o) {
 int run_campaign(const RunOpts& o) {
   if (o.json) throw std::invalid_argument("--json: not for a campaign (its summary.json is in the output folder)");
   if (!o.overrides.empty())
-    throw std::invalid_argument("--set: not for a campaign file (edit the file, or rerun one sample with biped mc --sample K)");
+    throw std::invalid_argument(
+        "--set: not for a campaign file (edit the file, or rerun one sample with biped mc --sample K)");
   return run_campaign_file(o.file, o.out, o.plots);
 }
 
@@ -70,7 +72,8 @@ int run_file(const RunOpts& o) {
   if (is_walking_scenario(root)) return run_walking_file(o);
   // Loading throws io::ScenarioError (an std::invalid_argument): exit 2, nothing written.
   const Scenario sc = io::load_scenario_file(o.file, o.overrides);
-  const std::filesystem::path dir = o.out.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(o.out);
+  const std::filesystem::path dir =
+      o.out.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(o.out);
   // Before the computing: an unwritable folder fails at once (exit 3), another command's folder is refused (exit 2).
   io::claim_output_dir(dir, io::FolderKind::Run, "biped run");
   const ScenarioResult result = run_scenario(sc);

@@ -35,7 +35,8 @@ const Section kSections[] = {
 
 Command register_schema(CLI::App& root) {
   Command c;
-  c.app = root.add_subcommand("schema", "Print the keys of every input file's sections (unit, default, check, meaning)");
+  c.app =
+      root.add_subcommand("schema", "Print the keys of every input file's sections (unit, default, check, meaning)");
   auto markdown = std::make_shared<bool>(false);
   auto section = std::make_shared<std::string>("all");
   c.app->add_flag("--markdown", *markdown, "as markdown tables (the default and only format)");

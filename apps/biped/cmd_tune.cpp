@@ -59,7 +59,8 @@ void print_result(const tune::TuneProblem& p, const tune::TuneResult& r, const f
                            tune::to_string(s.algorithm), s.robots, r.history.size(), r.generations, r.population);
   std::cout << fmt::format("{:<24} {:>14} {:>14}\n", "", "file", "best");
   for (std::size_t i = 0; i < s.parameters.size(); ++i)
-    std::cout << fmt::format("{:<24} {:>14} {:>14}\n", s.parameters[i].key, value_text(first.x[i]), value_text(best.x[i]));
+    std::cout << fmt::format("{:<24} {:>14} {:>14}\n", s.parameters[i].key, value_text(first.x[i]),
+                             value_text(best.x[i]));
   for (std::size_t i = 0; i < s.objectives.size(); ++i)
     std::cout << fmt::format("{:<24} {:>14} {:>14}\n", s.objectives[i].text(),
                              first.feasible ? value_text(first.objectives[i]) : "infeasible",
@@ -70,7 +71,8 @@ void print_result(const tune::TuneProblem& p, const tune::TuneResult& r, const f
               << r.history.back().why << "\n";
     return;
   }
-  if (s.objectives.size() > 1) std::cout << fmt::format("\n{} non-dominated candidates in {}\n", r.pareto.size(), tune::kParetoFile);
+  if (s.objectives.size() > 1)
+    std::cout << fmt::format("\n{} non-dominated candidates in {}\n", r.pareto.size(), tune::kParetoFile);
   std::cout << fmt::format("\nbest.yaml reruns the best gains on the same robots: biped run {}\n",
                            io::display_path(dir / tune::kBestFile));
 }
@@ -138,19 +140,19 @@ int run_tune_into(const tune::TuneProblem& p, const std::string& file, const Tun
   }
   io::write_file_atomic(dir / tune::kSummaryFile, io::json_text(tune::summary_json(p, r, meta)) + "\n");
   if (const int code = signals.exit_code()) {
-    std::cerr << fmt::format("biped tune: {} after {} of {} evaluations; wrote {}/history.csv and summary.json; continue "
-                             "with: biped tune --resume {}\n",
-                             code == kExitTerminated ? "terminated" : "interrupted", r.history.size(), total,
-                             io::display_path(dir), io::display_path(dir));
+    std::cerr << fmt::format(
+        "biped tune: {} after {} of {} evaluations; wrote {}/history.csv and summary.json; continue "
+        "with: biped tune --resume {}\n",
+        code == kExitTerminated ? "terminated" : "interrupted", r.history.size(), total, io::display_path(dir),
+        io::display_path(dir));
     return code;
   }
   if (r.history.empty()) return kExitRunFailed;
   print_result(p, r, dir);
-  std::cout << fmt::format("wrote {}/: history.csv, summary.json{}{} ({:.1f} s, {:.1f} evaluations/s)\n",
-                           io::display_path(dir), r.history[r.best].feasible ? ", best.yaml" : "",
-                           s.objectives.size() > 1 ? ", pareto.csv" : "", wall,
-                           wall > 0 && r.history.size() > done_before ? static_cast<double>(r.history.size() - done_before) / wall
-                                                                      : 0.0);
+  std::cout << fmt::format(
+      "wrote {}/: history.csv, summary.json{}{} ({:.1f} s, {:.1f} evaluations/s)\n", io::display_path(dir),
+      r.history[r.best].feasible ? ", best.yaml" : "", s.objectives.size() > 1 ? ", pareto.csv" : "", wall,
+      wall > 0 && r.history.size() > done_before ? static_cast<double>(r.history.size() - done_before) / wall : 0.0);
   return r.history[r.best].feasible && figures_ok ? kExitOk : kExitRunFailed;
 }
 
@@ -174,7 +176,7 @@ void write_resume(const fs::path& dir, const std::string& file, const std::strin
   nlohmann::ordered_json j;
   j["format"] = "biped tune resume 1";
   j["file"] = file;
-  j["path"] = fs::canonical(path).string();  // for a reader (bytes that are not UTF-8 shown as U+FFFD)
+  j["path"] = fs::canonical(path).string();           // for a reader (bytes that are not UTF-8 shown as U+FFFD)
   j["path_hex"] = hex(fs::canonical(path).string());  // what --resume opens
   j["sha256"] = sha;
   j["budget"] = budget;
@@ -213,7 +215,8 @@ int tune_file(const TuneOpts& o) {
   const std::uint64_t seed = o.seed.empty() ? p.spec.seed : parse_count("--seed", o.seed, 0, UINT64_MAX);
   (void)thread_count(o.threads);  // a bad value fails now
   const fs::path dir = o.out.empty() ? fs::path("out") / (p.campaign.base.name + "_tune") : fs::path(o.out);
-  io::claim_output_dir(dir, io::FolderKind::Tune, "biped tune");  // an unfinished tuning or another command's folder: exit 2
+  io::claim_output_dir(dir, io::FolderKind::Tune,
+                       "biped tune");  // an unfinished tuning or another command's folder: exit 2
   clear_tune_outputs(dir);
   write_resume(dir, o.file, o.file, sha, budget, seed, o.overrides);
   return run_tune_into(p, o.file, o, dir, {}, sha, budget, seed);
@@ -247,7 +250,8 @@ int resume_tune(const TuneOpts& o) {
     run.overrides.objectives.push_back(obj.get<std::string>());
   }
   tune::TuneProblem p = tune::load_tune_file(run.file, run.overrides);
-  const std::string file = campaign::json_string(rec, "file", rfile);  // as first given: best.yaml and summary.json name it
+  const std::string file =
+      campaign::json_string(rec, "file", rfile);  // as first given: best.yaml and summary.json name it
   p.source = io::display_path(file);
   const std::uint64_t seed = campaign::json_u64(rec, "seed", rfile);
   const std::uint64_t recorded = campaign::json_u64(rec, "budget", rfile);
@@ -258,13 +262,15 @@ int resume_tune(const TuneOpts& o) {
   const std::uint64_t most = std::max(tune::planned_evaluations(budget, population),
                                       tune::planned_evaluations(std::max(budget, recorded), population));
   tune::History replay;
-  if (fs::exists(fs::symlink_status(dir / tune::kHistoryFile))) replay = tune::read_history(dir / tune::kHistoryFile, p.spec, most);
+  if (fs::exists(fs::symlink_status(dir / tune::kHistoryFile)))
+    replay = tune::read_history(dir / tune::kHistoryFile, p.spec, most);
   if (replay.rows.size() > tune::planned_evaluations(budget, population))
-    throw std::invalid_argument(fmt::format(
-        "--budget {}: {} holds {} evaluations already, more than this budget buys ({}): give a budget of at least {}, or "
-        "none to go on to the recorded {}",
-        budget, io::display_path(dir / tune::kHistoryFile), replay.rows.size(), tune::planned_evaluations(budget, population),
-        replay.rows.size(), recorded));
+    throw std::invalid_argument(
+        fmt::format("--budget {}: {} holds {} evaluations already, more than this budget buys ({}): give a budget of "
+                    "at least {}, or "
+                    "none to go on to the recorded {}",
+                    budget, io::display_path(dir / tune::kHistoryFile), replay.rows.size(),
+                    tune::planned_evaluations(budget, population), replay.rows.size(), recorded));
   io::prepare_output_dir(dir);
   write_resume(dir, file, run.file, sha, budget, seed, run.overrides);
   return run_tune_into(p, file, run, dir, std::move(replay), sha, budget, seed);
@@ -278,7 +284,8 @@ Command register_tune(CLI::App& root) {
   app->add_option("file", o->file, "tune YAML file (a campaign file + a tune: section)");
   app->add_option("--out", o->out, "output directory (default out/<name>_tune)");
   app->add_option("--budget", o->budget, "evaluations, the file's gains included (default tune.budget)");
-  app->add_option("--seed", o->seed, "the optimiser's seed, 0..2^64-1 (default tune.seed; the robots keep campaign.seed)");
+  app->add_option("--seed", o->seed,
+                  "the optimiser's seed, 0..2^64-1 (default tune.seed; the robots keep campaign.seed)");
   app->add_option("--threads", o->threads, "worker threads per evaluation, 1..256 (default: hardware threads)");
   app->add_option("--algorithm", o->overrides.algorithm, "replaces tune.algorithm: pso, cmaes, sade or nsga2");
   app->add_option("--objective", o->overrides.objectives,

@@ -36,7 +36,8 @@ void validate_file(const std::string& f, const ValidateOpts& o) {
   const std::string shown = io::display_path(f);
   const FileKind kind = kind_of(io::load_yaml_file(f));
   if ((kind == FileKind::Campaign || kind == FileKind::Tune || kind == FileKind::Design) && !o.overrides.empty())
-    throw std::invalid_argument(shown + ": --set applies to scenarios, not to a campaign, tune or design file (write the value in the file)");
+    throw std::invalid_argument(
+        shown + ": --set applies to scenarios, not to a campaign, tune or design file (write the value in the file)");
   switch (kind) {
     case FileKind::Scenario: {
       const Scenario sc = io::load_scenario_file(f, o.overrides);
@@ -52,10 +53,11 @@ void validate_file(const std::string& f, const ValidateOpts& o) {
     }
     case FileKind::Campaign: {
       const campaign::Campaign c = campaign::load_campaign_file(f);
-      std::cout << shown << ": ok (" << (c.walking ? "walking " : "") << "campaign, " << c.dists.size() << " distributions"
-                << (c.sweep.active() ? ", a sweep of " + c.sweep.key + " over " + std::to_string(c.sweep.values.size()) +
-                                           " values"
-                                     : "")
+      std::cout << shown << ": ok (" << (c.walking ? "walking " : "") << "campaign, " << c.dists.size()
+                << " distributions"
+                << (c.sweep.active()
+                        ? ", a sweep of " + c.sweep.key + " over " + std::to_string(c.sweep.values.size()) + " values"
+                        : "")
                 << ")\n";
       if (o.resolved)
         std::cout << "# sample 0\n"
@@ -82,8 +84,9 @@ void validate_file(const std::string& f, const ValidateOpts& o) {
 }  // namespace
 
 Command register_validate(CLI::App& root) {
-  auto* app = root.add_subcommand("validate", "Check scenario, walking, campaign and tune files strictly (every problem, "
-                                              "with its path and value)");
+  auto* app = root.add_subcommand("validate",
+                                  "Check scenario, walking, campaign and tune files strictly (every problem, "
+                                  "with its path and value)");
   auto o = std::make_shared<ValidateOpts>();
   app->add_option("files", o->files, "scenario, walking, campaign or tune YAML files")->required();
   app->add_option("--set", o->overrides, "override path=value (as for `biped run`), applied to every file");

@@ -12,7 +12,8 @@ int print_version() {
   std::cout << "biped " << b["version"].get<std::string>() << "\n";
   for (auto it = b.begin(); it != b.end(); ++it)
     if (it.key() != "version")
-      std::cout << it.key() << ": " << (it.value().is_string() ? it.value().get<std::string>() : it.value().dump()) << "\n";
+      std::cout << it.key() << ": " << (it.value().is_string() ? it.value().get<std::string>() : it.value().dump())
+                << "\n";
   return kExitOk;
 }
 

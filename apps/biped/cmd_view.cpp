@@ -25,7 +25,8 @@ Command register_view(CLI::App& root) {
             view::ViewOptions o;
             if (!points->empty()) o.max_points = parse_count("--max-points", *points, 100, 10000000);
             const std::size_t bytes = view::write_view(d, page, o);
-            std::cout << fmt::format("wrote {} ({:.2f} MB)\n", io::display_path(page), static_cast<double>(bytes) / 1e6);
+            std::cout << fmt::format("wrote {} ({:.2f} MB)\n", io::display_path(page),
+                                     static_cast<double>(bytes) / 1e6);
             return kExitOk;
           }};
 }

@@ -17,18 +17,16 @@ void print_wrote(const std::filesystem::path& p) { std::cout << "wrote " << io::
 
 void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
   if (!quiet) {
-    std::cout << fmt::format(
-        "{:>4} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>8} {:>10} {:>5} {:>9} {:>9} {:>7}\n", "step", "t0 (s)",
-        "T (s)", "L (m)", "v (m/s)", "Fx (N s)", "Fy (N s)", "dE (J)", "max|y|late", "valid", "minFy (N)",
-        "max Fx/Fy", "contact");
+    std::cout << fmt::format("{:>4} {:>8} {:>8} {:>7} {:>7} {:>9} {:>9} {:>8} {:>10} {:>5} {:>9} {:>9} {:>7}\n", "step",
+                             "t0 (s)", "T (s)", "L (m)", "v (m/s)", "Fx (N s)", "Fy (N s)", "dE (J)", "max|y|late",
+                             "valid", "minFy (N)", "max Fx/Fy", "contact");
     for (const auto& s : r.steps)
       std::cout << fmt::format(
           "{:>4} {:>8.4f} {:>8.5f} {:>7.4f} {:>7.4f} {:>9.4f} {:>9.4f} {:>8.4f} {:>10.2e} {:>5} {:>9.1f} "
           "{:>9.3f} {:>7}{}\n",
           s.index, s.t_start_s, s.duration_s, s.length_m, s.speed_mps, s.impulse[0], s.impulse[1],
-          s.ke_before_J - s.ke_after_J, s.max_abs_y_late, s.impact_valid ? "yes" : "NO",
-          s.min_normal_force_N, s.max_friction_ratio, s.contact_valid ? "ok" : "LOST",
-          s.scuffed ? " scuff" : "");
+          s.ke_before_J - s.ke_after_J, s.max_abs_y_late, s.impact_valid ? "yes" : "NO", s.min_normal_force_N,
+          s.max_friction_ratio, s.contact_valid ? "ok" : "LOST", s.scuffed ? " scuff" : "");
     // With double support, each foot over the step's double-support phase (minFy and
     // max Fx/Fy above are the stance foot in single support and the rear foot in double
     // support together).
@@ -40,8 +38,8 @@ void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
           std::cout << fmt::format("{:>4} swap touchdown: {}\n", s.index, s.touchdown_problem);
           continue;
         }
-        std::cout << fmt::format("{:>4} {:>8.4f} {:>10.1f} {:>10.3f} {:>10.1f} {:>10.3f} {:>11.2e} {:>15}{}\n",
-                                 s.index, s.ds_duration_s, s.ds_rear.min_normal_force_N, s.ds_rear.max_friction_ratio,
+        std::cout << fmt::format("{:>4} {:>8.4f} {:>10.1f} {:>10.3f} {:>10.1f} {:>10.3f} {:>11.2e} {:>15}{}\n", s.index,
+                                 s.ds_duration_s, s.ds_rear.min_normal_force_N, s.ds_rear.max_friction_ratio,
                                  s.ds_front.min_normal_force_N, s.ds_front.max_friction_ratio, s.rear_impulse.norm(),
                                  s.liftoff_cause, s.liftoff_valid ? "" : " INVALID");
       }
@@ -52,18 +50,18 @@ void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
       "distance {:.3f} m, mean speed {:.4f} m/s, scuffs {}{}\n",
       c.name, c.controllers.front().name, to_string(c.reference), c.uncertainty_preset,
       c.walk.post_impact_blend_tau > 0.0 ? fmt::format("{} (tau)", c.walk.post_impact_blend_tau) : "off",
-      to_string(r.status), r.steps.size(), r.end_time_s, r.distance_m(), r.mean_speed_mps(),
-      r.scuff_count, r.reason.empty() ? "" : " (" + r.reason + ")");
+      to_string(r.status), r.steps.size(), r.end_time_s, r.distance_m(), r.mean_speed_mps(), r.scuff_count,
+      r.reason.empty() ? "" : " (" + r.reason + ")");
   std::cout << "  stance contact: " << walk_contact_verdict(r, c.walk.mu) << "\n";
   if (walk_has_double_support(c)) {
     const WalkDoubleSupport d = r.double_support();
-    std::cout << fmt::format("  double support: {} of {} step(s), {:.1f} % of the time, transitions {}; rear foot min "
-                             "F_y = {:.1f} N, max |F_x|/F_y = {:.3f}; front foot min F_y = {:.1f} N, max |F_x|/F_y = "
-                             "{:.3f}{}\n",
-                             d.steps, r.steps.size(), 100.0 * d.time_fraction, d.transitions_valid ? "valid" : "INVALID",
-                             d.rear.min_normal_force_N, d.rear.max_friction_ratio, d.front.min_normal_force_N,
-                             d.front.max_friction_ratio,
-                             d.swap_touchdowns > 0 ? fmt::format("; {} swap touchdown(s)", d.swap_touchdowns) : "");
+    std::cout << fmt::format(
+        "  double support: {} of {} step(s), {:.1f} % of the time, transitions {}; rear foot min "
+        "F_y = {:.1f} N, max |F_x|/F_y = {:.3f}; front foot min F_y = {:.1f} N, max |F_x|/F_y = "
+        "{:.3f}{}\n",
+        d.steps, r.steps.size(), 100.0 * d.time_fraction, d.transitions_valid ? "valid" : "INVALID",
+        d.rear.min_normal_force_N, d.rear.max_friction_ratio, d.front.min_normal_force_N, d.front.max_friction_ratio,
+        d.swap_touchdowns > 0 ? fmt::format("; {} swap touchdown(s)", d.swap_touchdowns) : "");
   }
   std::cout << "  tracking: " << walk_tracking_line(r, c.controllers.front().observer_seed().has_value()) << "\n";
 }
@@ -118,8 +116,7 @@ bool walk_each_controller(const WalkScenario& sc, const std::filesystem::path& d
 
 int walk_file(const WalkArgs& a) {
   // The options first (a wrong value must not be silently ignored), then the file.
-  if (a.steps && *a.steps < 1)
-    throw std::invalid_argument(fmt::format("--steps: must be >= 1, got {}", *a.steps));
+  if (a.steps && *a.steps < 1) throw std::invalid_argument(fmt::format("--steps: must be >= 1, got {}", *a.steps));
   if (a.blend && !(*a.blend >= 0.0 && *a.blend <= 1.0))
     throw std::invalid_argument(
         fmt::format("--post-impact-blend: must be a phase length in [0, 1] (0 = off), got {}", *a.blend));
@@ -132,15 +129,16 @@ int walk_file(const WalkArgs& a) {
   WalkScenario sc = load_walk_scenario(a.file, a.overrides);
   if (a.steps) sc.walk.max_steps = *a.steps;
   if (!a.kind.empty() && !set_walk_controller_kind(sc, a.kind))
-    throw std::invalid_argument(fmt::format("--controller: must be one of {}, got '{}'",
-                                            io::yaml::list_of(controller_kinds()), a.kind));
+    throw std::invalid_argument(
+        fmt::format("--controller: must be one of {}, got '{}'", io::yaml::list_of(controller_kinds()), a.kind));
   if (a.blend) sc.walk.post_impact_blend_tau = *a.blend;
   const auto pr = sc.problems();
   if (!pr.empty()) throw std::invalid_argument(pr.front());
   if (comparing && sc.controllers.size() > 1)
-    throw std::invalid_argument(fmt::format("--compare-blend: compares one controller and {} lists {}; pick one with "
-                                            "--controller KIND",
-                                            io::display_path(a.file), sc.controllers.size()));
+    throw std::invalid_argument(
+        fmt::format("--compare-blend: compares one controller and {} lists {}; pick one with "
+                    "--controller KIND",
+                    io::display_path(a.file), sc.controllers.size()));
   const std::string out = a.out_by_name && a.out.empty() ? (std::filesystem::path("out") / sc.name).string() : a.out;
   sc.walk.record = !out.empty();
   WalkScenario before = sc, after = sc;  // --compare-blend: without the blend (the paper's approach) and with it
@@ -191,18 +189,23 @@ Command register_walk(CLI::App& root) {
   app->add_option("file", *file, "walk scenario YAML")->required();
   app->add_option("--out", *out, "write run.csv, steps.csv, summary.json here");
   auto* steps_opt = app->add_option("--steps", *steps, "number of steps, >= 1 (overrides walk.steps)");
-  app->add_option("--controller", *kind, "walk only this controller kind: ctc, smc, hybrid_smc, ... (the listed one of that kind, else the first made that kind)");
+  app->add_option("--controller", *kind,
+                  "walk only this controller kind: ctc, smc, hybrid_smc, ... (the listed one of that kind, else the "
+                  "first made that kind)");
   app->add_flag("--quiet", *quiet, "summary only, no per-step table");
   auto plots = std::make_shared<bool>(true);
   app->add_flag("!--no-plots", *plots, "skip the figures (the per-step comparison of several controllers)");
-  app->add_option("--set", *overrides, "override path=value, as for `biped run` (e.g. walk.steps=10, "
-                                       "controllers[0].smc.phi=0.05; repeatable)");
-  auto* blend_opt = app->add_option("--post-impact-blend", *blend,
-                  "blend the reference from the post-impact state back to the gait over this phase length "
-                  "(overrides walk.post_impact_blend_tau; 0 = off)");
-  auto* compare_opt = app->add_option("--compare-blend", *compare,
-                  "run twice, without the blend and with it over this phase length; write DIR/before, DIR/after "
-                  "and DIR/contact_before_after.png (needs --out)");
+  app->add_option("--set", *overrides,
+                  "override path=value, as for `biped run` (e.g. walk.steps=10, "
+                  "controllers[0].smc.phi=0.05; repeatable)");
+  auto* blend_opt =
+      app->add_option("--post-impact-blend", *blend,
+                      "blend the reference from the post-impact state back to the gait over this phase length "
+                      "(overrides walk.post_impact_blend_tau; 0 = off)");
+  auto* compare_opt =
+      app->add_option("--compare-blend", *compare,
+                      "run twice, without the blend and with it over this phase length; write DIR/before, DIR/after "
+                      "and DIR/contact_before_after.png (needs --out)");
   return {app, [=]() {
             WalkArgs a;
             a.file = *file;
@@ -217,6 +220,5 @@ Command register_walk(CLI::App& root) {
             return walk_file(a);
           }};
 }
-
 
 }  // namespace biped::cli

@@ -38,9 +38,10 @@ std::uint64_t parse_count(const std::string& option, const std::string& text, st
   errno = 0;
   char* end = nullptr;
   const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE ||
-      v < lo || v > hi)
-    throw std::invalid_argument(fmt::format("{}: must be an integer in {}..{} (digits only), got '{}'", option, lo, hi, text));
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos ||
+      errno == ERANGE || v < lo || v > hi)
+    throw std::invalid_argument(
+        fmt::format("{}: must be an integer in {}..{} (digits only), got '{}'", option, lo, hi, text));
   return v;
 }
 

@@ -22,7 +22,8 @@ class StopOnSignals {
   int exit_code() const;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 }  // namespace biped::cli

@@ -14,12 +14,14 @@ std::string short_repr(const py::handle& v) {
     r = py::repr(v);
   } catch (py::error_already_set& e) {
     if (!e.matches(PyExc_Exception)) throw;  // KeyboardInterrupt, SystemExit: not ours to swallow
-    return fmt::format("<{} object: repr() raised {}>", Py_TYPE(v.ptr())->tp_name, e.type().attr("__name__").cast<std::string>());
+    return fmt::format("<{} object: repr() raised {}>", Py_TYPE(v.ptr())->tp_name,
+                       e.type().attr("__name__").cast<std::string>());
   }
   const Py_ssize_t n = PyUnicode_GetLength(r.ptr());
   const py::object head = n > kReprChars ? py::object(r[py::slice(0, kReprChars, 1)]) : py::object(r);
   // backslashreplace: a repr may hold lone surrogates, which UTF-8 cannot encode.
-  const py::bytes b = py::reinterpret_steal<py::bytes>(PyUnicode_AsEncodedString(head.ptr(), "utf-8", "backslashreplace"));
+  const py::bytes b =
+      py::reinterpret_steal<py::bytes>(PyUnicode_AsEncodedString(head.ptr(), "utf-8", "backslashreplace"));
   if (!b) throw py::error_already_set();
   std::string out = b.cast<std::string>();
   if (n > kReprChars) out += fmt::format("... ({} characters)", n);
@@ -85,7 +87,8 @@ double to_finite(const py::handle& v, const char* what) {
 }
 
 std::string to_str(const py::handle& v, const char* what) {
-  if (!py::isinstance<py::str>(v)) throw py::type_error(fmt::format("{}: must be a string, got {}", what, short_repr(v)));
+  if (!py::isinstance<py::str>(v))
+    throw py::type_error(fmt::format("{}: must be a string, got {}", what, short_repr(v)));
   return v.cast<std::string>();
 }
 
@@ -141,7 +144,8 @@ class YamlBuilder {
       return n;
     }
     if (py::hasattr(v, "__float__"))  // a numpy float scalar, 0-d array...: as the Python float it equals
-      return YAML::Node(float_text(PyFloat_AS_DOUBLE(py::reinterpret_steal<py::object>(check(PyNumber_Float(v.ptr()))).ptr())));
+      return YAML::Node(
+          float_text(PyFloat_AS_DOUBLE(py::reinterpret_steal<py::object>(check(PyNumber_Float(v.ptr()))).ptr())));
     throw py::type_error(fmt::format("{}: cannot be written in a scenario: {}", path(), short_repr(v)));
   }
 

@@ -85,8 +85,10 @@ class Columns {
   void add_column(const std::string& name, bool text) {
     names_.push_back(one_line(name));
     is_text_.push_back(text);
-    if (text) texts_.emplace_back();
-    else numbers_.emplace_back();
+    if (text)
+      texts_.emplace_back();
+    else
+      numbers_.emplace_back();
   }
   static std::string one_line(std::string s) {
     for (auto& ch : s)
@@ -116,9 +118,10 @@ class Columns {
 py::object mc_shard(const PyScenario& ps, std::uint64_t runs, unsigned threads, const py::object& seed,
                     std::uint64_t shard_i, std::uint64_t shard_n, bool header, bool columns, const py::object& poll) {
   if (ps.kind() != ScenarioKind::Campaign)
-    throw py::value_error(fmt::format("{}: not a Monte Carlo campaign: it needs a campaign: {{runs: N, seed: S}} section "
-                                      "(docs/MONTE_CARLO.md)",
-                                      ps.source()));
+    throw py::value_error(
+        fmt::format("{}: not a Monte Carlo campaign: it needs a campaign: {{runs: N, seed: S}} section "
+                    "(docs/MONTE_CARLO.md)",
+                    ps.source()));
   campaign::Campaign c = ps.campaign();
   if (!seed.is_none()) c.seed = seed.cast<std::uint64_t>();
   if (runs > campaign::kMaxRuns)

@@ -15,15 +15,19 @@ namespace {
 
 Point point_named(const py::handle& arg) {
   const std::string name = to_str(arg, "point");
-  static const std::map<std::string, Point> points = {
-      {"stance_foot", Point::StanceFoot}, {"stance_knee", Point::StanceKnee}, {"hip", Point::Hip},
-      {"torso_top", Point::TorsoTop},     {"swing_knee", Point::SwingKnee},   {"swing_foot", Point::SwingFoot},
-      {"com", Point::Com}};
+  static const std::map<std::string, Point> points = {{"stance_foot", Point::StanceFoot},
+                                                      {"stance_knee", Point::StanceKnee},
+                                                      {"hip", Point::Hip},
+                                                      {"torso_top", Point::TorsoTop},
+                                                      {"swing_knee", Point::SwingKnee},
+                                                      {"swing_foot", Point::SwingFoot},
+                                                      {"com", Point::Com}};
   const auto it = points.find(name);
   if (it == points.end())
-    throw py::value_error(fmt::format("point: must be one of stance_foot, stance_knee, hip, torso_top, swing_knee, "
-                                      "swing_foot, com, got {}",
-                                      short_repr(arg)));
+    throw py::value_error(
+        fmt::format("point: must be one of stance_foot, stance_knee, hip, torso_top, swing_knee, "
+                    "swing_foot, com, got {}",
+                    short_repr(arg)));
   return it->second;
 }
 
@@ -35,9 +39,10 @@ Model make_model(const py::object& plant_arg, const py::object& t_arg, const py:
     throw py::value_error(fmt::format("plant: must be 'nominal' or 'true', got {}", short_repr(plant_arg)));
   const double t = to_finite(t_arg, "t");
   if (!py::isinstance<py::str>(model_arg) && !py::isinstance<py::dict>(model_arg))
-    throw py::type_error(fmt::format("model: must be 'paper', 'rabbit', 'rabbit_book' or a dict like a scenario's "
-                                     "model: section, got {}",
-                                     short_repr(model_arg)));
+    throw py::type_error(
+        fmt::format("model: must be 'paper', 'rabbit', 'rabbit_book' or a dict like a scenario's "
+                    "model: section, got {}",
+                    short_repr(model_arg)));
   const std::string source = "biped.Model";
   const YAML::Node node = py::isinstance<py::str>(model_arg) ? YAML::Node(model_arg.cast<std::string>())
                                                              : to_yaml(model_arg, "model", source);
@@ -95,10 +100,13 @@ rad) unless a function says relative.)")
           },
           py::arg("q"), py::arg("dq"),
           "(H_q, B_q, G_q) at a relative state (q, dq): what a controller sees of the nominal model.")
-      .def("mass_matrix", [](const Model& md, const py::object& th) { return mat(md.mass_matrix(to_vec5(th, "theta"))); },
-           py::arg("theta"), "H(theta), 5x5.")
-      .def("gravity", [](const Model& md, const py::object& th) { return vec(md.gravity(to_vec5(th, "theta"))); },
-           py::arg("theta"), "G(theta) = dV/dtheta.")
+      .def(
+          "mass_matrix",
+          [](const Model& md, const py::object& th) { return mat(md.mass_matrix(to_vec5(th, "theta"))); },
+          py::arg("theta"), "H(theta), 5x5.")
+      .def(
+          "gravity", [](const Model& md, const py::object& th) { return vec(md.gravity(to_vec5(th, "theta"))); },
+          py::arg("theta"), "G(theta) = dV/dtheta.")
       .def(
           "forward_dynamics",
           [](const Model& md, const py::object& th, const py::object& dth, const py::object& tau) {
@@ -111,9 +119,10 @@ rad) unless a function says relative.)")
             return md.kinetic_energy(to_vec5(th, "theta"), to_vec5(dth, "dtheta"));
           },
           py::arg("theta"), py::arg("dtheta"), "Kinetic energy (J).")
-      .def("potential_energy",
-           [](const Model& md, const py::object& th) { return md.potential_energy(to_vec5(th, "theta")); },
-           py::arg("theta"), "Potential energy (J), zero at stance-foot height.")
+      .def(
+          "potential_energy",
+          [](const Model& md, const py::object& th) { return md.potential_energy(to_vec5(th, "theta")); },
+          py::arg("theta"), "Potential energy (J), zero at stance-foot height.")
       .def(
           "position",
           [](const Model& md, const py::object& point, const py::object& th) {
@@ -128,18 +137,24 @@ rad) unless a function says relative.)")
             return mat(md.jacobian(point_named(point), to_vec5(th, "theta")));
           },
           py::arg("point"), py::arg("theta"), "d(x, y)/dtheta of a point, 2x5.")
-      .def("hip", [](const Model& md, const py::object& th) { return vec(md.position(Point::Hip, to_vec5(th, "theta"))); },
-           py::arg("theta"), "Hip position (m).")
+      .def(
+          "hip",
+          [](const Model& md, const py::object& th) { return vec(md.position(Point::Hip, to_vec5(th, "theta"))); },
+          py::arg("theta"), "Hip position (m).")
       .def(
           "swing_foot",
-          [](const Model& md, const py::object& th) { return vec(md.position(Point::SwingFoot, to_vec5(th, "theta"))); },
+          [](const Model& md, const py::object& th) {
+            return vec(md.position(Point::SwingFoot, to_vec5(th, "theta")));
+          },
           py::arg("theta"), "Swing-foot position (m).")
       .def_property_readonly("total_mass", &Model::total_mass, "Total mass (kg).");
 
-  m.def("to_relative", [](const py::object& th) { return vec(to_relative(to_vec5(th, "theta"))); }, py::arg("theta"),
-        "Relative angles q = T theta.");
-  m.def("to_absolute", [](const py::object& q) { return vec(to_absolute(to_vec5(q, "q"))); }, py::arg("q"),
-        "Absolute angles theta = S q.");
+  m.def(
+      "to_relative", [](const py::object& th) { return vec(to_relative(to_vec5(th, "theta"))); }, py::arg("theta"),
+      "Relative angles q = T theta.");
+  m.def(
+      "to_absolute", [](const py::object& q) { return vec(to_absolute(to_vec5(q, "q"))); }, py::arg("q"),
+      "Absolute angles theta = S q.");
 }
 
 }  // namespace biped::py_bind

@@ -15,6 +15,7 @@ PYBIND11_MODULE(_biped, m) {
   pb::bind_run(m);
   pb::bind_mc(m);
   pb::bind_view(m);
-  m.def("_short_repr", [](const pybind11::handle& v) { return pb::short_repr(v); },
-        "repr() cut for a message (the helper every message of the package uses).");
+  m.def(
+      "_short_repr", [](const pybind11::handle& v) { return pb::short_repr(v); },
+      "repr() cut for a message (the helper every message of the package uses).");
 }

@@ -9,9 +9,12 @@ namespace biped::py_bind {
 PyScenario::PyScenario(YAML::Node root, std::string source, std::optional<std::filesystem::path> path,
                        std::optional<ScenarioKind> kind)
     : root_(std::move(root)), source_(std::move(source)), path_(std::move(path)) {
-  if (kind) kind_ = *kind;
-  else if (root_.IsMap() && root_["campaign"].IsDefined()) kind_ = ScenarioKind::Campaign;
-  else if (is_walking_scenario(root_)) kind_ = ScenarioKind::Walking;
+  if (kind)
+    kind_ = *kind;
+  else if (root_.IsMap() && root_["campaign"].IsDefined())
+    kind_ = ScenarioKind::Campaign;
+  else if (is_walking_scenario(root_))
+    kind_ = ScenarioKind::Walking;
   check();
 }
 
@@ -31,8 +34,10 @@ PyScenario PyScenario::from_tree(YAML::Node root, std::string source) {
 void PyScenario::set(const std::string& assignment) {
   YAML::Node copy = YAML::Clone(root_);
   try {
-    if (kind_ == ScenarioKind::Walking || is_walking_scenario(copy)) apply_walk_override(copy, assignment);
-    else io::apply_override(copy, assignment);
+    if (kind_ == ScenarioKind::Walking || is_walking_scenario(copy))
+      apply_walk_override(copy, assignment);
+    else
+      io::apply_override(copy, assignment);
   } catch (const io::ScenarioError& e) {
     throw io::ScenarioError(source_, e.problems());  // under the file's name, as `--set` reports it
   }

@@ -29,20 +29,26 @@ class PythonController final : public Controller {
   // The start of a run: the object's reset(), when it has one.
   void initial_state(std::span<double>) const override {
     py::gil_scoped_acquire gil;
-    call([&] {
-      if (py::hasattr(h_->obj, "reset")) h_->obj.attr("reset")();
-    }, "reset()");
+    call(
+        [&] {
+          if (py::hasattr(h_->obj, "reset")) h_->obj.attr("reset")();
+        },
+        "reset()");
   }
-  void compute(const ControlContext& ctx, std::span<const double>, ControlOutput& out, std::span<double>) const override {
+  void compute(const ControlContext& ctx, std::span<const double>, ControlOutput& out,
+               std::span<double>) const override {
     Vec4 u;
     {
       py::gil_scoped_acquire gil;
-      call([&] {
-        const py::object r = h_->obj.attr("compute")(ctx.t, vec5(*ctx.q), vec5(*ctx.dq), PyReference{*ctx.ref, *ctx.nominal});
-        if (const NumbersProblem p = read_numbers(r, 4, u.data()))
-          throw std::invalid_argument(fmt::format("must return 4 torques (u1..u4, N m), got {}{}", short_repr(r),
-                                                  p.shape ? "" : fmt::format(": [{}] is not a number", p.index)));
-      }, "compute()");
+      call(
+          [&] {
+            const py::object r =
+                h_->obj.attr("compute")(ctx.t, vec5(*ctx.q), vec5(*ctx.dq), PyReference{*ctx.ref, *ctx.nominal});
+            if (const NumbersProblem p = read_numbers(r, 4, u.data()))
+              throw std::invalid_argument(fmt::format("must return 4 torques (u1..u4, N m), got {}{}", short_repr(r),
+                                                      p.shape ? "" : fmt::format(": [{}] is not a number", p.index)));
+          },
+          "compute()");
     }
     out = ControlOutput{};
     out.tau_q.tail<4>() = u;  // no ankle torque
@@ -100,31 +106,38 @@ void register_python_controller_kind() {
   t.params_key = "python";
   t.doc = "a controller written in Python (biped.Controller; docs/PYTHON.md); only from the Python package";
   t.style = {{"#009E73", "#56B4E9", "#CC79A7", "#F0E442"}, "dt 1", 2.0};
-  register_controller_type(make_controller_type<PythonControllerParams>(t, PythonControllerParams{}, describe_python,
-                                                                       build_python));
+  register_controller_type(
+      make_controller_type<PythonControllerParams>(t, PythonControllerParams{}, describe_python, build_python));
 }
 
 ControllerSpec python_controller_spec(const std::string& name, py::object obj) {
   if (!py::hasattr(obj, "compute"))
-    throw py::type_error(fmt::format("controllers[{}]: must be a controller kind name, a (kind, params) pair or an "
-                                     "object with compute(t, q, dq, ref), got {}",
-                                     io::yaml::quoted(name), short_repr(obj)));
-  return ControllerSpec::make(name, kPythonKind, PythonControllerParams{std::make_shared<PyObjectHandle>(std::move(obj))});
+    throw py::type_error(
+        fmt::format("controllers[{}]: must be a controller kind name, a (kind, params) pair or an "
+                    "object with compute(t, q, dq, ref), got {}",
+                    io::yaml::quoted(name), short_repr(obj)));
+  return ControllerSpec::make(name, kPythonKind,
+                              PythonControllerParams{std::make_shared<PyObjectHandle>(std::move(obj))});
 }
 
 void bind_python_reference(py::module_& m) {
   py::class_<PyReference>(m, "Reference", "The reference at the instant a controller is called (relative angles).")
-      .def_property_readonly("q", [](const PyReference& r) { return vec5(r.s.q); }, "q_d (rad)")
-      .def_property_readonly("dq", [](const PyReference& r) { return vec5(r.s.dq); }, "dq_d (rad/s)")
-      .def_property_readonly("ddq", [](const PyReference& r) { return vec5(r.s.ddq); }, "ddq_d (rad/s^2)")
-      .def_property_readonly("phase", [](const PyReference& r) { return r.s.phase; },
-                             "progress through the step, 0 at its start, 1 at touchdown")
-      .def_property_readonly("phase_indexed", [](const PyReference& r) { return r.s.phase_indexed; },
-                             "True for walking's phase reference")
+      .def_property_readonly(
+          "q", [](const PyReference& r) { return vec5(r.s.q); }, "q_d (rad)")
+      .def_property_readonly(
+          "dq", [](const PyReference& r) { return vec5(r.s.dq); }, "dq_d (rad/s)")
+      .def_property_readonly(
+          "ddq", [](const PyReference& r) { return vec5(r.s.ddq); }, "ddq_d (rad/s^2)")
+      .def_property_readonly(
+          "phase", [](const PyReference& r) { return r.s.phase; },
+          "progress through the step, 0 at its start, 1 at touchdown")
+      .def_property_readonly(
+          "phase_indexed", [](const PyReference& r) { return r.s.phase_indexed; }, "True for walking's phase reference")
       .def_property_readonly(
           "nominal",
           [](const PyReference& r) {
-            return py::make_tuple(to_numpy(r.nominal.H, false), to_numpy(r.nominal.B, true), to_numpy(r.nominal.G, true));
+            return py::make_tuple(to_numpy(r.nominal.H, false), to_numpy(r.nominal.B, true),
+                                  to_numpy(r.nominal.G, true));
           },
           "(H_q, B_q, G_q): the nominal model's dynamics at the plant's state, relative coordinates")
       .def(

@@ -43,7 +43,7 @@ struct ControllerResult {
              s = py::none(), grf = py::none(), hip = py::none(), swing_foot = py::none(), step = py::none(),
              tau_phase = py::none();
   py::object metrics = py::none();  // the controller's entry of summary.json (walking: the walk's summary.json)
-  std::string steps_csv;  // walking: steps.csv, parsed by the Python side into `steps`
+  std::string steps_csv;            // walking: steps.csv, parsed by the Python side into `steps`
 };
 
 ControllerResult single_step_result(const std::shared_ptr<const ScenarioResult>& all, std::size_t i) {
@@ -71,8 +71,7 @@ ControllerResult single_step_result(const std::shared_ptr<const ScenarioResult>&
   py::array_t<double> e({static_cast<py::ssize_t>(n), py::ssize_t{4}});
   auto ev = e.mutable_unchecked<2>();
   for (std::size_t k = 0; k < n; ++k)
-    for (int j = 0; j < 4; ++j)
-      ev(static_cast<py::ssize_t>(k), j) = smp[k].q[j + 1] - smp[k].qd[j + 1];
+    for (int j = 0; j < 4; ++j) ev(static_cast<py::ssize_t>(k), j) = smp[k].q[j + 1] - smp[k].qd[j + 1];
   r.e = e;
   return r;
 }
@@ -166,23 +165,26 @@ py::dict run(const PyScenario& ps, const py::object& controllers) {
   py::dict out;
   py::dict results;
   if (ps.kind() == ScenarioKind::Campaign)
-    throw py::value_error(fmt::format("{}: a Monte Carlo campaign (it has a campaign: section): run it with biped.mc",
-                                      ps.source()));
+    throw py::value_error(
+        fmt::format("{}: a Monte Carlo campaign (it has a campaign: section): run it with biped.mc", ps.source()));
   if (ps.kind() == ScenarioKind::SingleStep) {
     Scenario sc = ps.single_step();
-    for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source())) sc.controllers.push_back(std::move(c));
+    for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source()))
+      sc.controllers.push_back(std::move(c));
     std::atomic<bool> stop{false};
     sc.sim.stop = &stop;  // Ctrl-C (interrupt.hpp)
     const auto all = run_interruptible(stop, any_python(sc.controllers),
                                        [&] { return std::make_shared<ScenarioResult>(run_scenario(sc)); });
-    for (std::size_t i = 0; i < all->runs.size(); ++i) results[py::str(all->runs[i].spec.name)] = single_step_result(all, i);
+    for (std::size_t i = 0; i < all->runs.size(); ++i)
+      results[py::str(all->runs[i].spec.name)] = single_step_result(all, i);
     out["summary"] = to_python(io::summary_json(*all));
     out["wall_time_s"] = all->wall_time_s;
     out["name"] = sc.name;
     out["write"] = single_step_writer(all, sc);
   } else {
     WalkScenario sc = ps.walking();
-    for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source())) sc.controllers.push_back(std::move(c));
+    for (auto& c : extra_controllers(controllers, sc.controllers.size(), ps.source()))
+      sc.controllers.push_back(std::move(c));
     if (const auto pr = sc.problems(); !pr.empty()) throw io::ScenarioError(ps.source(), pr);
     std::vector<WalkPart> walks;
     for (std::size_t i = 0; i < sc.controllers.size(); ++i) {
@@ -235,8 +237,7 @@ metrics: the controller's entry of summary.json (walking: the walk's summary.jso
       .def_readonly("metrics", &ControllerResult::metrics)
       .def_readonly("steps_csv", &ControllerResult::steps_csv)
       .def("__repr__", [](const ControllerResult& r) {
-        return fmt::format("<biped.ControllerResult {} ({}): {}, {} samples>", r.name, r.kind, r.status,
-                           py::len(r.t));
+        return fmt::format("<biped.ControllerResult {} ({}): {}, {} samples>", r.name, r.kind, r.status, py::len(r.t));
       });
   m.def("_run", &run, py::arg("scenario"), py::arg("controllers") = py::none(),
         "Runs every controller of the scenario and of `controllers`; see biped.run.");

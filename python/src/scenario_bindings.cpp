@@ -61,12 +61,12 @@ by the CLI's strict loader whenever it changes (docs/SCENARIO.md, WALKING.md, MO
                         const std::string source = t[1].cast<std::string>();  // bounded as a file is
                         return PyScenario::from_tree(io::parse_yaml_text(t[0].cast<std::string>(), source), source);
                       }))
-      .def("__repr__", [](const PyScenario& s) { return fmt::format("<biped.Scenario {} ({})>", s.name(), s.source()); });
+      .def("__repr__",
+           [](const PyScenario& s) { return fmt::format("<biped.Scenario {} ({})>", s.name(), s.source()); });
 
   m.def("_load_file", &PyScenario::from_file, py::arg("path"));
   m.def(
-      "_load_tree",
-      [](const py::object& tree) { return PyScenario::from_tree(to_yaml(tree, "", "<dict>"), "<dict>"); },
+      "_load_tree", [](const py::object& tree) { return PyScenario::from_tree(to_yaml(tree, "", "<dict>"), "<dict>"); },
       py::arg("tree"));
   m.def("controller_kinds", &controller_kinds, "The registered controller kinds (`kind:` in a scenario).");
 }

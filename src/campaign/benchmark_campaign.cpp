@@ -93,10 +93,13 @@ std::string campaign_benchmark_markdown(const std::vector<CampaignBenchmarkRow>&
     if (!r.sweep_key.empty())
       margins += fmt::format("| {} | {} | `{}` | {} |\n", r.scenario, r.controller, r.sweep_key, margin_text(r.sweep));
   if (!margins.empty())
-    s += (s.empty() ? "" : "\n") + std::string("| scenario | controller | swept key | robustness margin: the last value "
-                                                 "(mildest first) with >= 95 % success (rate [Wilson 95 %]) |\n|---|---|---|---|\n") +
-         margins + "\nThe success and metric columns above pool every value of a sweep; its per-value rows are in "
-                   "the campaign's summary.json (sweep) and figures/fragility.png.\n";
+    s += (s.empty() ? "" : "\n") +
+         std::string(
+             "| scenario | controller | swept key | robustness margin: the last value "
+             "(mildest first) with >= 95 % success (rate [Wilson 95 %]) |\n|---|---|---|---|\n") +
+         margins +
+         "\nThe success and metric columns above pool every value of a sweep; its per-value rows are in "
+         "the campaign's summary.json (sweep) and figures/fragility.png.\n";
   if (!s.empty())
     s += "\nA run succeeds when it completes (every step of a walk) with the stance contact valid throughout; the "
          "interval is Wilson's score interval at 95 %. Distributions are over the completed runs (every metric of "
@@ -116,7 +119,8 @@ nlohmann::ordered_json campaign_benchmark_json(const std::vector<CampaignBenchma
         {"runs", r.runs},
         {"seed", r.seed},
         {"completed", r.completed},
-        {"success", {{"count", r.successes}, {"fraction", r.success_fraction}, {"wilson95", {r.wilson_lo, r.wilson_hi}}}},
+        {"success",
+         {{"count", r.successes}, {"fraction", r.success_fraction}, {"wilson95", {r.wilson_lo, r.wilson_hi}}}},
         {"metrics", r.metrics}};
     if (!r.sweep_key.empty())
       e["sweep"] = {{"key", r.sweep_key},

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 
-
 #include "biped/campaign/campaign.hpp"
 #include "biped/io/gnuplot.hpp"
 #include "biped/io/output.hpp"

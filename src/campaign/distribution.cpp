@@ -15,10 +15,10 @@ namespace yaml = io::yaml;
 using yaml::number_text;
 
 // Names that are clearly meant as a distribution but are not supported.
-const char* const kOtherDistributionNames[] = {"gaussian", "lognormal", "log_normal", "loguniform", "log_uniform",
-                                               "triangular", "beta", "gamma", "exponential", "choice",
-                                               "uniform_int", "randint", "truncated_normal", "normal_truncated",
-                                               "discrete", "poisson", "weibull", "cauchy"};
+const char* const kOtherDistributionNames[] = {
+    "gaussian", "lognormal",   "log_normal", "loguniform",  "log_uniform", "triangular",       "beta",
+    "gamma",    "exponential", "choice",     "uniform_int", "randint",     "truncated_normal", "normal_truncated",
+    "discrete", "poisson",     "weibull",    "cauchy"};
 
 // At most `budget` nodes below n (aliases expanded)?
 bool small(const YAML::Node& n, int& budget) {
@@ -75,13 +75,15 @@ bool parse_distribution(const YAML::Node& n, const std::string& path, Distributi
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string k = it->first.as<std::string>("?");
       if (k != "uniform" && k != "normal")
-        pr.push_back(fmt::format("{}: unknown distribution key '{}' (a distribution is exactly one of uniform, normal), got {}",
-                                 path, yaml::printable(k), short_text(n)));
+        pr.push_back(
+            fmt::format("{}: unknown distribution key '{}' (a distribution is exactly one of uniform, normal), got {}",
+                        path, yaml::printable(k), short_text(n)));
       else
         keys += (keys.empty() ? "" : ", ") + k;
     }
     if (pr.size() == before)
-      pr.push_back(fmt::format("{}: a distribution has exactly one key (uniform or normal), got {}", path, short_text(n)));
+      pr.push_back(
+          fmt::format("{}: a distribution has exactly one key (uniform or normal), got {}", path, short_text(n)));
     return false;
   }
   const std::string key = n.begin()->first.as<std::string>("?");
@@ -122,8 +124,10 @@ bool parse_distribution(const YAML::Node& n, const std::string& path, Distributi
         pr.push_back(fmt::format("{}.normal.{}: duplicate key", path, k));
         continue;
       }
-      if (k == "mean") have_mean = read_parameter(it->second, path + ".normal.mean", yaml::finite(), d.a, pr);
-      else have_std = read_parameter(it->second, path + ".normal.std", yaml::at_least(0.0), d.b, pr);
+      if (k == "mean")
+        have_mean = read_parameter(it->second, path + ".normal.mean", yaml::finite(), d.a, pr);
+      else
+        have_std = read_parameter(it->second, path + ".normal.std", yaml::at_least(0.0), d.b, pr);
     }
     if (pr.size() != before) return false;
     if (!have_mean) pr.push_back(fmt::format("{}.normal.mean: required, got {}", path, short_text(v)));
@@ -143,7 +147,8 @@ void walk(const YAML::Node& n, const std::string& path, std::vector<Distribution
       if (parse_distribution(n, path.empty() ? "<root>" : path, d, pr)) out.push_back(d);
       return;
     }
-    for (auto it = n.begin(); it != n.end(); ++it) walk(it->second, key_path(path, it->first.as<std::string>("?")), out, pr);
+    for (auto it = n.begin(); it != n.end(); ++it)
+      walk(it->second, key_path(path, it->first.as<std::string>("?")), out, pr);
   } else if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i) walk(n[i], fmt::format("{}[{}]", path, i), out, pr);
   }
@@ -183,7 +188,8 @@ double Distribution::draw(SampleRng& rng) const {
 }
 
 std::string Distribution::describe() const {
-  return kind == DistKind::Uniform ? fmt::format("uniform [{}, {}]", a, b) : fmt::format("normal(mean {}, std {})", a, b);
+  return kind == DistKind::Uniform ? fmt::format("uniform [{}, {}]", a, b)
+                                   : fmt::format("normal(mean {}, std {})", a, b);
 }
 
 bool looks_like_distribution(const YAML::Node& n) {

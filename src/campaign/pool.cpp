@@ -37,7 +37,6 @@
 
 #include "sample_rows.hpp"
 
-
 namespace biped::campaign {
 
 using detail::samples_in_lanes;

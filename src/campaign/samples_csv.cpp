@@ -35,7 +35,6 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 
-
 namespace biped::campaign {
 
 namespace {
@@ -121,8 +120,8 @@ std::string samples_csv(const std::vector<std::string>& paths, const std::vector
   for (const auto& r : rows) {
     for (const auto& cr : r.controllers)
       if (cr.metrics.size() != set.size())
-        throw std::logic_error(fmt::format("samples_csv: sample {} has {} metrics, the set {}", r.index,
-                                           cr.metrics.size(), set.size()));
+        throw std::logic_error(
+            fmt::format("samples_csv: sample {} has {} metrics, the set {}", r.index, cr.metrics.size(), set.size()));
     s += samples_csv_row(r);
   }
   return s;
@@ -167,13 +166,15 @@ SamplesReader::SamplesReader(const std::filesystem::path& path, bool tolerate_tr
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
     throw std::invalid_argument(file + ": is not a regular file (a device, pipe or socket cannot be an input)");
   in_.open(path, std::ios::binary);
-  if (!in_) throw std::invalid_argument(fmt::format("{}: cannot open ({})", file, std::strerror(errno ? errno : ENOENT)));
+  if (!in_)
+    throw std::invalid_argument(fmt::format("{}: cannot open ({})", file, std::strerror(errno ? errno : ENOENT)));
   bool cut = false;
   if (!read_bounded_line(in_, header_, cut, path, 1) || cut)
     throw std::invalid_argument(file + ":1: no header line (empty or cut short)");
   bytes_ = header_.size() + 1;
   split_csv_line(header_, head_);
-  if (head_[0] != "index") throw std::invalid_argument(fmt::format("{}:1: column 1: must be 'index', got '{}'", file, head_[0]));
+  if (head_[0] != "index")
+    throw std::invalid_argument(fmt::format("{}:1: column 1: must be 'index', got '{}'", file, head_[0]));
   std::size_t col = 1;
   // A controller's group starts "<c>.status,<c>.<first metric of a set>": that set's columns follow.
   auto set_at = [&](std::size_t i) -> std::pair<std::string, const MetricSet*> {
@@ -193,7 +194,8 @@ SamplesReader::SamplesReader(const std::filesystem::path& path, bool tolerate_tr
     const auto [c, set] = set_at(col);
     if (c.empty() || set != metrics_)
       throw std::invalid_argument(fmt::format("{}:1: column {} ('{}'): expected <controller>.status{}", file, col + 1,
-                                              head_[col], c.empty() ? "" : " with the metrics of the first controller"));
+                                              head_[col],
+                                              c.empty() ? "" : " with the metrics of the first controller"));
     controllers_.push_back(c);
   }
   if (controllers_.empty()) throw std::invalid_argument(file + ":1: no <controller>.status column");
@@ -213,7 +215,8 @@ double SamplesReader::number(const std::string& s, std::size_t column, bool must
   if (errno == ERANGE && std::isinf(v))  // we write "inf" for an infinity, never an overflowing literal
     throw std::invalid_argument(fmt::format("{}: out of the range of a double: '{}'", where(column), s));
   if (must_be_finite && !std::isfinite(v))
-    throw std::invalid_argument(fmt::format("{}: a completed run's metric must be a finite number, got '{}'", where(column), s));
+    throw std::invalid_argument(
+        fmt::format("{}: a completed run's metric must be a finite number, got '{}'", where(column), s));
   return v;
 }
 
@@ -251,16 +254,19 @@ bool SamplesReader::next(SampleRow& r, std::string* text) {
     cr.status = f[i++];
     cr.metrics.resize(metrics_->size());
     for (double& m : cr.metrics) m = number(f[i], i, cr.completed()), ++i;
-    if (f[i] != "0" && f[i] != "1") throw std::invalid_argument(fmt::format("{}: must be 0 or 1, got '{}'", where(i), f[i]));
+    if (f[i] != "0" && f[i] != "1")
+      throw std::invalid_argument(fmt::format("{}: must be 0 or 1, got '{}'", where(i), f[i]));
     cr.contact_valid = f[i++] == "1";
     cr.reason = f[i++];
     r.controllers.push_back(std::move(cr));
   }
   // A sampled value is NaN only in a sample whose scenario could not be drawn (no run completed).
-  const bool any_completed = std::any_of(r.controllers.begin(), r.controllers.end(), [](const auto& c) { return c.completed(); });
+  const bool any_completed =
+      std::any_of(r.controllers.begin(), r.controllers.end(), [](const auto& c) { return c.completed(); });
   for (std::size_t p = 0; p < r.values.size(); ++p)
     if (!std::isfinite(r.values[p]) && (any_completed || !std::isnan(r.values[p])))
-      throw std::invalid_argument(fmt::format("{}: a sampled value must be a finite number, got '{}'", where(p + 1), f[p + 1]));
+      throw std::invalid_argument(
+          fmt::format("{}: a sampled value must be a finite number, got '{}'", where(p + 1), f[p + 1]));
   if (text) *text = line_;
   return true;
 }

@@ -82,12 +82,14 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
   const auto body = [&](schema::Visitor& v) { describe(v, sc); };
   std::vector<std::string> problems;
   for (const auto& [path, value] : draws(c, index, values))
-    if (const std::string problem = schema::set_number(body, path, value); !problem.empty()) problems.push_back(problem);
+    if (const std::string problem = schema::set_number(body, path, value); !problem.empty())
+      problems.push_back(problem);
   // Sample k's terrain (sim/environment.hpp): its own seed, from the campaign's, k and the file's terrain.seed
   // (set only where the terrain is random, so a sample of a campaign without it is what it always was).
   EnvironmentOptions& env = sc.walk.environment;
   if (env.terrain_height_std_m != 0.0)
-    env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, index), c.walk_base.walk.environment.terrain_seed);
+    env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, index),
+                                                  c.walk_base.walk.environment.terrain_seed);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
   check_walk_scenario(sc, source);
@@ -151,8 +153,14 @@ void walk_row(const WalkResult& r, ControllerRow& cr) {
     late = std::max(late, st.max_abs_y_late);
     lost = std::max(lost, st.ke_before_J - st.ke_after_J);
   }
-  cr.metrics = {static_cast<double>(r.steps.size()), r.distance_m(), r.mean_speed_mps(), contact.min_normal_force_N,
-                contact.max_friction_ratio, late, lost, r.tracking.max_abs_error.maxCoeff(),
+  cr.metrics = {static_cast<double>(r.steps.size()),
+                r.distance_m(),
+                r.mean_speed_mps(),
+                contact.min_normal_force_N,
+                contact.max_friction_ratio,
+                late,
+                lost,
+                r.tracking.max_abs_error.maxCoeff(),
                 r.tracking.rms_error.maxCoeff()};
   cr.contact_valid = contact.valid;
 }
@@ -166,7 +174,6 @@ void run_walk_sample(const Campaign& c, std::uint64_t index, std::vector<Sampled
     walk_row(run_walk(sc, k).result, row.controllers[k]);
 }
 }  // namespace
-
 
 SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cache) {
   SampleRow row = empty_row(c, index);

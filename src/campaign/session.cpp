@@ -35,11 +35,11 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 
-
 namespace biped::campaign {
 
 FileAppender::FileAppender(const std::filesystem::path& path, std::uint64_t keep_bytes) : path_(path) {
-  fd_ = keep_bytes ? ::open(path.c_str(), O_WRONLY | O_CLOEXEC) : ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  fd_ = keep_bytes ? ::open(path.c_str(), O_WRONLY | O_CLOEXEC)
+                   : ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw io::OutputError(path, keep_bytes ? "cannot open to append" : "cannot create", errno);
   if (keep_bytes && (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)) {
     const int err = errno;
@@ -93,7 +93,6 @@ void FileAppender::close() {
   if (::close(fd) != 0) throw io::OutputError(path_, "cannot write", errno);
 }
 
-
 void clear_campaign_outputs(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
@@ -122,8 +121,10 @@ nlohmann::ordered_json parse_json_text(const std::string& text, const std::strin
     const std::size_t at = std::min<std::size_t>(e.byte ? e.byte - 1 : 0, text.size());
     std::size_t line = 1, column = 1;
     for (std::size_t i = 0; i < at; ++i) {
-      if (text[i] == '\n') ++line, column = 1;
-      else ++column;
+      if (text[i] == '\n')
+        ++line, column = 1;
+      else
+        ++column;
     }
     std::string why = e.what();
     if (const auto p = why.find(": ", why.find("column")); p != std::string::npos) why = why.substr(p + 2);
@@ -136,8 +137,9 @@ nlohmann::ordered_json parse_json_text(const std::string& text, const std::strin
 }
 
 namespace {
-const nlohmann::ordered_json& json_at(const nlohmann::ordered_json& root, const std::string& key, const std::string& file,
-                                      const char* want, bool (*ok)(const nlohmann::ordered_json&)) {
+const nlohmann::ordered_json& json_at(const nlohmann::ordered_json& root, const std::string& key,
+                                      const std::string& file, const char* want,
+                                      bool (*ok)(const nlohmann::ordered_json&)) {
   const nlohmann::ordered_json* j = &root;
   for (std::size_t from = 0; from <= key.size();) {
     const std::size_t dot = std::min(key.find('.', from), key.size());
@@ -157,16 +159,19 @@ const nlohmann::ordered_json& json_at(const nlohmann::ordered_json& root, const 
 }  // namespace
 
 std::uint64_t json_u64(const nlohmann::ordered_json& root, const std::string& key, const std::string& file) {
-  return json_at(root, key, file, "an unsigned integer", [](const nlohmann::ordered_json& j) { return j.is_number_unsigned(); })
+  return json_at(root, key, file, "an unsigned integer",
+                 [](const nlohmann::ordered_json& j) { return j.is_number_unsigned(); })
       .get<std::uint64_t>();
 }
 
 double json_double(const nlohmann::ordered_json& root, const std::string& key, const std::string& file) {
-  return json_at(root, key, file, "a number", [](const nlohmann::ordered_json& j) { return j.is_number(); }).get<double>();
+  return json_at(root, key, file, "a number", [](const nlohmann::ordered_json& j) { return j.is_number(); })
+      .get<double>();
 }
 
 std::string json_string(const nlohmann::ordered_json& root, const std::string& key, const std::string& file) {
-  return json_at(root, key, file, "a string", [](const nlohmann::ordered_json& j) { return j.is_string(); }).get<std::string>();
+  return json_at(root, key, file, "a string", [](const nlohmann::ordered_json& j) { return j.is_string(); })
+      .get<std::string>();
 }
 
 std::string campaign_status(const std::filesystem::path& dir) {
@@ -182,7 +187,8 @@ nlohmann::ordered_json finish_campaign_dir(const std::filesystem::path& dir, con
   const auto statistics = summary_statistics_csv(partial);
   nlohmann::ordered_json sweep;
   if (meta.sweep.active()) sweep = sweep_statistics_csv(partial, meta.sweep);
-  if (::rename(partial.c_str(), samples.c_str()) != 0) throw io::OutputError(samples, "cannot rename the finished rows into place", errno);
+  if (::rename(partial.c_str(), samples.c_str()) != 0)
+    throw io::OutputError(samples, "cannot rename the finished rows into place", errno);
   auto summary = campaign_summary_json(meta, controller_count, statistics);
   if (meta.sweep.active()) summary["sweep"] = sweep;
   io::write_file_atomic(dir / kSummaryFile, io::json_text(summary) + "\n");

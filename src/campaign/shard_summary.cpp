@@ -32,8 +32,8 @@ ShardSummary shard_summary_from_json(const std::string& text, const std::string&
     for (std::size_t i = 0; i < d.size(); ++i) {
       auto text_of = [&](const char* key) {
         if (!d[i].is_object() || !d[i].contains(key) || !d[i][key].is_string())
-          throw std::invalid_argument(fmt::format("{}: campaign.distributions[{}].{}: must be a string, got {}", source, i,
-                                                  key, io::json_text(d[i], -1).substr(0, 60)));
+          throw std::invalid_argument(fmt::format("{}: campaign.distributions[{}].{}: must be a string, got {}", source,
+                                                  i, key, io::json_text(d[i], -1).substr(0, 60)));
         return d[i][key].get<std::string>();
       };
       s.value_paths.push_back(text_of("path"));

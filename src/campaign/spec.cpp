@@ -35,7 +35,6 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 
-
 namespace biped::campaign {
 
 namespace {
@@ -89,7 +88,8 @@ void parse_sweep(const YAML::Node& n, Sweep& out, std::vector<std::string>& pr) 
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string k = it->first.IsScalar() ? it->first.Scalar() : node_text(it->first);
     if (k != "key" && k != "values")
-      pr.push_back(fmt::format("campaign.sweep.{}: unknown key (expected key, values), got {}", k, node_text(it->second)));
+      pr.push_back(
+          fmt::format("campaign.sweep.{}: unknown key (expected key, values), got {}", k, node_text(it->second)));
   }
   const YAML::Node key = n["key"], values = n["values"];
   if (!key || !key.IsScalar() || key.Scalar().empty())
@@ -105,8 +105,8 @@ void parse_sweep(const YAML::Node& n, Sweep& out, std::vector<std::string>& pr) 
   std::vector<double> v;
   for (std::size_t i = 0; i < values.size(); ++i) {
     double x = 0.0;
-    if (!values[i].IsScalar() || !io::yaml::is_plain_scalar(values[i]) || !io::yaml::parse_number(values[i].Scalar(), x) ||
-        !std::isfinite(x)) {
+    if (!values[i].IsScalar() || !io::yaml::is_plain_scalar(values[i]) ||
+        !io::yaml::parse_number(values[i].Scalar(), x) || !std::isfinite(x)) {
       pr.push_back(fmt::format("campaign.sweep.values[{}]: must be a finite number, got {}", i, node_text(values[i])));
       continue;
     }
@@ -133,15 +133,19 @@ std::string campaign_schema_markdown() {
        "margins and the fragility curve (docs/MONTE_CARLO.md, Sweeps)"},
   };
   const std::vector<schema::KeyDoc> dists = {
-      {"uniform", "[a, b]", "the key's", "", "two finite numbers, a <= b (a == b: the constant a)", "uniform on [a, b)"},
-      {"normal", "{mean: m, std: s}", "the key's", "", "both required, finite, s >= 0", "normal with mean m and standard "
-                                                                                      "deviation s"},
+      {"uniform", "[a, b]", "the key's", "", "two finite numbers, a <= b (a == b: the constant a)",
+       "uniform on [a, b)"},
+      {"normal", "{mean: m, std: s}", "the key's", "", "both required, finite, s >= 0",
+       "normal with mean m and standard "
+       "deviation s"},
   };
-  return schema::key_table("`campaign`", "A campaign file is a scenario file (single-step or walking) with this section; "
-                                         "docs/MONTE_CARLO.md.",
+  return schema::key_table("`campaign`",
+                           "A campaign file is a scenario file (single-step or walking) with this section; "
+                           "docs/MONTE_CARLO.md.",
                            keys) +
-         schema::key_table("Distributions", "Any numeric scalar of the scenario may instead be a one-key map: a draw per "
-                                            "sample, set through the same schema as the file's value (and checked as it).",
+         schema::key_table("Distributions",
+                           "Any numeric scalar of the scenario may instead be a one-key map: a draw per "
+                           "sample, set through the same schema as the file's value (and checked as it).",
                            dists);
 }
 
@@ -210,8 +214,9 @@ Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source) {
 Campaign load_campaign_file(const std::filesystem::path& path) {
   YAML::Node root = io::load_yaml_file(path);
   if (root.IsMap() && root["tune"])
-    throw std::invalid_argument(fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}` (docs/TUNING.md)",
-                                            io::display_path(path), io::display_path(path)));
+    throw std::invalid_argument(
+        fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}` (docs/TUNING.md)",
+                    io::display_path(path), io::display_path(path)));
   if (root.IsMap() && !root["name"]) root["name"] = io::name_from_file(path);
   return campaign_from_yaml(root, path.string());
 }

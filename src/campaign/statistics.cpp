@@ -35,7 +35,6 @@
 #include "biped/scenario/results.hpp"
 #include "biped/scenario/scenario_yaml.hpp"
 
-
 namespace biped::campaign {
 
 double percentile(const std::vector<double>& sorted, double p) {
@@ -50,7 +49,9 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 namespace {
 // A statistic that is not defined (NaN) is null, in memory as in the file.
-nlohmann::ordered_json defined_or_null(double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); }
+nlohmann::ordered_json defined_or_null(double v) {
+  return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
+}
 
 // The reduction shared by the in-memory and the file statistics, so both give
 // the same bits: a column of completed runs' values in index order.
@@ -91,7 +92,8 @@ struct ControllerTally {
       ++completed;
       return;
     }
-    if (failed.size() < kFailedListed) failed.push_back({{"index", index}, {"status", cr.status}, {"reason", cr.reason}});
+    if (failed.size() < kFailedListed)
+      failed.push_back({{"index", index}, {"status", cr.status}, {"reason", cr.reason}});
   }
   // column(m): metric m over the completed runs, in index order.
   nlohmann::ordered_json json(const std::function<std::vector<double>(int)>& column) const {
@@ -99,14 +101,16 @@ struct ControllerTally {
     e["runs"] = runs;
     e["completed"] = completed;
     e["failures"] = runs - completed;
-    e["contact_valid_fraction"] = runs ? nlohmann::ordered_json(static_cast<double>(contact_ok) / static_cast<double>(runs)) : nullptr;
+    e["contact_valid_fraction"] =
+        runs ? nlohmann::ordered_json(static_cast<double>(contact_ok) / static_cast<double>(runs)) : nullptr;
     // The success rate: completed (every step of a walk) with the stance contact valid throughout.
     const auto [lo, hi] = wilson_interval_95(contact_ok, runs);
-    e["success"] = {{"definition", "completed with the stance contact valid throughout"},
-                    {"count", contact_ok},
-                    {"fraction", runs ? nlohmann::ordered_json(static_cast<double>(contact_ok) / static_cast<double>(runs))
-                                      : nlohmann::ordered_json(nullptr)},
-                    {"wilson95", runs ? nlohmann::ordered_json({lo, hi}) : nlohmann::ordered_json(nullptr)}};
+    e["success"] = {
+        {"definition", "completed with the stance contact valid throughout"},
+        {"count", contact_ok},
+        {"fraction", runs ? nlohmann::ordered_json(static_cast<double>(contact_ok) / static_cast<double>(runs))
+                          : nlohmann::ordered_json(nullptr)},
+        {"wilson95", runs ? nlohmann::ordered_json({lo, hi}) : nlohmann::ordered_json(nullptr)}};
     nlohmann::ordered_json mj;
     for (std::size_t m = 0; m < set->size(); ++m) mj[set->names[m]] = metric_statistics(column(static_cast<int>(m)));
     e["metrics"] = mj;
@@ -144,7 +148,8 @@ class ColumnSpill {
     while (got < bytes) {
       const ssize_t n = ::pread(fd_, reinterpret_cast<char*>(v.data()) + got, bytes - got, static_cast<off_t>(got));
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw io::OutputError(dir_, "cannot read back a temporary file of the statistics", n < 0 ? errno : EIO);
+      if (n <= 0)
+        throw io::OutputError(dir_, "cannot read back a temporary file of the statistics", n < 0 ? errno : EIO);
       got += static_cast<std::size_t>(n);
     }
     return v;
@@ -236,7 +241,6 @@ nlohmann::ordered_json summary_statistics_csv(const std::filesystem::path& path)
   return j;
 }
 
-
 nlohmann::ordered_json campaign_summary_json(const CampaignMeta& meta, std::size_t controller_count,
                                              const nlohmann::ordered_json& statistics) {
   using nlohmann::ordered_json;
@@ -269,17 +273,18 @@ nlohmann::ordered_json campaign_summary_json(const CampaignMeta& meta, std::size
   return j;
 }
 
-
 std::string statistics_table_text(const nlohmann::ordered_json& st) {
   std::string s;
-  auto num = [](const nlohmann::ordered_json& v) { return v.is_number() ? fmt::format("{:11.4g}", v.get<double>()) : fmt::format("{:>11}", "-"); };
+  auto num = [](const nlohmann::ordered_json& v) {
+    return v.is_number() ? fmt::format("{:11.4g}", v.get<double>()) : fmt::format("{:>11}", "-");
+  };
   if (st.value("samples", std::uint64_t{0}) == 0) return "no samples: no statistics\n";
   for (auto it = st["controllers"].begin(); it != st["controllers"].end(); ++it) {
     const auto& e = it.value();
     const auto completed = e["completed"].get<std::uint64_t>();
     const auto& cf = e["contact_valid_fraction"];
-    s += fmt::format("{}: {} runs, {} completed, {} failed, contact valid in {}\n", it.key(), e["runs"].get<std::uint64_t>(),
-                     completed, e["failures"].get<std::uint64_t>(),
+    s += fmt::format("{}: {} runs, {} completed, {} failed, contact valid in {}\n", it.key(),
+                     e["runs"].get<std::uint64_t>(), completed, e["failures"].get<std::uint64_t>(),
                      cf.is_number() ? fmt::format("{:.1f}%", 100.0 * cf.get<double>()) : std::string("-"));
     if (const auto& w = e["success"]["wilson95"]; w.is_array())
       s += fmt::format("  success (completed, contact valid): {:.1f}%, Wilson 95% interval [{:.1f}%, {:.1f}%]\n",

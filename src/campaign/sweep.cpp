@@ -91,7 +91,8 @@ nlohmann::ordered_json sweep_statistics_csv(const std::filesystem::path& samples
     for (std::size_t v = 0; v < nv; ++v) {  // in the file's order, the mildest first: the margin walks it
       Cell& cell = cells[v][k];
       const auto [lo, hi] = wilson_interval_95(cell.successes, cell.runs);
-      const double rate = cell.runs ? static_cast<double>(cell.successes) / static_cast<double>(cell.runs) : std::nan("");
+      const double rate =
+          cell.runs ? static_cast<double>(cell.successes) / static_cast<double>(cell.runs) : std::nan("");
       ordered_json e;
       e["value"] = sweep.values[v];
       e["runs"] = cell.runs;
@@ -113,8 +114,10 @@ nlohmann::ordered_json sweep_statistics_csv(const std::filesystem::path& samples
         holding = false;
         first_failing = {{"value", sweep.values[v]}, {"success_rate", num(rate)}, {"success_wilson95", {lo, hi}}};
       }
-      if (holding_lower && cell.runs > 0 && lo >= kMarginSuccess) margin_lower = sweep.values[v];
-      else holding_lower = false;
+      if (holding_lower && cell.runs > 0 && lo >= kMarginSuccess)
+        margin_lower = sweep.values[v];
+      else
+        holding_lower = false;
     }
     ordered_json c;
     c["per_value"] = per_value;
@@ -133,17 +136,18 @@ std::string margin_text(const nlohmann::ordered_json& c) {
   if (m.is_null())
     return fmt::format("none (fails at the first value, {:.4g} success)",
                        f["success_rate"].is_number() ? f["success_rate"].get<double>() : std::nan(""));
-  std::string s = fmt::format("{:g} ({:.1f}% [{:.1f}, {:.1f}])", m["value"].get<double>(),
-                              100 * m["success_rate"].get<double>(), 100 * m["success_wilson95"][0].get<double>(),
-                              100 * m["success_wilson95"][1].get<double>());
+  std::string s =
+      fmt::format("{:g} ({:.1f}% [{:.1f}, {:.1f}])", m["value"].get<double>(), 100 * m["success_rate"].get<double>(),
+                  100 * m["success_wilson95"][0].get<double>(), 100 * m["success_wilson95"][1].get<double>());
   s += f.is_null() ? ", holds at every value" : fmt::format(", first below at {:g}", f["value"].get<double>());
   return s;
 }
 
 std::string sweep_table_text(const nlohmann::ordered_json& sweep) {
-  std::string s = fmt::format("Sweep of {}: success (completed, contact valid) with Wilson 95% interval; p50 / p95 of "
-                              "max |e| over joints 1..4 (rad, completed runs)\n",
-                              sweep["key"].get<std::string>());
+  std::string s = fmt::format(
+      "Sweep of {}: success (completed, contact valid) with Wilson 95% interval; p50 / p95 of "
+      "max |e| over joints 1..4 (rad, completed runs)\n",
+      sweep["key"].get<std::string>());
   for (const auto& [name, c] : sweep["controllers"].items()) {
     s += fmt::format("{}:\n  {:>12} {:>9} {:>8} {:>17} {:>11} {:>11}\n", name, "value", "completed", "success",
                      "wilson95", "p50 max|e|", "p95 max|e|");
@@ -151,11 +155,14 @@ std::string sweep_table_text(const nlohmann::ordered_json& sweep) {
       double p50 = std::nan(""), p95 = std::nan("");
       for (int j = 0; j < 4; ++j) {
         const auto& m = e["metrics"][fmt::format("max_abs_error[{}]", j)];
-        if (m["p50"].is_number()) p50 = std::isnan(p50) ? m["p50"].get<double>() : std::max(p50, m["p50"].get<double>());
-        if (m["p95"].is_number()) p95 = std::isnan(p95) ? m["p95"].get<double>() : std::max(p95, m["p95"].get<double>());
+        if (m["p50"].is_number())
+          p50 = std::isnan(p50) ? m["p50"].get<double>() : std::max(p50, m["p50"].get<double>());
+        if (m["p95"].is_number())
+          p95 = std::isnan(p95) ? m["p95"].get<double>() : std::max(p95, m["p95"].get<double>());
       }
       const auto& w = e["success_wilson95"];
-      s += fmt::format("  {:>12.4g} {:>9} {:>7.1f}% [{:>6.1f}, {:>6.1f}] {:>11.4g} {:>11.4g}\n", e["value"].get<double>(),
+      s += fmt::format("  {:>12.4g} {:>9} {:>7.1f}% [{:>6.1f}, {:>6.1f}] {:>11.4g} {:>11.4g}\n",
+                       e["value"].get<double>(),
                        fmt::format("{}/{}", e["completed"].get<std::uint64_t>(), e["runs"].get<std::uint64_t>()),
                        e["success_rate"].is_number() ? 100 * e["success_rate"].get<double>() : std::nan(""),
                        100 * w[0].get<double>(), 100 * w[1].get<double>(), p50, p95);

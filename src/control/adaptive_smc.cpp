@@ -22,14 +22,14 @@ void describe(schema::Visitor& v, AdaptiveSmcParams& p) {
   v.numbers({"k_min", "rad/s^2", "the gain never falls below this"}, p.k_min.data(), 4, true, positive);
 }
 
-
 ControllerType adaptive_smc_controller_type() {
   ControllerType t;
   t.kind = "adaptive_smc";
   t.display_name = "adaptive-gain SMC";
   t.params_key = "adaptive_smc";
-  t.doc = "adaptive-gain SMC (Plestan et al. 2010): the SMC's surface and boundary layer, "
-          "dK/dt = K_bar |s| sign(|s| - epsilon)";
+  t.doc =
+      "adaptive-gain SMC (Plestan et al. 2010): the SMC's surface and boundary layer, "
+      "dK/dt = K_bar |s| sign(|s| - epsilon)";
   t.style = {{"#E69F00", "#F5C76A", "#8A5F00", "#C9A227"}, "dt (8,4,2,4)", 2.5};  // amber, dash-dot
   return make_controller_type_of<AdaptiveSmcParams, AdaptiveSmcController>(t, AdaptiveSmcParams{}, describe);
 }

@@ -22,7 +22,9 @@ ControllerType ctc_controller_type() {
   t.kind = "ctc";
   t.display_name = "CTC";
   t.params_key = "ctc";
-  t.doc = "computed-torque control on the nominal model, U = ddq_d - Kd de - Kp e - Ki int e (paper: Kp 1000, Kd 500, no Ki)";
+  t.doc =
+      "computed-torque control on the nominal model, U = ddq_d - Kd de - Kp e - Ki int e (paper: Kp 1000, Kd 500, no "
+      "Ki)";
   t.style = {{"#D55E00", "#E69F00", "#8C3A00", "#FF6F6F"}, "dt (12,5,2,5)", 2.0};  // orange, dash-dot
   return make_controller_type<CtcParams>(
       t, CtcParams{}, describe,

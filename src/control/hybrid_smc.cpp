@@ -20,8 +20,10 @@ std::vector<std::string> wnn_input_names() {
 // A pair out of order is reported on the key that was written (the max when both were).
 void check_order(schema::Visitor& v, const char* lo_key, double lo, const char* hi_key, double hi) {
   if (!(lo > hi)) return;
-  if (v.given(hi_key)) v.problem(hi_key, fmt::format("must be >= {} = {}, got {}", lo_key, lo, v.as_written(hi_key, hi)));
-  else v.problem(lo_key, fmt::format("must be <= {} = {}, got {}", hi_key, hi, v.as_written(lo_key, lo)));
+  if (v.given(hi_key))
+    v.problem(hi_key, fmt::format("must be >= {} = {}, got {}", lo_key, lo, v.as_written(hi_key, hi)));
+  else
+    v.problem(lo_key, fmt::format("must be <= {} = {}, got {}", hi_key, hi, v.as_written(lo_key, lo)));
 }
 }  // namespace
 
@@ -38,8 +40,9 @@ void describe(schema::Visitor& v, WnnParams& w) {
     WnnInput i{};
     if (wnn_input_from_string(x, i)) w.inputs.push_back(i);
   }
-  v.number_list({"input_scale", "", "each input is divided by its scale (one per input; give it whenever inputs changes)"},
-                w.input_scale, max_inputs, io::yaml::above(0.0));
+  v.number_list(
+      {"input_scale", "", "each input is divided by its scale (one per input; give it whenever inputs changes)"},
+      w.input_scale, max_inputs, io::yaml::above(0.0));
   if (v.reading() && v.problem_count() == before_inputs && w.input_scale.size() != w.inputs.size())
     v.problem(v.given("input_scale") ? "input_scale" : "inputs",
               fmt::format("need one scale per input ({} input{}, {} scale{}); give input_scale whenever inputs changes",
@@ -64,7 +67,8 @@ void describe(schema::Visitor& v, WnnParams& w) {
     for (std::size_t i = 0; i < w.grid_inputs.size(); ++i)
       for (std::size_t k = 0; k < i; ++k)
         if (w.grid_inputs[k] == w.grid_inputs[i])
-          v.problem(fmt::format("grid_inputs[{}]", i), fmt::format("must not repeat an index, got {}", w.grid_inputs[i]));
+          v.problem(fmt::format("grid_inputs[{}]", i),
+                    fmt::format("must not repeat an index, got {}", w.grid_inputs[i]));
 }
 
 namespace {
@@ -100,9 +104,11 @@ ControllerType smc_controller_type() {
   t.kind = "smc";
   t.display_name = "SMC";
   t.params_key = "smc";
-  t.doc = "classical sliding-mode control: the hybrid SMC's surface, gain and boundary layer, no observer or compensator";
+  t.doc =
+      "classical sliding-mode control: the hybrid SMC's surface, gain and boundary layer, no observer or compensator";
   t.style = {{"#009E73", "#7FCFB0", "#005A40", "#9ACD32"}, "dt (2,3)", 2.5};  // green, dotted
-  const std::string why = "not used by kind smc (the classical SMC has no WNN observer or compensator; use kind hybrid_smc)";
+  const std::string why =
+      "not used by kind smc (the classical SMC has no WNN observer or compensator; use kind hybrid_smc)";
   for (const char* key : {"observer", "compensator", "lambda_c", "lambda_e", "sigma", "dead_zone", "wnn"})
     t.unused_keys[key] = why;
   return make_controller_type<SmcParams>(

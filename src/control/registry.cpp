@@ -24,10 +24,13 @@ struct Registry {
   std::vector<const ControllerType*> order;
   void add(ControllerType t) {
     if (t.kind.empty() || t.params_key.empty() || !t.defaults.has_value() || !t.describe || !t.build)
-      throw std::invalid_argument(fmt::format("controller type '{}': kind, params_key, defaults, describe and build "
-                                              "are required", t.kind));
+      throw std::invalid_argument(
+          fmt::format("controller type '{}': kind, params_key, defaults, describe and build "
+                      "are required",
+                      t.kind));
     for (const auto* o : order)
-      if (o->kind == t.kind) throw std::invalid_argument(fmt::format("controller kind '{}' is already registered", t.kind));
+      if (o->kind == t.kind)
+        throw std::invalid_argument(fmt::format("controller kind '{}' is already registered", t.kind));
     if (t.display_name.empty()) t.display_name = t.kind;
     if (t.style.colors.empty()) t.style.colors = {"#CC79A7", "#7F7F7F", "#B8860B", "#6A3D9A"};
     if (!t.problems) t.problems = [](const std::any&, const std::string&) { return std::vector<std::string>{}; };

@@ -22,14 +22,14 @@ void describe(schema::Visitor& v, SuperTwistingParams& p) {
             p.k3.data(), 4, true, gain);
 }
 
-
 ControllerType super_twisting_controller_type() {
   ControllerType t;
   t.kind = "super_twisting";
   t.display_name = "super-twisting SMC";
   t.params_key = "super_twisting";
-  t.doc = "super-twisting SMC (Levant): the SMC's surface driven by u = -k1 |s|^(1/2) sign(s) + v, dv/dt = -k2 sign(s); "
-          "k1 = 1.5 sqrt(L), k2 = 1.1 L";
+  t.doc =
+      "super-twisting SMC (Levant): the SMC's surface driven by u = -k1 |s|^(1/2) sign(s) + v, dv/dt = -k2 sign(s); "
+      "k1 = 1.5 sqrt(L), k2 = 1.1 L";
   t.style = {{"#CC79A7", "#E8A6CF", "#7A3A63", "#B07AA1"}, "dt (6,3)", 2.5};  // purple, dashed
   return make_controller_type_of<SuperTwistingParams, SuperTwistingController>(t, SuperTwistingParams{}, describe);
 }

@@ -25,7 +25,7 @@ using fast_math::Block4;
 using fast_math::load4;
 
 BIPED_KERNEL void bank_outputs_body(const double* x, int inputs, int nets, int npad, int stride, const double* centre,
-                  const double* inv_d, double* gamma) {
+                                    const double* inv_d, double* gamma) {
   // Blocks of 4 padded nodes run over all networks (block b is network
   // b / per_net's); the table holds an even number of blocks (stride is a
   // multiple of 8), so pairs never run past it. A padding block after the
@@ -57,7 +57,8 @@ BIPED_KERNEL void bank_outputs_body(const double* x, int inputs, int nets, int n
 // x[p * 4 + l] = input p of network l: one 4-wide operation per input (in
 // the AVX2 build one register; GCC's SSE2 lowering of the 32-byte vector goes
 // through the stack).
-BIPED_KERNEL void scale_inputs_body(const double* signals, const WnnInput* in, const double* inv_scale, int inputs, double* x) {
+BIPED_KERNEL void scale_inputs_body(const double* signals, const WnnInput* in, const double* inv_scale, int inputs,
+                                    double* x) {
   static_assert(WaveletBank::kMaxNetworks == 4, "one Block4 per input");
   for (int p = 0; p < inputs; ++p) {
     Block4 v = load4(signals + static_cast<int>(in[p]) * WaveletBank::kMaxNetworks);

@@ -11,11 +11,16 @@ struct Name {
   WnnInput in;
   const char* name;
 };
-constexpr Name kNames[] = {{WnnInput::Error, "e"},           {WnnInput::ErrorRate, "de"},
-                           {WnnInput::Position, "q"},        {WnnInput::Velocity, "dq"},
-                           {WnnInput::RefPosition, "qd"},    {WnnInput::RefVelocity, "dqd"},
-                           {WnnInput::RefAcceleration, "ddqd"}, {WnnInput::Phase, "phase"},
-                           {WnnInput::AnklePosition, "q0"},  {WnnInput::AnkleVelocity, "dq0"}};
+constexpr Name kNames[] = {{WnnInput::Error, "e"},
+                           {WnnInput::ErrorRate, "de"},
+                           {WnnInput::Position, "q"},
+                           {WnnInput::Velocity, "dq"},
+                           {WnnInput::RefPosition, "qd"},
+                           {WnnInput::RefVelocity, "dqd"},
+                           {WnnInput::RefAcceleration, "ddqd"},
+                           {WnnInput::Phase, "phase"},
+                           {WnnInput::AnklePosition, "q0"},
+                           {WnnInput::AnkleVelocity, "dq0"}};
 }  // namespace
 
 const char* to_string(WnnInput in) {
@@ -40,8 +45,8 @@ std::vector<std::string> WnnParams::problems(const std::string& prefix) const {
   if (inputs.empty() || inputs.size() > kMaxInputs)
     out.push_back(fmt::format("{}inputs: need 1..{} inputs, got {}", prefix, kMaxInputs, inputs.size()));
   if (input_scale.size() != inputs.size())
-    out.push_back(fmt::format("{}input_scale: need one scale per input ({}), got {}", prefix, inputs.size(),
-                              input_scale.size()));
+    out.push_back(
+        fmt::format("{}input_scale: need one scale per input ({}), got {}", prefix, inputs.size(), input_scale.size()));
   for (std::size_t i = 0; i < input_scale.size(); ++i)
     if (!std::isfinite(input_scale[i]) || !(input_scale[i] > 0.0))
       out.push_back(fmt::format("{}input_scale[{}]: must be > 0, got {}", prefix, i, input_scale[i]));

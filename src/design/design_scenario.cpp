@@ -14,8 +14,8 @@
 namespace biped {
 
 namespace yaml = io::yaml;
-using yaml::at_least;
 using yaml::above;
+using yaml::at_least;
 
 namespace {
 
@@ -45,8 +45,8 @@ void describe(schema::Visitor& v, DesignSpec& d) {
   v.number({"speed_mps", "m/s", "walking speed (step length / step time); 0: free, the cost decides"}, d.speed_mps,
            at_least(0.0, 10.0));
   v.integer({"degree", "", "Bezier degree M of the four outputs (M + 1 coefficients each)"}, d.degree, 3, 8);
-  v.integer({"intervals", "", "Simpson intervals over the step; constraints at their ends and middles"}, d.intervals,
-            4, 400);
+  v.integer({"intervals", "", "Simpson intervals over the step; constraints at their ends and middles"}, d.intervals, 4,
+            400);
   v.section({"cost", "", "weights of the objective"}, [&](schema::Visitor& c) {
     c.number({"torque_sq", "", "int |u|^2 dt / step length (N^2 m s)"}, d.weight_torque_sq, at_least(0.0, 1e6));
     c.number({"peak_torque", "1/(N m)", "max |u_j| over the step"}, d.weight_peak_torque, at_least(0.0, 1e6));
@@ -57,7 +57,10 @@ void describe(schema::Visitor& v, DesignSpec& d) {
     c.number({"min_normal_force_N", "N", "stance foot's normal force at least this"}, d.min_normal_force_N,
              at_least(0.0, 1e5));
     c.number({"mu", "", "design friction coefficient: |F_x| <= mu F_y (below the walk's)"}, d.mu, above(0.0, 2.0));
-    c.number({"clearance_m", "m", "swing foot above clearance_m (4 s (1 - s))^2: the peak mid-step, flat at the ends so a foot landing moving down passes"}, d.clearance_m, at_least(0.0, 0.5));
+    c.number({"clearance_m", "m",
+              "swing foot above clearance_m (4 s (1 - s))^2: the peak mid-step, flat at the ends so a foot landing "
+              "moving down passes"},
+             d.clearance_m, at_least(0.0, 0.5));
     c.numbers({"torque_limit_Nm", "N m", "|u_j| limits, q1..q4 (one number: all four)"}, d.torque_limit_Nm.data(), 4,
               true, above(0.0, 1e5));
     c.numbers({"joint_lower_rad", "rad", "lower limits of q1..q4 along the orbit"}, d.joint_lower_rad.data(), 4, false,
@@ -77,13 +80,14 @@ void describe(schema::Visitor& v, DesignSpec& d) {
           c.problem("joint_upper_rad", fmt::format("q{}: upper {} must exceed lower {}", j + 1, d.joint_upper_rad[j],
                                                    d.joint_lower_rad[j]));
   });
-  v.section({"start", "", "the phase gait (docs/WALKING.md) fitted as the solver's start, at the step length"},
-            [&](schema::Visitor& s) {
-              s.number({"hip_height_m", "m", "hip height y_h"}, d.start.hip_height_m, above(0.0, 10.0));
-              s.number({"clearance_m", "m", "peak of the swing-foot parabola"}, d.start.clearance_m, at_least(0.0, 10.0));
-              s.number({"torso_angle_rad", "rad", "torso angle from the upward vertical"}, d.start.torso_angle_rad,
-                       yaml::between_open(-1.2, 1.2));
-            });
+  v.section(
+      {"start", "", "the phase gait (docs/WALKING.md) fitted as the solver's start, at the step length"},
+      [&](schema::Visitor& s) {
+        s.number({"hip_height_m", "m", "hip height y_h"}, d.start.hip_height_m, above(0.0, 10.0));
+        s.number({"clearance_m", "m", "peak of the swing-foot parabola"}, d.start.clearance_m, at_least(0.0, 10.0));
+        s.number({"torso_angle_rad", "rad", "torso angle from the upward vertical"}, d.start.torso_angle_rad,
+                 yaml::between_open(-1.2, 1.2));
+      });
   v.section({"solver", "", "IPOPT (L-BFGS Hessian, exact first derivatives)"}, [&](schema::Visitor& s) {
     s.integer({"max_iterations", "", "iteration limit"}, d.max_iterations, 1, 100000);
     s.number({"tolerance", "", "IPOPT's tol"}, d.tolerance, above(0.0, 1.0));
@@ -104,8 +108,9 @@ void describe_walk(schema::Visitor& w, DesignScenario& sc) {
 void describe(schema::Visitor& v, DesignScenario& sc) {
   v.text({"name", "", "names the design"}, sc.name);
   v.text({"description", "", "free text"}, sc.description);
-  v.section({"model", "", "the robot: `paper`, `rabbit`, `rabbit_book` or a map, as in every scenario"},
-            [&](schema::Visitor& m) { schema::describe(m, sc.spec.model); }, "base");
+  v.section(
+      {"model", "", "the robot: `paper`, `rabbit`, `rabbit_book` or a map, as in every scenario"},
+      [&](schema::Visitor& m) { schema::describe(m, sc.spec.model); }, "base");
   v.section({"design", "", "the gait design (docs/DESIGN.md)"}, [&](schema::Visitor& d) { describe(d, sc.spec); });
   v.controllers({"controllers", "", "walk.yaml's controllers (default: ctc, smc, hybrid_smc, super_twisting)"},
                 sc.controllers);
@@ -159,7 +164,8 @@ std::string design_schema_markdown() {
 WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r) {
   WalkScenario w;
   w.name = sc.name + "_walk";
-  w.description = fmt::format("the gait designed by biped design ({}), nominal robot, {} steps", sc.name, sc.walk_steps);
+  w.description =
+      fmt::format("the gait designed by biped design ({}), nominal robot, {} steps", sc.name, sc.walk_steps);
   w.model = sc.spec.model;
   w.reference = ReferenceKind::Bezier;
   w.bezier_gait = r.gait;

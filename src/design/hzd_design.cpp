@@ -33,8 +33,9 @@ std::vector<std::string> DesignSpec::problems(const std::string& pre) const {
   need(intervals >= 4 && intervals <= 400, "intervals", fmt::format("must be 4..400, got {}", intervals));
   need(std::isfinite(weight_torque_sq) && weight_torque_sq >= 0.0 && std::isfinite(weight_peak_torque) &&
            weight_peak_torque >= 0.0 && weight_torque_sq + weight_peak_torque > 0.0,
-       "cost", fmt::format("weights must be >= 0 and not both 0, got torque_sq = {}, peak_torque = {}",
-                           weight_torque_sq, weight_peak_torque));
+       "cost",
+       fmt::format("weights must be >= 0 and not both 0, got torque_sq = {}, peak_torque = {}", weight_torque_sq,
+                   weight_peak_torque));
   need(std::isfinite(mu) && mu > 0.0 && mu <= 2.0, "mu", fmt::format("must lie in (0, 2], got {}", mu));
   need(std::isfinite(min_normal_force_N) && min_normal_force_N >= 0.0, "min_normal_force_N",
        fmt::format("must be >= 0, got {}", min_normal_force_N));
@@ -47,15 +48,18 @@ std::vector<std::string> DesignSpec::problems(const std::string& pre) const {
   for (int j = 0; j < 4; ++j) {
     need(std::isfinite(torque_limit_Nm[j]) && torque_limit_Nm[j] > 0.0, "torque_limit_Nm",
          fmt::format("every entry must be > 0, got {} for q{}", torque_limit_Nm[j], j + 1));
-    need(std::isfinite(joint_lower_rad[j]) && std::isfinite(joint_upper_rad[j]) && joint_lower_rad[j] < joint_upper_rad[j],
-         "joint_upper_rad", fmt::format("must exceed joint_lower_rad, got [{}, {}] for q{}", joint_lower_rad[j],
-                                        joint_upper_rad[j], j + 1));
+    need(std::isfinite(joint_lower_rad[j]) && std::isfinite(joint_upper_rad[j]) &&
+             joint_lower_rad[j] < joint_upper_rad[j],
+         "joint_upper_rad",
+         fmt::format("must exceed joint_lower_rad, got [{}, {}] for q{}", joint_lower_rad[j], joint_upper_rad[j],
+                     j + 1));
   }
   need(max_iterations >= 1 && max_iterations <= 100000, "solver.max_iterations",
        fmt::format("must be 1..100000, got {}", max_iterations));
   need(std::isfinite(tolerance) && tolerance > 0.0 && tolerance <= 1.0, "solver.tolerance",
        fmt::format("must lie in (0, 1], got {}", tolerance));
-  need(std::isfinite(max_time_s) && max_time_s > 0.0, "solver.max_time_s", fmt::format("must be > 0, got {}", max_time_s));
+  need(std::isfinite(max_time_s) && max_time_s > 0.0, "solver.max_time_s",
+       fmt::format("must be > 0, got {}", max_time_s));
   need(print_level >= 0 && print_level <= 12, "solver.print_level", fmt::format("must be 0..12, got {}", print_level));
   for (const auto& s : start.problems(pre + "start.")) out.push_back(s);
   return out;
@@ -167,8 +171,8 @@ struct Problem {
   }
 
   // The worst violation of g at x on layout L (scaled by 1 + |bound|), its row's name.
-  static std::pair<double, std::string> worst(const Layout& L, const std::vector<double>& g, const std::vector<double>& lo,
-                                              const std::vector<double>& hi) {
+  static std::pair<double, std::string> worst(const Layout& L, const std::vector<double>& g,
+                                              const std::vector<double>& lo, const std::vector<double>& hi) {
     double w = 0.0;
     std::string where = "none";
     for (std::size_t r = 0; r < g.size(); ++r) {
@@ -183,7 +187,8 @@ struct Problem {
 // point depends on all of them through the coefficients and s_dot-).
 class Nlp final : public Ipopt::TNLP {
  public:
-  explicit Nlp(const Problem& p) : p_(p), grad_(static_cast<std::size_t>(p.n())), jac_(static_cast<std::size_t>(p.n() * p.m())) {}
+  explicit Nlp(const Problem& p)
+      : p_(p), grad_(static_cast<std::size_t>(p.n())), jac_(static_cast<std::size_t>(p.n() * p.m())) {}
   std::vector<double> solution;
   Ipopt::SolverReturn status = Ipopt::UNASSIGNED;
 
@@ -198,14 +203,16 @@ class Nlp final : public Ipopt::TNLP {
   }
   bool get_bounds_info(Ipopt::Index n, double* xl, double* xu, Ipopt::Index m, double* gl, double* gu) override {
     const double big = 1e19;  // IPOPT's infinity (nlp_upper_bound_inf)
-    for (int i = 0; i < n; ++i) xl[i] = p_.xlo[static_cast<std::size_t>(i)], xu[i] = p_.xhi[static_cast<std::size_t>(i)];
+    for (int i = 0; i < n; ++i)
+      xl[i] = p_.xlo[static_cast<std::size_t>(i)], xu[i] = p_.xhi[static_cast<std::size_t>(i)];
     for (int r = 0; r < m; ++r) {
       gl[r] = std::max(p_.glo[static_cast<std::size_t>(r)], -big);
       gu[r] = std::min(p_.ghi[static_cast<std::size_t>(r)], big);
     }
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool, double* x0, bool, double*, double*, Ipopt::Index, bool, double*) override {
+  bool get_starting_point(Ipopt::Index n, bool, double* x0, bool, double*, double*, Ipopt::Index, bool,
+                          double*) override {
     std::copy(p_.x0.begin(), p_.x0.begin() + n, x0);
     return true;
   }
@@ -359,7 +366,8 @@ bool DesignProblemProbe::eval(const std::vector<double>& x, double& f, std::vect
   return prob.values(x.data(), f, g.data());
 }
 
-bool DesignProblemProbe::jacobian(const std::vector<double>& x, std::vector<double>& grad, std::vector<double>& jac) const {
+bool DesignProblemProbe::jacobian(const std::vector<double>& x, std::vector<double>& grad,
+                                  std::vector<double>& jac) const {
   const Problem prob(spec);
   grad.assign(static_cast<std::size_t>(prob.n()), 0.0);
   jac.assign(static_cast<std::size_t>(prob.n() * prob.m()), 0.0);

@@ -122,10 +122,10 @@ template <class T>
 struct SurfacePoint {
   double s = 0.0;
   T q[5], d1[5];
-  T I, a0, g0;             // row 0: I s_ddot + a0 s_dot^2 + g0 = 0
-  T Ua[4], Ub[4];          // u = Ua s_dot^2 + Ub
-  T Fa[2], Fb[2];          // F = Fa s_dot^2 + Fb
-  T foot_y;                // swing-foot height
+  T I, a0, g0;     // row 0: I s_ddot + a0 s_dot^2 + g0 = 0
+  T Ua[4], Ub[4];  // u = Ua s_dot^2 + Ub
+  T Fa[2], Fb[2];  // F = Fa s_dot^2 + Fb
+  T foot_y;        // swing-foot height
   T dzeta_ds() const { return -(I * g0); }
 };
 

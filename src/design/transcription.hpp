@@ -20,14 +20,33 @@ using AD = Dual<kMaxUnknowns>;
 // Per sample point of the step, in this order; the peak-torque rows only with a
 // peak-torque weight (else the bound is fixed and they are left out).
 enum PointRow {
-  kNormal, kFrictionFwd, kFrictionBack, kPhaseRate, kInertia, kClearance,
-  kTorque0, kJoint0 = kTorque0 + 4, kPeakPlus0 = kJoint0 + 4, kPeakMinus0 = kPeakPlus0 + 4,
+  kNormal,
+  kFrictionFwd,
+  kFrictionBack,
+  kPhaseRate,
+  kInertia,
+  kClearance,
+  kTorque0,
+  kJoint0 = kTorque0 + 4,
+  kPeakPlus0 = kJoint0 + 4,
+  kPeakMinus0 = kPeakPlus0 + 4,
   kPointRowsPeak = kPeakMinus0 + 4
 };
 // Once per step.
 enum GlobalRow {
-  kFootHeight, kStepLength, kPeriodic, kDelta, kRateRatio, kPhaseSpan, kImpulseY, kImpulseFwd, kImpulseBack,
-  kOldFootLift, kLandingDown, kSpeed, kGlobalRows
+  kFootHeight,
+  kStepLength,
+  kPeriodic,
+  kDelta,
+  kRateRatio,
+  kPhaseSpan,
+  kImpulseY,
+  kImpulseFwd,
+  kImpulseBack,
+  kOldFootLift,
+  kLandingDown,
+  kSpeed,
+  kGlobalRows
 };
 
 struct Layout {
@@ -38,25 +57,29 @@ struct Layout {
   int w_index() const { return 5 + 4 * (M - 2); }
   int peak_index() const { return w_index() + 1; }
   int points() const { return 2 * N + 1; }  // the quadrature's: the intervals' ends and middles
-  int nodes() const { return 2 * N + 1; }    // the constraints': every quadrature point
+  int nodes() const { return 2 * N + 1; }   // the constraints': every quadrature point
   int m() const { return nodes() * rows() + kGlobalRows; }
 };
 
 inline std::string constraint_name(const Layout& L, int row) {
   static const char* point_names[6] = {"normal_force", "friction_forward", "friction_backward",
-                                       "phase_rate", "inertia", "swing_foot_clearance"};
+                                       "phase_rate",   "inertia",          "swing_foot_clearance"};
   static const char* global_names[kGlobalRows] = {
-      "landing_foot_height", "step_length", "periodic_orbit", "impact_momentum_ratio", "post_impact_phase_rate",
-      "phase_span", "impact_impulse_normal", "impact_friction_forward", "impact_friction_backward",
-      "old_stance_foot_lift", "landing_foot_descends", "speed"};
+      "landing_foot_height",      "step_length",          "periodic_orbit",        "impact_momentum_ratio",
+      "post_impact_phase_rate",   "phase_span",           "impact_impulse_normal", "impact_friction_forward",
+      "impact_friction_backward", "old_stance_foot_lift", "landing_foot_descends", "speed"};
   if (row >= L.nodes() * L.rows()) return global_names[row - L.nodes() * L.rows()];
   const int p = row / L.rows(), k = row % L.rows();
   const double s = static_cast<double>(p) / (2 * L.N);
   std::string what;
-  if (k < 6) what = point_names[k];
-  else if (k < kJoint0) what = fmt::format("torque_q{}", k - kTorque0 + 1);
-  else if (k < kPeakPlus0) what = fmt::format("joint_limit_q{}", k - kJoint0 + 1);
-  else what = fmt::format("peak_torque_q{}", (k - kPeakPlus0) % 4 + 1);
+  if (k < 6)
+    what = point_names[k];
+  else if (k < kJoint0)
+    what = fmt::format("torque_q{}", k - kTorque0 + 1);
+  else if (k < kPeakPlus0)
+    what = fmt::format("joint_limit_q{}", k - kJoint0 + 1);
+  else
+    what = fmt::format("peak_torque_q{}", (k - kPeakPlus0) % 4 + 1);
   return fmt::format("{} at s = {:.4f}", what, s);
 }
 
@@ -197,7 +220,8 @@ bool evaluate(const Robot& r, const Layout& L, const DesignSpec& sp, const Vec5&
       summary->min_normal_force_N = p == 0 ? fy : std::min(summary->min_normal_force_N, fy);
       summary->max_friction_ratio = std::max(p == 0 ? 0.0 : summary->max_friction_ratio, std::abs(fx) / fy);
       for (int j = 0; j < 4; ++j)
-        summary->peak_torque_Nm = std::max(p == 0 && j == 0 ? 0.0 : summary->peak_torque_Nm, std::abs(value_of(gp[kTorque0 + j])));
+        summary->peak_torque_Nm =
+            std::max(p == 0 && j == 0 ? 0.0 : summary->peak_torque_Nm, std::abs(value_of(gp[kTorque0 + j])));
     }
   }
   // Simpson over each interval: the step time int ds / s_dot, int |u|^2 dt = int |u|^2 / s_dot ds,

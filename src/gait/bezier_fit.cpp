@@ -15,7 +15,8 @@ Vec5 stance_leg_phase(const ModelParams& model) {
 }
 
 BezierGaitParams fit_bezier(const PhaseGait& gait, const Vec5& c, int degree, int samples) {
-  if (degree < 1 || degree > 20) throw std::invalid_argument(fmt::format("fit_bezier: degree must be 1..20, got {}", degree));
+  if (degree < 1 || degree > 20)
+    throw std::invalid_argument(fmt::format("fit_bezier: degree must be 1..20, got {}", degree));
   const int n = std::max(samples, degree + 2);
   Eigen::VectorXd theta(n);
   Eigen::MatrixXd Q(n, 4);

@@ -12,14 +12,16 @@ std::vector<std::string> BezierGaitParams::problems(const std::string& prefix) c
     if (!std::isfinite(phase_c[i]))
       out.push_back(fmt::format("{}phase.c: every entry must be finite, got c[{}] = {}", prefix, i, phase_c[i]));
   if (std::isfinite(phase_c[0]) && !(std::abs(phase_c[0]) > 1e-9))
-    out.push_back(fmt::format("{}phase.c: c[0] (the ankle q0's weight) must be nonzero, so theta = c . q and q1..q4 "
-                              "determine q0; got {}",
-                              prefix, phase_c[0]));
+    out.push_back(
+        fmt::format("{}phase.c: c[0] (the ankle q0's weight) must be nonzero, so theta = c . q and q1..q4 "
+                    "determine q0; got {}",
+                    prefix, phase_c[0]));
   if (!std::isfinite(theta_plus_rad) || !std::isfinite(theta_minus_rad) ||
       !(std::abs(theta_minus_rad - theta_plus_rad) > 1e-6))
-    out.push_back(fmt::format("{}phase: theta_minus_rad - theta_plus_rad must be finite and nonzero (|.| > 1e-6), got "
-                              "theta_plus_rad = {}, theta_minus_rad = {}",
-                              prefix, theta_plus_rad, theta_minus_rad));
+    out.push_back(
+        fmt::format("{}phase: theta_minus_rad - theta_plus_rad must be finite and nonzero (|.| > 1e-6), got "
+                    "theta_plus_rad = {}, theta_minus_rad = {}",
+                    prefix, theta_plus_rad, theta_minus_rad));
   const std::size_t n = coefficients[0].size();
   static const char* names[4] = {"q1", "q2", "q3", "q4"};
   for (int j = 0; j < 4; ++j) {
@@ -28,8 +30,9 @@ std::vector<std::string> BezierGaitParams::problems(const std::string& prefix) c
       out.push_back(fmt::format("{}coefficients.{}: needs 2..21 coefficients (degree 1..20), got {}", prefix, names[j],
                                 a.size()));
     else if (a.size() != n)
-      out.push_back(fmt::format("{}coefficients.{}: every joint needs the same number of coefficients ({} for q1), got {}",
-                                prefix, names[j], n, a.size()));
+      out.push_back(
+          fmt::format("{}coefficients.{}: every joint needs the same number of coefficients ({} for q1), got {}",
+                      prefix, names[j], n, a.size()));
     for (std::size_t k = 0; k < a.size(); ++k)
       if (!std::isfinite(a[k]) || std::abs(a[k]) > 10.0)
         out.push_back(fmt::format("{}coefficients.{}[{}]: must be finite with |alpha| <= 10 rad, got {}", prefix,

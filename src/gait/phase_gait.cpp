@@ -35,7 +35,8 @@ Pts points(const PhaseGaitParams& p, double tau) {
     return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t),
             -S + 2.0 * S * (s - sin(w * s) / w), y};
   }
-  return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t), -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
+  return {-S / 2.0 + S * t, p.hip_height_m + p.hip_bob_m * sin(std::numbers::pi * t),
+          -S + 2.0 * S * (t - sin(w * t) / w), 4.0 * h * t * (1.0 - t)};
 }
 
 }  // namespace
@@ -50,11 +51,11 @@ std::vector<std::string> PhaseGaitParams::problems(const std::string& prefix) co
   if (!std::isfinite(clearance_m) || clearance_m < 0.0)
     out.push_back(fmt::format("{}clearance_m: must be >= 0, got {}", prefix, clearance_m));
   if (!std::isfinite(hip_bob_m) || std::abs(hip_bob_m) >= 0.5 * hip_height_m)
-    out.push_back(fmt::format("{}hip_bob_m: must be finite with |hip_bob_m| < hip_height_m / 2, got {}", prefix,
-                              hip_bob_m));
+    out.push_back(
+        fmt::format("{}hip_bob_m: must be finite with |hip_bob_m| < hip_height_m / 2, got {}", prefix, hip_bob_m));
   if (!std::isfinite(double_support_fraction) || double_support_fraction < 0.0 || !(double_support_fraction < 0.5))
-    out.push_back(fmt::format("{}double_support_fraction: must lie in [0, 0.5), got {}", prefix,
-                              double_support_fraction));
+    out.push_back(
+        fmt::format("{}double_support_fraction: must lie in [0, 0.5), got {}", prefix, double_support_fraction));
   if (!std::isfinite(double_support_hip_speed_mps) || double_support_hip_speed_mps < 0.0 ||
       double_support_hip_speed_mps > 10.0)
     out.push_back(fmt::format("{}double_support_hip_speed_mps: must lie in [0, 10], got {}", prefix,
@@ -82,8 +83,9 @@ PhaseGait::PhaseGait(const PhaseGaitParams& p, const ModelParams& model) : p_(p)
         "invalid phase gait: {} with gait.double_support_fraction = {} (the gait is reachable without double support): "
         "lower gait.double_support_fraction",
         why, p_.double_support_fraction));
-  throw std::invalid_argument(fmt::format("invalid phase gait: {}; change gait.hip_height_m (= {}) or gait.step_length_m (= {})",
-                                          why, p_.hip_height_m, p_.step_length_m));
+  throw std::invalid_argument(
+      fmt::format("invalid phase gait: {}; change gait.hip_height_m (= {}) or gait.step_length_m (= {})", why,
+                  p_.hip_height_m, p_.step_length_m));
 }
 
 std::string PhaseGait::unreachable(const PhaseGaitParams& p) const {
@@ -98,8 +100,8 @@ std::string PhaseGait::unreachable(const PhaseGaitParams& p) const {
       const double r = legs[g].norm();
       const double c = detail::knee_cos(r, sh[g], th[g]);
       if (!(c < 1.0 - 1e-6) || !(c > -1.0 + 1e-6))
-        return fmt::format("the {} leg cannot span {:.4f} m at tau = {:.3f} (legs {} + {} m)", g == 0 ? "stance" : "swing",
-                           r, tau, sh[g], th[g]);
+        return fmt::format("the {} leg cannot span {:.4f} m at tau = {:.3f} (legs {} + {} m)",
+                           g == 0 ? "stance" : "swing", r, tau, sh[g], th[g]);
     }
   }
   return "";

@@ -20,11 +20,16 @@ bool is_control(char c) {
 std::string quote(std::string_view s) {
   std::string o = "\"";
   for (const char c : s) {
-    if (c == '"') o += "\\\"";
-    else if (c == '\\') o += "\\\\";
-    else if (c == '`' || c == '@' || (is_control(c) && c != '\0')) o += fmt::format("\\{:03o}", static_cast<unsigned char>(c));
-    else if (c == '\0') o += ' ';
-    else o += c;
+    if (c == '"')
+      o += "\\\"";
+    else if (c == '\\')
+      o += "\\\\";
+    else if (c == '`' || c == '@' || (is_control(c) && c != '\0'))
+      o += fmt::format("\\{:03o}", static_cast<unsigned char>(c));
+    else if (c == '\0')
+      o += ' ';
+    else
+      o += c;
   }
   return o + "\"";
 }

@@ -56,11 +56,16 @@ std::string display_path(const fs::path& p) {
   std::string o = "\"";
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') o += fmt::format("\\{}", ch);
-    else if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else if (c < 0x20 || c >= 0x7f) o += fmt::format("\\x{:02x}", c);
-    else o += ch;
+    if (c == '"' || c == '\\')
+      o += fmt::format("\\{}", ch);
+    else if (c == '\n')
+      o += "\\n";
+    else if (c == '\t')
+      o += "\\t";
+    else if (c < 0x20 || c >= 0x7f)
+      o += fmt::format("\\x{:02x}", c);
+    else
+      o += ch;
   }
   return o + "\"";
 }
@@ -108,7 +113,8 @@ void prepare_output_dir(const fs::path& dir) {
     for (fs::path p = dir.parent_path(); !p.empty(); p = p.parent_path()) {
       const auto ps = fs::status(p, ec);
       if (fs::exists(ps)) {
-        if (!fs::is_directory(ps)) throw OutputError(p, "is not a directory (in the output path " + display_path(dir) + ")");
+        if (!fs::is_directory(ps))
+          throw OutputError(p, "is not a directory (in the output path " + display_path(dir) + ")");
         break;
       }
       if (p == p.parent_path()) break;

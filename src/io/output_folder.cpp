@@ -16,9 +16,9 @@ namespace {
 
 struct KindInfo {
   FolderKind kind;
-  const char* name;     // the manifest's "kind"
-  const char* what;     // "a Monte Carlo campaign"
-  const char* resume;   // the command that continues an unfinished one ("" when none)
+  const char* name;    // the manifest's "kind"
+  const char* what;    // "a Monte Carlo campaign"
+  const char* resume;  // the command that continues an unfinished one ("" when none)
 };
 constexpr KindInfo kKinds[] = {
     {FolderKind::Run, "run", "a run's outputs", ""},
@@ -90,16 +90,21 @@ FolderOwner folder_owner(const fs::path& dir) {
   } else if (const auto resume = small_json(dir / "resume.json");
              resume && resume->is_object() && resume->contains("format") && (*resume)["format"].is_string()) {
     const std::string format = (*resume)["format"].get<std::string>();
-    if (format.rfind("biped mc resume", 0) == 0) o = {true, FolderKind::Campaign, "biped mc", ""};
-    else if (format.rfind("biped tune resume", 0) == 0) o = {true, FolderKind::Tune, "biped tune", ""};
+    if (format.rfind("biped mc resume", 0) == 0)
+      o = {true, FolderKind::Campaign, "biped mc", ""};
+    else if (format.rfind("biped tune resume", 0) == 0)
+      o = {true, FolderKind::Tune, "biped tune", ""};
   }
   if (!o.ours && present(dir / "benchmark.json")) o = {true, FolderKind::Compare, "biped compare", ""};
   if (!o.ours && present(dir / "summary.json")) {
     const auto summary = small_json(dir / "summary.json");
     const bool is_object = summary && summary->is_object();
-    if (is_object && summary->contains("tune")) o = {true, FolderKind::Tune, "biped tune", ""};
-    else if (is_object && summary->contains("campaign")) o = {true, FolderKind::Campaign, "", ""};
-    else o = {true, FolderKind::Run, "", ""};
+    if (is_object && summary->contains("tune"))
+      o = {true, FolderKind::Tune, "biped tune", ""};
+    else if (is_object && summary->contains("campaign"))
+      o = {true, FolderKind::Campaign, "", ""};
+    else
+      o = {true, FolderKind::Run, "", ""};
   }
   if (!o.ours && m.present) o = {true, FolderKind::Run, "", ""};
   if (o.ours) o.unfinished = unfinished_status(dir, o.kind);
@@ -114,7 +119,9 @@ void claim_output_dir(const fs::path& dir, FolderKind kind, const std::string& c
     throw FolderClaimError(fmt::format(
         "{} {}: holds {}{}; {} writes {} and does not remove another command's outputs: choose another {} folder",
         option, shown, o.description(),
-        o.unfinished.empty() || !*info(o.kind).resume ? "" : fmt::format(" (continue it with `{} {}`)", info(o.kind).resume, shown),
+        o.unfinished.empty() || !*info(o.kind).resume
+            ? ""
+            : fmt::format(" (continue it with `{} {}`)", info(o.kind).resume, shown),
         command, info(kind).what, option));
   if (o.ours && !o.unfinished.empty())
     throw FolderClaimError(fmt::format("{} {}: holds {}: continue it with `{} {}`, or choose another {} folder", option,

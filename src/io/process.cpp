@@ -61,9 +61,9 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   if (argv.empty()) throw std::runtime_error("run_process: no program");
   fs::path exe = find_executable(argv[0]);
   if (exe.empty())
-    throw std::runtime_error(fmt::format("{}: {}", display_path(argv[0]),
-                                         argv[0].find('/') == std::string::npos ? "not found on PATH"
-                                                                                : "not an executable file"));
+    throw std::runtime_error(
+        fmt::format("{}: {}", display_path(argv[0]),
+                    argv[0].find('/') == std::string::npos ? "not found on PATH" : "not an executable file"));
   // Absolute: the spawn changes to `cwd` before it executes the program.
   exe = fs::absolute(exe);
   Fds pipe_fds;
@@ -77,8 +77,10 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
     ~Guard() { posix_spawn_file_actions_destroy(f); }
   } guard{&fa};
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  if (opt.stdout_path.empty()) posix_spawn_file_actions_adddup2(&fa, pipe_fds.fd[1], 1);
-  else posix_spawn_file_actions_addopen(&fa, 1, opt.stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (opt.stdout_path.empty())
+    posix_spawn_file_actions_adddup2(&fa, pipe_fds.fd[1], 1);
+  else
+    posix_spawn_file_actions_addopen(&fa, 1, opt.stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, pipe_fds.fd[1], 2);
   if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
 
@@ -108,8 +110,10 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   while (::waitpid(pid, &st, 0) < 0) {
     if (errno != EINTR) return r;
   }
-  if (WIFEXITED(st)) r.exit_code = WEXITSTATUS(st);
-  else if (WIFSIGNALED(st)) r.exit_code = 128 + WTERMSIG(st);
+  if (WIFEXITED(st))
+    r.exit_code = WEXITSTATUS(st);
+  else if (WIFSIGNALED(st))
+    r.exit_code = 128 + WTERMSIG(st);
   return r;
 }
 

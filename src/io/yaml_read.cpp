@@ -102,7 +102,8 @@ std::string read_input_file(const std::filesystem::path& path) {
   const auto too_big = [&](std::uintmax_t size) {
     return fail(fmt::format("is {} bytes; an input file may have at most {} bytes (1 MiB)", size, kMaxInputFileBytes));
   };
-  if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputFileBytes) return too_big(static_cast<std::uintmax_t>(st.st_size));
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputFileBytes)
+    return too_big(static_cast<std::uintmax_t>(st.st_size));
   std::string text;
   char buf[65536];
   for (;;) {
@@ -125,8 +126,10 @@ std::string control_character_problem(const std::string& text, const std::string
     if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
       return fmt::format("{}:{}:{}: control character 0x{:02x} (YAML allows only tab, line feed and carriage return)",
                          source, line, column, c);
-    if (c == '\n') ++line, column = 1;
-    else ++column;
+    if (c == '\n')
+      ++line, column = 1;
+    else
+      ++column;
   }
   return "";
 }
@@ -150,8 +153,8 @@ YAML::Node parse_yaml_text(const std::string& text, const std::string& source) {
     throw ScenarioError(source, {source + ": " + yaml_depth_problem()});
   } catch (const YAML::Exception& e) {
     // yaml-cpp marks are 0-based; editors count from 1.
-    throw ScenarioError(source, {fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1,
-                                             e.mark.column + 1, e.msg)});
+    throw ScenarioError(
+        source, {fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg)});
   }
   if (const std::string p = yaml_bound_problem(doc); !p.empty()) throw ScenarioError(source, {source + ": " + p});
   return doc;
@@ -184,7 +187,8 @@ std::string number_text(double v) {
 }
 
 std::string integer_range_text(long long lo, long long hi) {
-  return hi == std::numeric_limits<int>::max() ? fmt::format("must be >= {}", lo) : fmt::format("must lie in {}..{}", lo, hi);
+  return hi == std::numeric_limits<int>::max() ? fmt::format("must be >= {}", lo)
+                                               : fmt::format("must lie in {}..{}", lo, hi);
 }
 
 void Problems::add_line(const std::string& line) {
@@ -201,8 +205,11 @@ std::string printable(const std::string& s) {
     if (out.size() >= 60) return out + "...";
     const auto c = static_cast<unsigned char>(s[i]);
     // The length of a valid UTF-8 sequence starting here (0: not one).
-    std::size_t n = c >= 0x20 && c < 0x7f ? 1 : c >= 0xc2 && c < 0xe0 ? 2 : c >= 0xe0 && c < 0xf0 ? 3
-                                                : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    std::size_t n = c >= 0x20 && c < 0x7f    ? 1
+                    : c >= 0xc2 && c < 0xe0  ? 2
+                    : c >= 0xe0 && c < 0xf0  ? 3
+                    : c >= 0xf0 && c <= 0xf4 ? 4
+                                             : 0;
     for (std::size_t k = 1; k < n; ++k)
       if (i + k >= s.size() || (static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) n = 0;
     if (n == 0) {
@@ -238,8 +245,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      const bool same =
+          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
       cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
     }
     std::swap(prev, cur);
@@ -352,7 +359,8 @@ void MapReader::finish(const std::map<std::string, std::string>& hint) const {
   for (const auto& key : order_) {
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
     const auto h = hint.find(key);
-    if (h != hint.end()) p_.add(sub(key), h->second);
+    if (h != hint.end())
+      p_.add(sub(key), h->second);
     else
       p_.add(sub(printable(key)),
              fmt::format("unknown key{}; known keys here: {}", suggestion(key, known_), list_of(known_)));
@@ -415,7 +423,8 @@ bool read_double(Problems& p, const YAML::Node& n, const std::string& path, doub
   double v = 0.0;
   if (!is_plain_scalar(n) || !parse_number(n.Scalar(), v)) {
     std::string extra;
-    if (n.IsScalar() && n.Tag() == "!" && parse_number(n.Scalar(), v)) extra = " (remove the quotes)";
+    if (n.IsScalar() && n.Tag() == "!" && parse_number(n.Scalar(), v))
+      extra = " (remove the quotes)";
     else if (n.IsScalar() && (n.Scalar() == "inf" || n.Scalar() == "-inf" || n.Scalar() == "infinity"))
       extra = " (write infinity as .inf)";
     else if (n.IsScalar() && (n.Scalar() == "nan" || n.Scalar() == "NaN"))
@@ -463,7 +472,8 @@ bool read_int(Problems& p, const YAML::Node& n, const std::string& path, long lo
     p.add(path, "must be an integer, got " + describe(n));
     return false;
   }
-  if (overflow) v = n.Scalar()[0] == '-' ? std::numeric_limits<long long>::min() : std::numeric_limits<long long>::max();
+  if (overflow)
+    v = n.Scalar()[0] == '-' ? std::numeric_limits<long long>::min() : std::numeric_limits<long long>::max();
   hi = std::min<long long>(hi, std::numeric_limits<int>::max());
   lo = std::max<long long>(lo, std::numeric_limits<int>::min());
   if (v < lo || v > hi) {

@@ -43,9 +43,9 @@ DoubleSupportDynamics double_support_dynamics_projected(const Model& m, const Ve
   const Dynamics d = m.dynamics(theta, dtheta);
   const Mat25 J = m.jacobian(Point::SwingFoot, theta);
   const Eigen::LLT<Mat5> H(d.H);
-  const Vec5 free = H.solve(tau_theta - d.B - d.G);                    // the unconstrained theta_dd
+  const Vec5 free = H.solve(tau_theta - d.B - d.G);  // the unconstrained theta_dd
   const Eigen::Matrix<double, 5, 2> HiJt = H.solve(J.transpose());
-  const Eigen::Matrix2d S = J * HiJt;                                   // J H^-1 J^T
+  const Eigen::Matrix2d S = J * HiJt;  // J H^-1 J^T
   DoubleSupportDynamics out;
   out.front_force = S.ldlt().solve(-m.jacobian_dot_times_velocity(Point::SwingFoot, theta, dtheta) - J * free);
   out.ddtheta = free + HiJt * out.front_force;
@@ -65,8 +65,10 @@ std::string DoubleSupportImpact::problem() const {
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : "; ") + s; };
   if (!front_normal_ok) add(fmt::format("front-foot impulse F_y = {:.4g} N s <= 0", front_impulse[1]));
   if (!front_friction_ok && front_normal_ok)
-    add(fmt::format("front-foot impulse |F_x|/F_y = {:.3f} > mu = {}", std::abs(front_impulse[0]) / front_impulse[1], mu));
-  if (!rear_normal_ok) add(fmt::format("rear-foot impulse F_y = {:.4g} N s < 0 (the ground would pull)", rear_impulse[1]));
+    add(fmt::format("front-foot impulse |F_x|/F_y = {:.3f} > mu = {}", std::abs(front_impulse[0]) / front_impulse[1],
+                    mu));
+  if (!rear_normal_ok)
+    add(fmt::format("rear-foot impulse F_y = {:.4g} N s < 0 (the ground would pull)", rear_impulse[1]));
   if (!rear_friction_ok && rear_normal_ok)
     add(fmt::format("rear-foot impulse |F_x| = {:.4g} N s > mu F_y = {:.4g} N s", std::abs(rear_impulse[0]),
                     mu * rear_impulse[1]));

@@ -77,7 +77,6 @@ void Model::dynamics(const Trig& t, const Vec5& dth, Dynamics& out) const {
   dynamics_with(k_, p_.gravity_mps2, t, dth, out);
 }
 
-
 void Model::dynamics_with(const Inertial& k, double g, const Trig& t, const Vec5& dth, Dynamics& out) {
   dynamics_kernel::fill_dynamics(k, g, dynamics_kernel::state_products<double>(t.s, t.c, dth), out);
 }
@@ -116,8 +115,7 @@ double Model::potential_energy(const Vec5& theta) const {
 
 Vec5 Model::point_coefficients(Point p) const {
   const auto& L = p_.link;
-  const double l0 = L[0].length_m, l1 = L[1].length_m, l2 = L[2].length_m, l3 = L[3].length_m,
-               l4 = L[4].length_m;
+  const double l0 = L[0].length_m, l1 = L[1].length_m, l2 = L[2].length_m, l3 = L[3].length_m, l4 = L[4].length_m;
   Vec5 c = Vec5::Zero();
   switch (p) {
     case Point::StanceFoot: break;
@@ -171,9 +169,7 @@ Vec2 Model::jdot_v_from(const Vec5& coef, const Trig& t, const Vec5& dth) {
   return {r[0], r[1]};
 }
 
-Vec2 Model::position(Point p, const Vec5& theta) const {
-  return position_from(point_coefficients(p), Trig::of(theta));
-}
+Vec2 Model::position(Point p, const Vec5& theta) const { return position_from(point_coefficients(p), Trig::of(theta)); }
 Mat25 Model::jacobian(Point p, const Vec5& theta) const {
   return jacobian_from(point_coefficients(p), Trig::of(theta));
 }

@@ -86,7 +86,8 @@ std::vector<std::string> ModelParams::problems(const std::string& prefix) const 
     check_positive(i, "inertia_kgm2", l.inertia_kgm2);
     check_positive(i, "length_m", l.length_m);
     if (!std::isfinite(l.com_m) || l.com_m < 0.0 || l.com_m > l.length_m)
-      out.push_back(fmt::format("{}link[{}].com_m: must lie in [0, length_m = {}], got {}", prefix, i, l.length_m, l.com_m));
+      out.push_back(
+          fmt::format("{}link[{}].com_m: must lie in [0, length_m = {}], got {}", prefix, i, l.length_m, l.com_m));
   }
   if (!std::isfinite(rotor.inertia_kgm2) || rotor.inertia_kgm2 < 0.0)
     out.push_back(fmt::format("{}rotor.inertia_kgm2: must be >= 0, got {}", prefix, rotor.inertia_kgm2));

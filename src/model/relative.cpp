@@ -6,10 +6,10 @@ namespace biped {
 const Mat5& T_matrix() {
   static const Mat5 T = [] {
     Mat5 m;
-    m << 1, 0, 0, 0, 0,   //
-        1, -1, 0, 0, 0,   //
-        0, 1, -1, 0, 0,   //
-        0, 0, 1, 1, 0,    //
+    m << 1, 0, 0, 0, 0,  //
+        1, -1, 0, 0, 0,  //
+        0, 1, -1, 0, 0,  //
+        0, 0, 1, 1, 0,   //
         0, 0, 0, 1, -1;
     return m;
   }();
@@ -43,7 +43,6 @@ const Mat54& E_matrix() {
   }();
   return E;
 }
-
 
 void to_relative(const Dynamics& abs, RelativeDynamics& out) {
   // A = S^T H (rows), then H_q = A S = (S^T A^T)^T; H_q is symmetric, so

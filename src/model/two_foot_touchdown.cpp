@@ -22,8 +22,10 @@ TwoFootTouchdown two_foot_touchdown(const Model& m, const Vec5& theta, const Vec
   TwoFootTouchdown t;
   t.both = double_support_impact(m, theta, dtheta_minus, mu, 0.0);
   t.lifts = impact_map(m, theta, dtheta_minus, mu);
-  if (t.both.valid()) t.outcome = TwoFootOutcome::BothDown;
-  else if (t.both.rear_impulse[1] < 0.0 && t.lifts.valid()) t.outcome = TwoFootOutcome::StanceLifts;
+  if (t.both.valid())
+    t.outcome = TwoFootOutcome::BothDown;
+  else if (t.both.rear_impulse[1] < 0.0 && t.lifts.valid())
+    t.outcome = TwoFootOutcome::StanceLifts;
   return t;
 }
 

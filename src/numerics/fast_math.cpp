@@ -34,9 +34,9 @@
 namespace biped {
 namespace {
 
+using fast_math::Block4;
 using fast_math::exp_kernel;
 using fast_math::sincos_kernel;
-using fast_math::Block4;
 
 BIPED_KERNEL void sincos_vector_body(const double* x, double* s, double* c, int n) {
   if (n == 5) {  // the five link angles (Trig::of): one 4-wide block and one scalar, no loop

@@ -72,8 +72,7 @@ Vec5 TruePlant::acceleration(const Vec5& q, const Vec5& dq, const Vec5& tau_q, d
   return solve_spd(r.H, tau_q - disturbance(t) - r.B - r.G);
 }
 
-Vec5 TruePlant::uncertainty(const Model& nominal, const Vec5& q, const Vec5& dq, const Vec5& tau_q,
-                            double t) const {
+Vec5 TruePlant::uncertainty(const Model& nominal, const Vec5& q, const Vec5& dq, const Vec5& tau_q, double t) const {
   const RelativeDynamics n = biped::relative_dynamics(nominal, q, dq);
   const Vec5 nominal_acc = solve_spd(n.H, tau_q - n.B - n.G);
   return acceleration(q, dq, tau_q, t) - nominal_acc;

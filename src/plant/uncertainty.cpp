@@ -16,8 +16,8 @@ UncertaintyLaw UncertaintyLaw::paper(double step_period_s) {
   u.torso_mass_amplitude = 0.2;
   u.torso_mass_period_s = step_period_s;
   const double c = std::numbers::pi / 2.0;  // cos x = sin(x + pi/2)
-  u.disturbance = {Sinusoid{0.4, 10.0, 0.0}, Sinusoid{0.1, 10.0, c}, Sinusoid{0.2, 10.0, 0.0},
-                   Sinusoid{0.2, 10.0, c}, Sinusoid{0.3, 10.0, 0.0}};
+  u.disturbance = {Sinusoid{0.4, 10.0, 0.0}, Sinusoid{0.1, 10.0, c}, Sinusoid{0.2, 10.0, 0.0}, Sinusoid{0.2, 10.0, c},
+                   Sinusoid{0.3, 10.0, 0.0}};
   return u;
 }
 
@@ -36,8 +36,8 @@ std::vector<std::string> UncertaintyLaw::problems(const std::string& prefix) con
                                 d.amplitude, d.omega_radps, d.phase_rad));
   }
   if (!std::isfinite(torso_mass_amplitude) || torso_mass_amplitude <= -1.0 || torso_mass_amplitude >= 1.0)
-    out.push_back(fmt::format("{}torso_mass_amplitude: must lie in (-1, 1) so the mass stays positive, got {}",
-                              prefix, torso_mass_amplitude));
+    out.push_back(fmt::format("{}torso_mass_amplitude: must lie in (-1, 1) so the mass stays positive, got {}", prefix,
+                              torso_mass_amplitude));
   if (!std::isfinite(torso_mass_period_s) || !(torso_mass_period_s > 0.0))
     out.push_back(fmt::format("{}torso_mass_period_s: must be > 0, got {}", prefix, torso_mass_period_s));
   return out;

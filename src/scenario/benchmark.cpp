@@ -55,8 +55,10 @@ std::string cell(double v, const char* spec) { return std::isfinite(v) ? fmt::fo
 
 std::string benchmark_markdown(const std::vector<BenchmarkRow>& rows) {
   std::string s =
-      "| scenario | controller | mode | status | max \\|e\\| (rad) | RMS e (rad) | final \\|e\\| (rad) | ISE (rad² s) | "
-      "ITAE (rad s²) | peak \\|u\\| (N m) | RMS Δu per step (N m) | work ∫\\|u q̇\\| (J) | stance contact | swing foot |\n"
+      "| scenario | controller | mode | status | max \\|e\\| (rad) | RMS e (rad) | final \\|e\\| (rad) | ISE (rad² s) "
+      "| "
+      "ITAE (rad s²) | peak \\|u\\| (N m) | RMS Δu per step (N m) | work ∫\\|u q̇\\| (J) | stance contact | swing foot "
+      "|\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   bool any_failed = false;
   for (const auto& r : rows) {
@@ -64,10 +66,11 @@ std::string benchmark_markdown(const std::vector<BenchmarkRow>& rows) {
     const std::string status = r.completed ? r.status : fmt::format("{} at t = {:.4g} s", r.status, r.end_time_s);
     const char* contact = !r.contact_valid ? "VIOLATED" : r.completed ? "valid" : "—";
     const char* swing = !r.swing_foot_clear ? "below ground" : r.completed ? "clear" : "—";
-    s += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.scenario, r.controller,
-                     r.mode, status, cell(r.max_error, "{:.3e}"), cell(r.rms_error, "{:.3e}"), cell(r.final_error, "{:.3e}"),
-                     cell(r.ise, "{:.3e}"), cell(r.itae, "{:.3e}"), cell(r.peak_torque, "{:.1f}"),
-                     cell(r.chattering, "{:.3f}"), cell(r.energy_J, "{:.2f}"), contact, swing);
+    s += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.scenario,
+                     r.controller, r.mode, status, cell(r.max_error, "{:.3e}"), cell(r.rms_error, "{:.3e}"),
+                     cell(r.final_error, "{:.3e}"), cell(r.ise, "{:.3e}"), cell(r.itae, "{:.3e}"),
+                     cell(r.peak_torque, "{:.1f}"), cell(r.chattering, "{:.3f}"), cell(r.energy_J, "{:.2f}"), contact,
+                     swing);
   }
   s += "\nPer-joint metrics are the worst joint (q1..q4); ISE, ITAE and the work are summed over the joints. "
        "RMS Δu per step is the chattering measure (the RMS change of the torque between integration steps).\n";
@@ -116,8 +119,10 @@ std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, c
     if (!(std::isfinite(r.chattering) && std::isfinite(r.max_error) && r.chattering > 0 && r.max_error > 0)) continue;
     const std::string at = fmt::format("{:.3g} {:.3g}", r.chattering, r.max_error);
     auto it = std::find_if(points.begin(), points.end(), [&](const auto& p) { return p.first == at; });
-    if (it == points.end()) points.emplace_back(at, r.label);
-    else it->second += ", " + r.label;
+    if (it == points.end())
+      points.emplace_back(at, r.label);
+    else
+      it->second += ", " + r.label;
   }
   std::string dat = "# chattering(N m) max_error(rad) label\n";
   for (const auto& [at, label] : points) dat += fmt::format("{} \"{}\"\n", at, label);

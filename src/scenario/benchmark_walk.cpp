@@ -73,16 +73,18 @@ std::string walk_benchmark_markdown(const std::vector<WalkBenchmarkRow>& rows) {
       "RMS y (rad) | peak \\|u\\| (N m) | RMS Δu per step (N m) | work ∫\\|u q̇\\| (J) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows)
-    s += fmt::format("| {} | {} | {} | {} | {} / {} | {:.3f} | {:.3f} | {:.1f} | {:.3f} | {} | {:.2f} | {} | {} | "
-                     "{} | {} | {} | {} |\n",
-                     r.scenario, r.controller, r.uncertainty, r.status, r.steps, r.steps_requested, r.distance_m,
-                     r.mean_speed_mps, r.min_normal_force_N, r.max_friction_ratio, r.contact_valid ? "valid" : "VIOLATED",
-                     r.max_energy_lost_J, cell(r.max_abs_y_rad, "{:.3e}"), cell(r.max_abs_y_late_rad, "{:.3e}"),
-                     cell(r.rms_y_rad, "{:.3e}"), cell(r.peak_torque_Nm, "{:.1f}"), cell(r.chattering_Nm, "{:.3f}"),
-                     cell(r.energy_J, "{:.1f}"));
+    s += fmt::format(
+        "| {} | {} | {} | {} | {} / {} | {:.3f} | {:.3f} | {:.1f} | {:.3f} | {} | {:.2f} | {} | {} | "
+        "{} | {} | {} | {} |\n",
+        r.scenario, r.controller, r.uncertainty, r.status, r.steps, r.steps_requested, r.distance_m, r.mean_speed_mps,
+        r.min_normal_force_N, r.max_friction_ratio, r.contact_valid ? "valid" : "VIOLATED", r.max_energy_lost_J,
+        cell(r.max_abs_y_rad, "{:.3e}"), cell(r.max_abs_y_late_rad, "{:.3e}"), cell(r.rms_y_rad, "{:.3e}"),
+        cell(r.peak_torque_Nm, "{:.1f}"), cell(r.chattering_Nm, "{:.3f}"), cell(r.energy_J, "{:.1f}"));
   s += "\nThe walk's numbers (steps walked / requested, distance, speed, contact, impact loss, max \\|y\\| over "
-       "phase τ > 0.25, after the impact transient) are those of `biped walk`'s summary.json; y = q1..q4 - h_d is the output error, and the tracking, "
-       "torque and work columns are summary.json's `tracking`, over every integration step of the walk, worst joint; Δu is the steps' own (not across impacts). "
+       "phase τ > 0.25, after the impact transient) are those of `biped walk`'s summary.json; y = q1..q4 - h_d is the "
+       "output error, and the tracking, "
+       "torque and work columns are summary.json's `tracking`, over every integration step of the walk, worst joint; "
+       "Δu is the steps' own (not across impacts). "
        "A walk that did not complete has no tracking columns here (—).\n";
   return s;
 }

@@ -22,7 +22,8 @@ void describe(Visitor& v, LinkParams& l) {
   v.number({"com_m", "m", "COM distance from the link's lower joint (the paper's d_i), in [0, length_m]"}, l.com_m,
            finite());
   if (v.reading() && std::isfinite(l.com_m) && (l.com_m < 0.0 || l.com_m > l.length_m))
-    v.problem("com_m", fmt::format("must lie in [0, length_m = {}], got {}", l.length_m, v.as_written("com_m", l.com_m)));
+    v.problem("com_m",
+              fmt::format("must lie in [0, length_m = {}], got {}", l.length_m, v.as_written("com_m", l.com_m)));
 }
 
 void describe(Visitor& v, ModelParams& m) {
@@ -66,7 +67,8 @@ void describe(Visitor& v, UncertaintyLaw& u) {
   std::string base = "paper";
   v.choice({"base", "", "the law the other keys modify; `uncertainty: none` is short for {base: none}", false}, base,
            {"paper", "none"});
-  if (v.reading() && v.given("base")) u = base == "none" ? UncertaintyLaw::none() : UncertaintyLaw::paper(u.torso_mass_period_s);
+  if (v.reading() && v.given("base"))
+    u = base == "none" ? UncertaintyLaw::none() : UncertaintyLaw::paper(u.torso_mass_period_s);
   v.numbers({"mass_factor", "", "true mass / nominal mass per link (one number: all five)"}, u.mass_factor.data(), 5,
             true, limits::mass_factor());
   v.numbers({"length_factor", "", "true length / nominal length per link (the COM scales with it)"},
@@ -120,8 +122,9 @@ void describe(Visitor& v, PhaseGaitParams& g) {
 }
 
 void describe(Visitor& v, BezierGaitParams& g) {
-  v.section({"phase", "", "the phase variable theta = c . q over the relative q0..q4, s = (theta - theta_plus) / "
-                          "(theta_minus - theta_plus)"},
+  v.section({"phase", "",
+             "the phase variable theta = c . q over the relative q0..q4, s = (theta - theta_plus) / "
+             "(theta_minus - theta_plus)"},
             [&](Visitor& p) {
               p.numbers({"c", "", "c0..c4 (c0 != 0: q1..q4 and theta fix the ankle q0)"}, g.phase_c.data(), 5, false,
                         at_least(-100.0, 100.0));
@@ -150,8 +153,8 @@ void describe(Visitor& v, BezierGaitParams& g) {
                 if (n < 2)
                   c.problem(names[j], fmt::format("needs 2..21 coefficients (degree 1..20), got {}", n));
                 else if (j > 0 && g.coefficients[0].size() >= 2 && n != g.coefficients[0].size())
-                  c.problem(names[j], fmt::format("needs as many coefficients as q1 ({}), got {}",
-                                                  g.coefficients[0].size(), n));
+                  c.problem(names[j],
+                            fmt::format("needs as many coefficients as q1 ({}), got {}", g.coefficients[0].size(), n));
               }
             });
 }
@@ -169,9 +172,10 @@ Range positive_or_none() {
 void describe(Visitor& v, SimOptions& s) {
   enumeration(v, {"mode", "", "continuous: the controller inside every RK4 stage; sampled: once per dt_s, held"},
               s.mode, {"continuous", "sampled"});
-  enumeration(v, {"integrator", "",
-                  "the scheme of the plant (and, continuous, of the controller's state): rk4, fixed step dt_s; "
-                  "cvode_bdf, SUNDIALS CVODE's error-controlled BDF, its own steps, sampled every dt_s"},
+  enumeration(v,
+              {"integrator", "",
+               "the scheme of the plant (and, continuous, of the controller's state): rk4, fixed step dt_s; "
+               "cvode_bdf, SUNDIALS CVODE's error-controlled BDF, its own steps, sampled every dt_s"},
               s.integrator, {to_string(Integrator::Rk4), to_string(Integrator::CvodeBdf)});
   v.number({"dt_s", "s", "RK4 step (continuous) or sample time (sampled); cvode_bdf: the output grid"}, s.dt_s,
            above(0.0));
@@ -179,13 +183,13 @@ void describe(Visitor& v, SimOptions& s) {
   const bool adaptive = s.integrator != Integrator::Rk4;
   v.number({"rtol", "", "cvode_bdf: relative tolerance of the local error (rk4: unused)", adaptive}, s.rtol,
            at_least(kMinRtol, kMaxRtol));
-  v.number({"atol", "state units",
-            "cvode_bdf: absolute tolerance of the local error, in rad, rad/s and the controller state's units",
-            adaptive},
-           s.atol, above(0.0, kMaxAtol));
-  v.integer({"max_steps", "", "cvode_bdf: accepted integrator steps per run at most (then status step_limit)",
-             adaptive},
-            s.max_steps, 1, kMaxAdaptiveSteps);
+  v.number(
+      {"atol", "state units",
+       "cvode_bdf: absolute tolerance of the local error, in rad, rad/s and the controller state's units", adaptive},
+      s.atol, above(0.0, kMaxAtol));
+  v.integer(
+      {"max_steps", "", "cvode_bdf: accepted integrator steps per run at most (then status step_limit)", adaptive},
+      s.max_steps, 1, kMaxAdaptiveSteps);
   v.number({"duration_s", "s", "simulated time, <= gait.period_s (default: gait.period_s)"}, s.duration_s, above(0.0));
   v.integer({"substeps", "", "plant RK4 steps per sample (sampled mode; 1 with cvode_bdf)"}, s.substeps, 1,
             kMaxSubsteps);
@@ -203,39 +207,43 @@ void describe(Visitor& v, SimOptions& s) {
   const Range torque = positive_or_none();
   v.numbers({"torque_limit", "N m", "actuator limits |u_l|, q1..q4; the applied torque is saturated"},
             s.torque_limit.data(), 4, true, torque);
-  v.section({"contact", "", "the pinned stance foot"},
-            [&](Visitor& c) {
-              c.number({"mu", "", "friction coefficient: valid while |F_x| <= mu F_y"}, s.contact.mu, above(0.0));
-              c.number({"swing_foot_tolerance_m", "m",
-                        "the swing foot may dip this far below the ground before a run reports it"},
-                       s.contact.swing_foot_tolerance_m, at_least(0.0, 1.0));
-            });
+  v.section({"contact", "", "the pinned stance foot"}, [&](Visitor& c) {
+    c.number({"mu", "", "friction coefficient: valid while |F_x| <= mu F_y"}, s.contact.mu, above(0.0));
+    c.number(
+        {"swing_foot_tolerance_m", "m", "the swing foot may dip this far below the ground before a run reports it"},
+        s.contact.swing_foot_tolerance_m, at_least(0.0, 1.0));
+  });
   v.flag({"stop_on_contact_violation", "", "end the run (status contact_lost) when the contact limits break"},
          s.stop_on_contact_violation);
 }
 
 void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed) {
-  v.numbers({"counts_per_rev", "1/rev", "encoder counts per revolution, q0..q4: q_m = delta round(q / delta), delta = "
-                                        "2 pi / counts (0 = exact)"},
+  v.numbers({"counts_per_rev", "1/rev",
+             "encoder counts per revolution, q0..q4: q_m = delta round(q / delta), delta = "
+             "2 pi / counts (0 = exact)"},
             s.counts_per_rev.data(), 5, true, at_least(0.0, 1e12));
-  v.numbers({"q_noise_std_rad", "rad", "standard deviation of the white noise on each measured q (one draw per sample)"},
-            s.q_noise_std_rad.data(), 5, true, at_least(0.0, 10.0));
+  v.numbers(
+      {"q_noise_std_rad", "rad", "standard deviation of the white noise on each measured q (one draw per sample)"},
+      s.q_noise_std_rad.data(), 5, true, at_least(0.0, 10.0));
   v.numbers({"dq_noise_std_radps", "rad/s", "standard deviation of the white noise on each measured dq"},
             s.dq_noise_std_radps.data(), 5, true, at_least(0.0, 1000.0));
-  enumeration(v, {"dq_source", "",
-                  "measured: dq from a velocity sensor (delayed, noisy); difference: the backward difference of the "
-                  "measured q through a first-order low-pass (dq_cutoff_hz)"},
+  enumeration(v,
+              {"dq_source", "",
+               "measured: dq from a velocity sensor (delayed, noisy); difference: the backward difference of the "
+               "measured q through a first-order low-pass (dq_cutoff_hz)"},
               s.dq_source, {to_string(VelocitySource::Measured), to_string(VelocitySource::Difference)});
   Range cutoff = above(0.0);
   cutoff.allow_inf = true;
   cutoff.note = " (.inf: the raw difference)";
   v.number({"dq_cutoff_hz", "Hz", "difference: cut-off f_c of y_k = y_k-1 + (1 - exp(-2 pi f_c h)) (dq_raw - y_k-1)"},
            s.dq_cutoff_hz, cutoff);
-  v.number({"delay_s", "s", "pure delay of every measured signal, a whole multiple of sim.dt_s (the sensors report "
-                            "the initial state before it)"},
+  v.number({"delay_s", "s",
+            "pure delay of every measured signal, a whole multiple of sim.dt_s (the sensors report "
+            "the initial state before it)"},
            s.delay_s, at_least(0.0, 1.0));
-  v.u64({"seed", "", "seed of every noise stream (sensing and actuation; a campaign sample derives its own from it, "
-                     "the campaign seed and the sample's index)"},
+  v.u64({"seed", "",
+         "seed of every noise stream (sensing and actuation; a campaign sample derives its own from it, "
+         "the campaign seed and the sample's index)"},
         seed);
 }
 
@@ -243,33 +251,38 @@ void describe(Visitor& v, ActuationOptions& a) {
   const Range rate = positive_or_none();
   v.numbers({"rate_limit_Nmps", "N m/s", "torque rate limit per joint q1..q4: |u_k - u_k-1| <= r dt_s"},
             a.rate_limit_Nmps.data(), 4, true, rate);
-  v.numbers({"time_constant_s", "s", "first-order motor T dtau/dt = u - tau per joint, solved exactly over the "
-                                     "sample (0 = ideal; cut-off 1 / (2 pi T))"},
+  v.numbers({"time_constant_s", "s",
+             "first-order motor T dtau/dt = u - tau per joint, solved exactly over the "
+             "sample (0 = ideal; cut-off 1 / (2 pi T))"},
             a.time_constant_s.data(), 4, true, at_least(0.0, 10.0));
   v.numbers({"coulomb_Nm", "N m", "Coulomb joint friction -F_c sign(dq) on q1..q4 (the plant's, any mode)"},
             a.coulomb_Nm.data(), 4, true, at_least(0.0, 1000.0));
   v.numbers({"viscous_Nms", "N m s/rad", "viscous joint friction -b dq on q1..q4 (the plant's, any mode)"},
             a.viscous_Nms.data(), 4, true, at_least(0.0, 1000.0));
-  v.numbers({"torque_noise_std_Nm", "N m", "standard deviation of the white noise added to each command (one draw "
-                                           "per sample)"},
+  v.numbers({"torque_noise_std_Nm", "N m",
+             "standard deviation of the white noise added to each command (one draw "
+             "per sample)"},
             a.torque_noise_std_Nm.data(), 4, true, at_least(0.0, 1000.0));
 }
 
 namespace {
 
 void describe(Visitor& v, Push& p, bool walking) {
-  v.number({"magnitude_N", "N", "|F| of the force pulse at the true torso's centre of mass (the controllers do not "
-                                "know it)"},
+  v.number({"magnitude_N", "N",
+            "|F| of the force pulse at the true torso's centre of mass (the controllers do not "
+            "know it)"},
            p.magnitude_N, at_least(0.0, 1e5));
   v.number({"angle_rad", "rad", "its direction F = |F| (cos a, sin a): 0 forward (+x), pi/2 up, pi backward"},
            p.angle_rad, finite());
   v.number({"start_s", "s", walking ? "start: plant time, or with step the time into that step" : "start (plant time)"},
            p.start_s, at_least(0.0, 1e4));
-  v.number({"duration_s", "s", "length of the pulse, > 0 (acts on the RK4 steps whose midpoint it covers: on the "
-                               "grid it delivers exactly |F| duration_s)"},
+  v.number({"duration_s", "s",
+            "length of the pulse, > 0 (acts on the RK4 steps whose midpoint it covers: on the "
+            "grid it delivers exactly |F| duration_s)"},
            p.duration_s, above(0.0, 10.0));
-  v.number({"impulse_Ns", "N s", "> 0: an impulse P instead of the pulse (magnitude_N 0): the true rates jump by "
-                                 "H^-1 J^T P at the sample nearest start_s"},
+  v.number({"impulse_Ns", "N s",
+            "> 0: an impulse P instead of the pulse (magnitude_N 0): the true rates jump by "
+            "H^-1 J^T P at the sample nearest start_s"},
            p.impulse_Ns, at_least(0.0, 1e4));
   if (!walking) return;
   v.integer({"step", "", "the step it happens in (0 = the first; -1: start_s is plant time)"}, p.step, -1,
@@ -295,8 +308,9 @@ void describe(Visitor& v, std::vector<Push>& pushes, bool walking) {
 
 void describe(Visitor& v, EnvironmentOptions& e) {
   describe(v, e.pushes, true);
-  v.number({"slope_rad", "rad", "ground slope, positive uphill (+x): touchdown on the inclined line, contact checked "
-                                "in its normal and tangent"},
+  v.number({"slope_rad", "rad",
+            "ground slope, positive uphill (+x): touchdown on the inclined line, contact checked "
+            "in its normal and tangent"},
            e.slope_rad, at_least(-0.3, 0.3));
   v.section({"step", "", "a step up or down of the ground"}, [&](Visitor& s) {
     s.number({"at_m", "m", "world x of its edge from the first stance foot (> 0 with a height)"}, e.step_at_m,
@@ -306,8 +320,9 @@ void describe(Visitor& v, EnvironmentOptions& e) {
   v.section({"terrain", "", "random height of every foothold"}, [&](Visitor& t) {
     t.number({"height_std_m", "m", "standard deviation of each landing spot's height (0 = flat)"},
              e.terrain_height_std_m, at_least(0.0, 0.1));
-    t.u64({"seed", "", "seed of the heights' stream (a campaign sample derives its own from it, the campaign seed "
-                       "and the sample's index)"},
+    t.u64({"seed", "",
+           "seed of the heights' stream (a campaign sample derives its own from it, the campaign seed "
+           "and the sample's index)"},
           e.terrain_seed);
   });
 }
@@ -338,15 +353,17 @@ void describe(Visitor& v, WalkOptions& o) {
   Range blend = at_least(0.0, 1.0);
   blend.text = "must be in [0, 1]";
   blend.note = " (0 = off)";
-  v.number({"post_impact_blend_tau", "", "blend the reference from the post-impact state back to the gait over this "
-                                         "much phase (0 = off)"},
+  v.number({"post_impact_blend_tau", "",
+            "blend the reference from the post-impact state back to the gait over this "
+            "much phase (0 = off)"},
            o.post_impact_blend_tau, blend);
   v.number({"double_support_pull_tol_Ns", "N s",
             "double support: the largest rear-foot touchdown impulse accepted outside the friction cone (0 = strict)"},
            o.double_support_pull_tol_Ns, at_least(0.0));
   const Range torque = positive_or_none();
-  v.numbers({"torque_limit", "N m", "actuator limits |u_l|, q1..q4, in single and double support; the applied torque "
-                                    "is saturated"},
+  v.numbers({"torque_limit", "N m",
+             "actuator limits |u_l|, q1..q4, in single and double support; the applied torque "
+             "is saturated"},
             o.torque_limit.data(), 4, true, torque);
 }
 
@@ -365,10 +382,12 @@ void describe(Visitor& v, Scenario& sc) {
     sc.uncertainty = UncertaintyLaw::paper(period);
     sc.sim.duration_s = period;
   }
-  v.section({"model", "", "the nominal robot (what the controllers know): `paper`, `rabbit`, `rabbit_book` or a map"},
-            [&](Visitor& m) { describe(m, sc.model); }, "base");
-  v.section({"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},
-            [&](Visitor& u) { describe(u, sc.uncertainty); }, "base");
+  v.section(
+      {"model", "", "the nominal robot (what the controllers know): `paper`, `rabbit`, `rabbit_book` or a map"},
+      [&](Visitor& m) { describe(m, sc.model); }, "base");
+  v.section(
+      {"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},
+      [&](Visitor& u) { describe(u, sc.uncertainty); }, "base");
   v.section({"initial", "", "offsets of the initial state from the reference's start"}, [&](Visitor& i) {
     i.numbers({"q_offset", "rad", "q(0) = q_d(0) + q_offset, q0..q4"}, sc.initial_q_offset.data(), 5, false, finite());
     i.numbers({"dq_offset", "rad/s", "dq(0) = dq_d(0) + dq_offset"}, sc.initial_dq_offset.data(), 5, false, finite());
@@ -383,7 +402,8 @@ void describe(Visitor& v, Scenario& sc) {
              "what the motors deliver: rate limit, bandwidth, joint friction, torque noise (docs/MODEL.md §7)",
              sc.sim.actuation.active()},
             [&](Visitor& a) { describe(a, sc.sim.actuation); });
-  v.section({"environment", "", "what the world does: pushes on the torso (docs/MODEL.md §7, Environment)", !sc.sim.pushes.empty()},
+  v.section({"environment", "", "what the world does: pushes on the torso (docs/MODEL.md §7, Environment)",
+             !sc.sim.pushes.empty()},
             [&](Visitor& e) { describe(e, sc.sim.pushes, false); });
   v.integer({"trials", "", "repetitions of the step, each controller keeping its adaptive state"}, sc.trials, 1,
             kMaxTrials);

@@ -76,7 +76,7 @@ struct Panel {
   std::string title, xlabel = "t [s]", ylabel;
   bool logy = false;
   double log_floor = kLogClamp;
-  std::string yrange;  // "[lo:hi]"; empty: autoscale
+  std::string yrange;              // "[lo:hi]"; empty: autoscale
   std::vector<std::string> setup;  // further gnuplot commands before the plot (fixed text or gq literals)
   // A panel after the first: its own key's placement, e.g. "bottom right" (empty:
   // none; the first panel's titled items are the figure's shared key).

@@ -35,7 +35,6 @@ namespace fs = std::filesystem;
 
 namespace figure_model {
 
-
 // ---------------------------------------------------------------- small helpers
 
 std::string trim(const std::string& s) {
@@ -61,7 +60,6 @@ std::string file_safe(const std::string& s) {
 
 // ---------------------------------------------------------------- CSV
 
-
 std::vector<std::string> split_commas(const std::string& line) {
   std::vector<std::string> f;
   std::size_t start = 0;
@@ -80,7 +78,8 @@ Table read_csv(const fs::path& p) {
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open ({})", display_path(p), std::strerror(errno)));
   Table t;
   std::string line;
-  if (!std::getline(in, line) || trim(line).empty()) throw std::runtime_error(display_path(p) + ": empty file (no header)");
+  if (!std::getline(in, line) || trim(line).empty())
+    throw std::runtime_error(display_path(p) + ": empty file (no header)");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   t.names = split_commas(line);
   for (auto& n : t.names) n = trim(n);
@@ -93,8 +92,8 @@ Table read_csv(const fs::path& p) {
     if (trim(line).empty()) continue;
     const auto f = split_commas(line);
     if (f.size() != t.names.size())
-      throw std::runtime_error(fmt::format("{}:{}: {} fields, the header has {} (truncated file?)", display_path(p), lineno,
-                                           f.size(), t.names.size()));
+      throw std::runtime_error(fmt::format("{}:{}: {} fields, the header has {} (truncated file?)", display_path(p),
+                                           lineno, f.size(), t.names.size()));
     for (std::size_t i = 0; i < f.size(); ++i) {
       const std::string v = trim(f[i]);
       char* end = nullptr;
@@ -109,8 +108,8 @@ Table read_csv(const fs::path& p) {
       const auto& tc = t.cols[static_cast<std::size_t>(ti)];
       const std::string& cell = f[static_cast<std::size_t>(ti)];
       if (!std::isfinite(tc.back()))
-        throw std::runtime_error(fmt::format("{}:{}: column 't' must be a finite number, got '{}'", display_path(p),
-                                             lineno, trim(cell)));
+        throw std::runtime_error(
+            fmt::format("{}:{}: column 't' must be a finite number, got '{}'", display_path(p), lineno, trim(cell)));
       if (tc.size() > 1 && tc.back() < tc[tc.size() - 2])
         throw std::runtime_error(fmt::format("{}:{}: column 't' goes back in time: {} after {}", display_path(p),
                                              lineno, trim(cell), tc[tc.size() - 2]));
@@ -120,8 +119,6 @@ Table read_csv(const fs::path& p) {
 }
 
 // ---------------------------------------------------------------- the run
-
-
 
 // The kind's display name and style come from the controller registry; a kind
 // it does not know (a summary.json from elsewhere) is drawn in a neutral style.
@@ -139,10 +136,7 @@ void style(Ctrl& c, int index_in_kind) {
   c.lw = st.line_width;
 }
 
-std::string style_of(const Ctrl& c) {
-  return fmt::format("lw {} {} lc rgb {}", c.lw, c.dash, gq(c.color));
-}
-
+std::string style_of(const Ctrl& c) { return fmt::format("lw {} {} lc rgb {}", c.lw, c.dash, gq(c.color)); }
 
 Run load_run(const fs::path& dir, const Warn& warn) {
   Run run;
@@ -150,7 +144,8 @@ Run load_run(const fs::path& dir, const Warn& warn) {
   const fs::path summary_path = dir / "summary.json";
   if (!fs::is_directory(dir)) throw std::runtime_error(fmt::format("{}: no such run directory", display_path(dir)));
   if (!fs::exists(summary_path))
-    throw std::runtime_error(fmt::format("{}: not found (is {} a finished run?)", display_path(summary_path), display_path(dir)));
+    throw std::runtime_error(
+        fmt::format("{}: not found (is {} a finished run?)", display_path(summary_path), display_path(dir)));
   nlohmann::json summary;
   {
     std::ifstream in(summary_path);
@@ -183,7 +178,8 @@ Run load_run(const fs::path& dir, const Warn& warn) {
       const YAML::Node sim = root["sim"];
       if (sim && sim["contact"] && sim["contact"]["mu"]) run.mu = sim["contact"]["mu"].as<double>();
     } catch (const YAML::Exception& e) {
-      warn(fmt::format("{}: {}; using Phi = {} and mu = {}", display_path(yaml_path), e.what(), kDefaultPhi, kDefaultMu));
+      warn(fmt::format("{}: {}; using Phi = {} and mu = {}", display_path(yaml_path), e.what(), kDefaultPhi,
+                       kDefaultMu));
     }
     // The nominal robot of the stick diagram (Fig. 4).
     try {
@@ -201,28 +197,34 @@ Run load_run(const fs::path& dir, const Warn& warn) {
     Ctrl c;
     c.name = name;
     c.kind = entry.is_object() && entry.contains("kind") && entry["kind"].is_string() ? entry["kind"].get<std::string>()
-                                                                                     : "unknown";
+                                                                                      : "unknown";
     c.status = entry.is_object() && entry.contains("status") && entry["status"].is_string()
                    ? entry["status"].get<std::string>()
                    : "";
     if (entry.is_object() && entry.contains("observer_correlation") && entry["observer_correlation"].is_array())
-      for (const auto& v : entry["observer_correlation"]) c.corr.push_back(v.is_number() ? v.get<double>() : std::nan(""));
-    if (auto it = phi_by_name.find(name); it != phi_by_name.end()) c.phi = it->second;
-    else if (i < phi_by_index.size() && std::isfinite(phi_by_index[i])) c.phi = phi_by_index[i];
+      for (const auto& v : entry["observer_correlation"])
+        c.corr.push_back(v.is_number() ? v.get<double>() : std::nan(""));
+    if (auto it = phi_by_name.find(name); it != phi_by_name.end())
+      c.phi = it->second;
+    else if (i < phi_by_index.size() && std::isfinite(phi_by_index[i]))
+      c.phi = phi_by_index[i];
     if (entry.is_object() && entry.contains("phi") && entry["phi"].is_number()) c.phi = entry["phi"].get<double>();
-    if (entry.is_object() && entry.contains("per_trial") && entry["per_trial"].is_array()) c.per_trial = entry["per_trial"];
+    if (entry.is_object() && entry.contains("per_trial") && entry["per_trial"].is_array())
+      c.per_trial = entry["per_trial"];
 
     const fs::path csv = dir / (name + ".csv");
     c.csv_rel = "../" + (name + ".csv");
     std::string problem;
     if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos) {
-      problem = fmt::format("{}: controller name {} is not a file name", display_path(summary_path), display_path(name));
+      problem =
+          fmt::format("{}: controller name {} is not a file name", display_path(summary_path), display_path(name));
     } else if (!fs::exists(csv)) {
       problem = fmt::format("{}: missing", display_path(csv));
     } else {
       try {
         c.table = read_csv(csv);
-        if (!c.table.has("t")) problem = display_path(csv) + ": no 't' column";
+        if (!c.table.has("t"))
+          problem = display_path(csv) + ": no 't' column";
         else if (c.table.rows() < 2)
           problem = fmt::format("{}: {} data row{} (need at least 2 to draw a line)", display_path(csv), c.table.rows(),
                                 c.table.rows() == 1 ? "" : "s");

@@ -92,8 +92,9 @@ std::string script_text(const Figure& f, const Run& run, const FigureOptions& op
   const double key_h = 0.034 * key_rows + 0.016;
   const double top = key_top - key_h - (panel_titles ? 0.065 : 0.025);
   const double vspace = panel_titles ? 0.15 : 0.11;
-  s += fmt::format("set multiplot layout {},{} title {} font \",16\" margins {:.3f},{:.3f},{:.3f},{:.3f} spacing {:.3f},{:.3f}\n",
-                   f.rows, f.cols, gq(f.title), left, right, bottom, top, hspace, vspace);
+  s += fmt::format(
+      "set multiplot layout {},{} title {} font \",16\" margins {:.3f},{:.3f},{:.3f},{:.3f} spacing {:.3f},{:.3f}\n",
+      f.rows, f.cols, gq(f.title), left, right, bottom, top, hspace, vspace);
   for (std::size_t i = 0; i < f.panels.size(); ++i) {
     const Panel& p = f.panels[i];
     out(fmt::format("# --- panel {}", i + 1));
@@ -109,16 +110,18 @@ std::string script_text(const Figure& f, const Run& run, const FigureOptions& op
       out(fmt::format("set yrange [{:g}:*]", p.log_floor));
     }
     if (i == 0)
-      out(fmt::format("set key at screen 0.5,{:.3f} center top horizontal maxcols {} reverse Left samplen 4 "
+      out(
+          fmt::format("set key at screen 0.5,{:.3f} center top horizontal maxcols {} reverse Left samplen 4 "
                       "spacing 1.1 width 1 box lc rgb \"#bbbbbb\" font \",12\"",
                       key_top, per_row));
     else if (!p.key.empty())
-      out(fmt::format("set key {} horizontal maxcols 2 samplen 3 spacing 1.0 box lc rgb \"#bbbbbb\" opaque font \",11\"",
-                      p.key));
+      out(fmt::format(
+          "set key {} horizontal maxcols 2 samplen 3 spacing 1.0 box lc rgb \"#bbbbbb\" opaque font \",11\"", p.key));
     else
       out("unset key");
     std::string plot = "plot \\\n";
-    for (std::size_t k = 0; k < p.items.size(); ++k) plot += "  " + p.items[k] + (k + 1 < p.items.size() ? ", \\\n" : "\n");
+    for (std::size_t k = 0; k < p.items.size(); ++k)
+      plot += "  " + p.items[k] + (k + 1 < p.items.size() ? ", \\\n" : "\n");
     s += plot;
   }
   out("unset multiplot");
@@ -195,8 +198,10 @@ std::vector<fs::path> render_figures(const fs::path& run_dir, const FigureOption
     for (const auto& e : exts) {
       const fs::path img = dir / (pl.name + e);
       std::error_code ec;
-      if (fs::exists(img) && fs::file_size(img, ec) > 0) images.push_back(img);
-      else missing.push_back(img.filename().string());
+      if (fs::exists(img) && fs::file_size(img, ec) > 0)
+        images.push_back(img);
+      else
+        missing.push_back(img.filename().string());
     }
     if (!r.ok() || !missing.empty()) {
       std::string msg = fmt::format("gnuplot failed on {} (exit status {})", display_path(pl.script), r.exit_code);

@@ -41,10 +41,14 @@ const char* to_string(FigureFormat f) {
 }
 
 bool figure_format_from_string(const std::string& s, FigureFormat& out) {
-  if (s == "png") out = FigureFormat::Png;
-  else if (s == "svg") out = FigureFormat::Svg;
-  else if (s == "both") out = FigureFormat::Both;
-  else return false;
+  if (s == "png")
+    out = FigureFormat::Png;
+  else if (s == "svg")
+    out = FigureFormat::Svg;
+  else if (s == "both")
+    out = FigureFormat::Both;
+  else
+    return false;
   return true;
 }
 
@@ -55,8 +59,7 @@ const char* const kJointName[5] = {"ankle", "stance knee", "stance hip", "swing 
 std::string data_item(const Ctrl& c, const std::string& using_expr, const std::string& style_str,
                       const std::string& title, const std::string& axes = "") {
   return fmt::format("{} skip 1 using {}{} with lines {} {}", gq(c.csv_rel), using_expr,
-                     axes.empty() ? "" : " axes " + axes, style_str,
-                     title.empty() ? "notitle" : "title " + gq(title));
+                     axes.empty() ? "" : " axes " + axes, style_str, title.empty() ? "notitle" : "title " + gq(title));
 }
 
 std::string col_expr(const Ctrl& c, const std::string& name) { return fmt::format("{}:{}", c.col("t"), c.col(name)); }
@@ -177,10 +180,11 @@ std::vector<Figure> build_figures(const Run& run) {
         Panel p;
         p.title = joint_title(l, "q");
         p.ylabel = fmt::format("q_{} [rad]", l);
-        for (const Ctrl* c : cs) p.items.push_back(data_item(*c, col_expr(*c, fmt::format("q{}", l)), style_of(*c), c->label));
+        for (const Ctrl* c : cs)
+          p.items.push_back(data_item(*c, col_expr(*c, fmt::format("q{}", l)), style_of(*c), c->label));
         if (ref)
-          p.items.push_back(data_item(*ref, col_expr(*ref, fmt::format("qd{}", l)),
-                                      "lw 1.5 dt (8,5) lc rgb \"black\"", "reference q_d"));
+          p.items.push_back(data_item(*ref, col_expr(*ref, fmt::format("qd{}", l)), "lw 1.5 dt (8,5) lc rgb \"black\"",
+                                      "reference q_d"));
         f.panels.push_back(std::move(p));
       }
       figs.push_back(std::move(f));
@@ -215,8 +219,8 @@ std::vector<Figure> build_figures(const Run& run) {
                                       "paper Fig. 6"));
     n = 0;
     for (const Ctrl* c : with_cols(run, run.of_kind("ctc"), {"e1", "e2", "e3", "e4"}))
-      figs.push_back(
-          abs_error_figure(*c, n++ ? "fig7_abs_error_ctc_" + file_safe(c->name) : "fig7_abs_error_ctc", "paper Fig. 7"));
+      figs.push_back(abs_error_figure(*c, n++ ? "fig7_abs_error_ctc_" + file_safe(c->name) : "fig7_abs_error_ctc",
+                                      "paper Fig. 7"));
   }
 
   // errors_all: per joint, every controller.
@@ -261,7 +265,8 @@ std::vector<Figure> build_figures(const Run& run) {
         Panel p;
         p.title = joint_title(l, "u");
         p.ylabel = fmt::format("u_{} [N m]", l);
-        for (const Ctrl* c : cs) p.items.push_back(data_item(*c, col_expr(*c, fmt::format("u{}", l)), style_of(*c), c->label));
+        for (const Ctrl* c : cs)
+          p.items.push_back(data_item(*c, col_expr(*c, fmt::format("u{}", l)), style_of(*c), c->label));
         f.panels.push_back(std::move(p));
       }
       figs.push_back(std::move(f));
@@ -278,8 +283,9 @@ std::vector<Figure> build_figures(const Run& run) {
       f.name = "sliding";
       bool same_phi = true;
       for (const Ctrl* c : cs) same_phi = same_phi && c->phi == cs.front()->phi;
-      f.title = same_phi ? fmt::format("Sliding variables s_l and the boundary layer |s| < Φ = {:g} rad/s", cs.front()->phi)
-                         : std::string("Sliding variables s_l and each controller's boundary layer |s| < Φ");
+      f.title = same_phi
+                    ? fmt::format("Sliding variables s_l and the boundary layer |s| < Φ = {:g} rad/s", cs.front()->phi)
+                    : std::string("Sliding variables s_l and each controller's boundary layer |s| < Φ");
       f.what = "s1..s4 of the SMC-family controllers with the boundary layer ±Phi";
       f.rows = f.cols = 2;
       set_xrange(f, cs);
@@ -294,7 +300,8 @@ std::vector<Figure> build_figures(const Run& run) {
             if (std::isfinite(v)) smax = std::max(smax, std::abs(v));
         }
         p.yrange = fmt::format("[{:.6g}:{:.6g}]", -1.2 * smax, 1.2 * smax);
-        for (const Ctrl* c : cs) p.items.push_back(data_item(*c, col_expr(*c, fmt::format("s{}", l)), style_of(*c), c->label));
+        for (const Ctrl* c : cs)
+          p.items.push_back(data_item(*c, col_expr(*c, fmt::format("s{}", l)), style_of(*c), c->label));
         if (same_phi) {
           const double phi = cs.front()->phi;
           p.items.push_back(fmt::format("{:.17g} with lines lw 1.5 dt (8,5) lc rgb \"black\" title {}", phi,
@@ -302,8 +309,10 @@ std::vector<Figure> build_figures(const Run& run) {
           p.items.push_back(fmt::format("{:.17g} with lines lw 1.5 dt (8,5) lc rgb \"black\" notitle", -phi));
         } else {
           for (const Ctrl* c : cs) {
-            p.items.push_back(fmt::format("{:.17g} with lines lw 1.2 dt (8,5) lc rgb {} notitle", c->phi, gq(c->color)));
-            p.items.push_back(fmt::format("{:.17g} with lines lw 1.2 dt (8,5) lc rgb {} notitle", -c->phi, gq(c->color)));
+            p.items.push_back(
+                fmt::format("{:.17g} with lines lw 1.2 dt (8,5) lc rgb {} notitle", c->phi, gq(c->color)));
+            p.items.push_back(
+                fmt::format("{:.17g} with lines lw 1.2 dt (8,5) lc rgb {} notitle", -c->phi, gq(c->color)));
           }
           p.items.push_back(key_only("lw 1.2 dt (8,5) lc rgb \"black\"", "±Φ (dashed, controller colour)"));
         }
@@ -343,9 +352,9 @@ std::vector<Figure> build_figures(const Run& run) {
         if (exp10 != 0) p.title += fmt::format(", estimate ×10^{{{}}}", exp10);
         p.ylabel = fmt::format("Υ_{} [rad/s^2]", l);
         p.items.push_back(data_item(*c, col_expr(*c, fmt::format("ups{}", l)), "lw 2 lc rgb \"black\"", "true Υ_l"));
-        p.items.push_back(data_item(*c, fmt::format("{}:(1e{}*${})", c->col("t"), exp10, c->col(fmt::format("ups_hat{}", l))),
-                                    fmt::format("lw 2.5 lc rgb {}", gq(c->color)),
-                                    "WNN estimate Υ̂_l (scaled)"));
+        p.items.push_back(
+            data_item(*c, fmt::format("{}:(1e{}*${})", c->col("t"), exp10, c->col(fmt::format("ups_hat{}", l))),
+                      fmt::format("lw 2.5 lc rgb {}", gq(c->color)), "WNN estimate Υ̂_l (scaled)"));
         f.panels.push_back(std::move(p));
       }
       figs.push_back(std::move(f));
@@ -372,8 +381,10 @@ std::vector<Figure> build_figures(const Run& run) {
         py.items.push_back(data_item(*c, col_expr(*c, "grf_y"), style_of(*c), c->label));
         px.items.push_back(data_item(*c, col_expr(*c, "grf_x"), style_of(*c), c->label));
         const std::string cone = fmt::format("lw 1.2 dt (8,5) lc rgb {}", gq(c->color));
-        px.items.push_back(data_item(*c, fmt::format("{}:({:.17g}*${})", c->col("t"), run.mu, c->col("grf_y")), cone, ""));
-        px.items.push_back(data_item(*c, fmt::format("{}:({:.17g}*${})", c->col("t"), -run.mu, c->col("grf_y")), cone, ""));
+        px.items.push_back(
+            data_item(*c, fmt::format("{}:({:.17g}*${})", c->col("t"), run.mu, c->col("grf_y")), cone, ""));
+        px.items.push_back(
+            data_item(*c, fmt::format("{}:({:.17g}*${})", c->col("t"), -run.mu, c->col("grf_y")), cone, ""));
       }
       py.items.push_back("0 with lines lw 1 lc rgb \"#888888\" notitle");
       py.items.push_back(key_only("lw 1.2 dt (8,5) lc rgb \"black\"", "±μ F_y (cone, lower panel)"));

@@ -231,7 +231,8 @@ std::optional<Figure> stick_diagram(const Run& run) {
   c.title = "swing-foot path, height magnified";
   c.xlabel = "swing-foot x [m]";
   c.ylabel = "swing-foot y [m]";
-  c.setup = {"set size noratio", "set xtics autofreq", fmt::format("set xrange [{:.6g}:{:.6g}]", xmin - 0.05, xmax + 0.05)};
+  c.setup = {"set size noratio", "set xtics autofreq",
+             fmt::format("set xrange [{:.6g}:{:.6g}]", xmin - 0.05, xmax + 0.05)};
   c.items.push_back(fmt::format("0 with lines lw 2.5 lc rgb {} notitle", gq("#555555")));
   c.items.push_back(dat_item(file, 1, "2:3", "lines dt 2 lw 1.8 lc rgb \"#D55E00\"", ""));
   c.items.push_back(dat_item(file, 0, "12:13", "points pt 7 ps 1.2 lc rgb \"#D55E00\"", "swing foot at the instants"));

@@ -19,12 +19,14 @@ const std::vector<ColumnDoc>& trajectory_columns() {
   static const std::vector<ColumnDoc> cols = [] {
     std::vector<ColumnDoc> c;
     c.push_back({"t", "s", "time"});
-    for (int i = 0; i < 5; ++i) c.push_back({fmt::format("q{}", i), "rad", "relative joint angle (q0: ankle, unactuated)"});
+    for (int i = 0; i < 5; ++i)
+      c.push_back({fmt::format("q{}", i), "rad", "relative joint angle (q0: ankle, unactuated)"});
     for (int i = 0; i < 5; ++i) c.push_back({fmt::format("dq{}", i), "rad/s", "relative joint velocity"});
     for (int i = 0; i < 5; ++i) c.push_back({fmt::format("qd{}", i), "rad", "reference angle"});
     for (int i = 0; i < 5; ++i) c.push_back({fmt::format("dqd{}", i), "rad/s", "reference velocity"});
     for (int l = 1; l <= 4; ++l) c.push_back({fmt::format("e{}", l), "rad", "tracking error q - q_d"});
-    for (int l = 1; l <= 4; ++l) c.push_back({fmt::format("u{}", l), "N m", "applied joint torque (after any torque limit)"});
+    for (int l = 1; l <= 4; ++l)
+      c.push_back({fmt::format("u{}", l), "N m", "applied joint torque (after any torque limit)"});
     for (int l = 1; l <= 4; ++l) c.push_back({fmt::format("s{}", l), "rad/s", "sliding variable (0 for CTC)"});
     for (int l = 1; l <= 4; ++l) c.push_back({fmt::format("ups_hat{}", l), "rad/s^2", "WNN estimate of Upsilon"});
     for (int i = 0; i < 5; ++i) c.push_back({fmt::format("ups{}", i), "rad/s^2", "true uncertainty Upsilon"});
@@ -86,13 +88,15 @@ std::string compiler_text() {
 }  // namespace
 
 nlohmann::ordered_json build_info() {
-  return {{"version", BIPED_VERSION},       {"git_revision", BIPED_GIT_REVISION}, {"build_type", BIPED_BUILD_TYPE},
-          {"compiler", compiler_text()}, {"vector_path", vector_path()},
+  return {{"version", BIPED_VERSION},
+          {"git_revision", BIPED_GIT_REVISION},
+          {"build_type", BIPED_BUILD_TYPE},
+          {"compiler", compiler_text()},
+          {"vector_path", vector_path()},
           // Robots per step where a campaign or a tuning can take them several at a
           // time (sim/batch.hpp): batch_width(), 1 under BIPED_BATCH=off or without the lanes' build.
           {"lanes", batch_enabled() ? batch_width() : 1}};
 }
-
 
 void add_run_metrics_json(nlohmann::ordered_json& j, const RunMetrics& m, bool has_observer) {
   j["max_abs_error"] = to_json_vector(m.max_abs_error);
@@ -115,8 +119,8 @@ void add_run_metrics_json(nlohmann::ordered_json& j, const RunMetrics& m, bool h
                   {"max_friction_ratio", finite_or_null(m.max_friction_ratio)},
                   {"time_normal_violated_s", finite_or_null(m.time_normal_violated)},
                   {"time_friction_violated_s", finite_or_null(m.time_friction_violated)},
-                  {"first_violation_t_s", m.contact_valid ? nlohmann::ordered_json(nullptr)
-                                                          : finite_or_null(m.first_contact_violation_t)}};
+                  {"first_violation_t_s",
+                   m.contact_valid ? nlohmann::ordered_json(nullptr) : finite_or_null(m.first_contact_violation_t)}};
   j["time_saturated_s"] = to_json_vector(m.time_saturated);
   j["min_swing_foot_height_m"] = finite_or_null(m.min_swing_foot_height);
   j["swing_foot_clear"] = m.swing_foot_clear;
@@ -199,9 +203,10 @@ std::string swing_foot_text(const RunMetrics& m, double tolerance_m) {
   if (m.swing_foot_clear)
     return fmt::format("swing foot: clear of the ground (lowest point {:+.2f} mm, tolerance {:g} mm)",
                        1e3 * m.min_swing_foot_height, 1e3 * tolerance_m);
-  return fmt::format("swing foot: BELOW THE GROUND by {:.2f} mm at its lowest (more than the {:g} mm tolerance: "
-                     "the foot would strike the ground during single support)",
-                     -1e3 * m.min_swing_foot_height, 1e3 * tolerance_m);
+  return fmt::format(
+      "swing foot: BELOW THE GROUND by {:.2f} mm at its lowest (more than the {:g} mm tolerance: "
+      "the foot would strike the ground during single support)",
+      -1e3 * m.min_swing_foot_height, 1e3 * tolerance_m);
 }
 
 std::string table2_row(const std::string& name, const double* max_abs_error, const std::string& status) {

@@ -60,8 +60,10 @@ void add_exception_lines(Problems& p, const std::string& what, const std::string
     line = line.substr(b);
     if (line == header + ":") continue;
     if (line.rfind(header + ": ", 0) == 0) line = line.substr(header.size() + 2);
-    if (line.rfind(path + ".", 0) == 0 || line.rfind(path + ":", 0) == 0) p.add_line(line);
-    else p.add(path, line);
+    if (line.rfind(path + ".", 0) == 0 || line.rfind(path + ":", 0) == 0)
+      p.add_line(line);
+    else
+      p.add(path, line);
   }
 }
 
@@ -153,8 +155,9 @@ void cross_checks(Problems& p, const Scenario& sc, const YAML::Node& root, bool 
   const double period = sc.gait.period_s;
   if (times_ok && gait_ok && s.duration_s > period) {
     p.add("sim.duration_s",
-          fmt::format("must be <= gait.period_s = {} s (the reference covers one step), got {}", period,
-                      keys.duration && keys.duration->IsScalar() ? written(*keys.duration) : fmt::format("{}", s.duration_s)));
+          fmt::format(
+              "must be <= gait.period_s = {} s (the reference covers one step), got {}", period,
+              keys.duration && keys.duration->IsScalar() ? written(*keys.duration) : fmt::format("{}", s.duration_s)));
   } else if (times_ok && s.dt_s > s.duration_s) {
     p.add("sim.dt_s", fmt::format("must not exceed duration_s = {}, got {}", s.duration_s,
                                   keys.dt && keys.dt->IsScalar() ? written(*keys.dt) : fmt::format("{}", s.dt_s)));
@@ -318,7 +321,6 @@ YAML::Node default_controller_yaml(const YAML::Node& elem, const YAML::Node& fal
   return fallback;
 }
 
-
 // The value of `key` in map `n` (undefined when absent), without creating it.
 YAML::Node find_key(const YAML::Node& n, const std::string& key) {
   if (n.IsMap())
@@ -349,10 +351,12 @@ Scenario scenario_from_yaml(const YAML::Node& root, const std::string& source) {
   Scenario sc = Scenario::paper();
   sc.description.clear();
   std::map<std::string, std::size_t> in_section;
-  schema::read_yaml(p, root, "", [&](schema::Visitor& v) { schema::describe(v, sc); }, nullptr, {}, &in_section);
+  schema::read_yaml(
+      p, root, "", [&](schema::Visitor& v) { schema::describe(v, sc); }, nullptr, {}, &in_section);
   if (!root.IsMap()) p.raise(source);
   const bool gait_ok = in_section["gait"] == 0;
-  const bool model_ok = in_section["model"] == 0 && in_section["uncertainty"] == 0;  // the model and the true robot's law
+  const bool model_ok =
+      in_section["model"] == 0 && in_section["uncertainty"] == 0;  // the model and the true robot's law
   cross_checks(p, sc, root, gait_ok, model_ok);
   if (p.empty()) struct_checks(p, sc);
   p.throw_if_any(source);
@@ -424,7 +428,8 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
     throw ScenarioError(src, {fmt::format("{}: value {}: nested more than {} levels deep", where,
                                           yaml::quoted(value_text), kMaxYamlDepth)});
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(src, {fmt::format("{}: value {} is not valid YAML: {}", where, yaml::quoted(value_text), e.msg)});
+    throw ScenarioError(src,
+                        {fmt::format("{}: value {} is not valid YAML: {}", where, yaml::quoted(value_text), e.msg)});
   }
   if (const std::string b = yaml_bound_problem(value); !b.empty())
     throw ScenarioError(src, {fmt::format("{}: value {}: {}", where, yaml::quoted(value_text), b)});
@@ -463,8 +468,8 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
         cur = seq;
       }
       if (!cur.IsSequence())
-        throw ScenarioError(src, {fmt::format("{}: cannot index {}, it is {}", here, segments_text(segs, i),
-                                              describe(cur))});
+        throw ScenarioError(
+            src, {fmt::format("{}: cannot index {}, it is {}", here, segments_text(segs, i), describe(cur))});
       if (s.idx > cur.size() || (s.idx == cur.size() && cur.size() >= kMaxListAppend))
         throw ScenarioError(src, {fmt::format("{}: index out of range (the list has {} item{}; use [{}] to append)",
                                               here, cur.size(), cur.size() == 1 ? "" : "s", cur.size())});
@@ -476,8 +481,9 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
       YAML::Node child;
       child.reset(cur[s.idx]);
       if (!child || child.IsNull()) {
-        cur[s.idx] = usable(next_def) ? YAML::Clone(next_def)
-                                      : YAML::Node(segs[i + 1].is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
+        cur[s.idx] = usable(next_def)
+                         ? YAML::Clone(next_def)
+                         : YAML::Node(segs[i + 1].is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
         child.reset(cur[s.idx]);
       }
       cur.reset(child);
@@ -499,8 +505,8 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
       }
       if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
       if (!cur.IsMap())
-        throw ScenarioError(src, {fmt::format("{}: cannot set key '{}', {} is {}", here, s.key,
-                                              segments_text(segs, i), describe(cur))});
+        throw ScenarioError(src, {fmt::format("{}: cannot set key '{}', {} is {}", here, s.key, segments_text(segs, i),
+                                              describe(cur))});
       YAML::Node found;
       bool have = false;
       for (auto it = cur.begin(); it != cur.end(); ++it)
@@ -515,7 +521,7 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
       if (!have || !found || found.IsNull()) {
         const bool next_is_index = segs[i + 1].is_index;
         cur[s.key] = usable(next_def) ? YAML::Clone(next_def)
-                              : YAML::Node(next_is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
+                                      : YAML::Node(next_is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
         found.reset(cur[s.key]);
       }
       cur.reset(found);
@@ -523,7 +529,6 @@ void apply_override(YAML::Node& root, const std::string& assignment, const YAML:
     def.reset(next_def);
   }
 }
-
 
 ModelParams model_from_yaml(const YAML::Node& model, const std::vector<std::string>& overrides,
                             const std::string& source) {
@@ -533,9 +538,10 @@ ModelParams model_from_yaml(const YAML::Node& model, const std::vector<std::stri
   for (const auto& o : overrides) {
     const std::string path = o.substr(0, o.find('='));
     if (path != "model" && path.rfind("model.", 0) != 0) {
-      p.add_line(fmt::format("{}: not a model key (only model.* keys set the robot here, e.g. "
-                             "model.rotor.gear_ratio=50)",
-                             yaml::quoted(path)));
+      p.add_line(
+          fmt::format("{}: not a model key (only model.* keys set the robot here, e.g. "
+                      "model.rotor.gear_ratio=50)",
+                      yaml::quoted(path)));
       continue;
     }
     try {
@@ -551,7 +557,8 @@ ModelParams model_from_yaml(const YAML::Node& model, const std::vector<std::stri
   // The scenario's own `model` key (its shorthand and checks), on its own.
   ModelParams out = ModelParams::paper();
   schema::read_yaml(p, root, "", [&](schema::Visitor& v) {
-    v.section({"model", "", ""}, [&](schema::Visitor& m) { schema::describe(m, out); }, "base");
+    v.section(
+        {"model", "", ""}, [&](schema::Visitor& m) { schema::describe(m, out); }, "base");
   });
   if (p.empty())
     for (const auto& line : model_problems(out)) p.add_line(line);

@@ -131,13 +131,16 @@ class DocWriter final : public Visitor {
     Table entry{at, {}, "", ""};
     entry.rows.push_back({code("kind"), "choice", "", "*required*", joined(controller_kinds(), ", ", true),
                           "a registered controller kind (docs/EXTENDING.md)"});
-    entry.rows.push_back({code("name"), "name", "", "the kind", "unique in the scenario", "names the CSV and the summary entry"});
+    entry.rows.push_back(
+        {code("name"), "name", "", "the kind", "unique in the scenario", "names the CSV and the summary entry"});
     // One row per parameter key; kinds sharing a struct share its key (smc, hybrid_smc).
     std::vector<std::pair<std::string, std::vector<std::string>>> keys;
     for (const auto* t : controller_types()) {
       auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& e) { return e.first == t->params_key; });
-      if (it == keys.end()) keys.push_back({t->params_key, {t->kind}});
-      else it->second.push_back(t->kind);
+      if (it == keys.end())
+        keys.push_back({t->params_key, {t->kind}});
+      else
+        it->second.push_back(t->kind);
     }
     for (const auto& [key, kinds] : keys)
       entry.rows.push_back({code(key), "map", "", "see below", "kinds " + joined(kinds, ", ", true) + " only",
@@ -183,7 +186,6 @@ std::string cell(const std::string& s) {
   return out;
 }
 
-
 std::string table_text(const std::string& heading, const std::string& note, const std::vector<Row>& rows) {
   std::ostringstream md;
   md << "### " << heading << "\n\n";
@@ -206,7 +208,10 @@ std::vector<std::string> table_texts(const Body& body) {
   std::vector<std::string> out;
   for (const auto& t : tables)
     if (!t.rows.empty())
-      out.push_back(table_text(!t.title.empty() ? t.title : t.path.empty() ? "Top level" : code(t.path), t.note, t.rows));
+      out.push_back(table_text(!t.title.empty() ? t.title
+                               : t.path.empty() ? "Top level"
+                                                : code(t.path),
+                               t.note, t.rows));
   return out;
 }
 

@@ -81,21 +81,19 @@ class Reader final : public Visitor {
       if (e.IsScalar() && std::find(options.begin(), options.end(), e.Scalar()) != options.end())
         out.push_back(e.Scalar());
       else
-        p_.add(index(path, i), fmt::format("unknown {} {}{}; known: {}", noun, describe(e),
-                                           e.IsScalar() ? yaml::suggestion(e.Scalar(), options) : "",
-                                           yaml::list_of(options)));
+        p_.add(index(path, i),
+               fmt::format("unknown {} {}{}; known: {}", noun, describe(e),
+                           e.IsScalar() ? yaml::suggestion(e.Scalar(), options) : "", yaml::list_of(options)));
     }
     v = out;
   }
   void number_list(const Key& k, std::vector<double>& v, std::size_t max, const Range& range) override {
-    read_list(k, v, max, "numbers", 1.0, [&](const YAML::Node& e, const std::string& at, double& x) {
-      yaml::read_number(p_, e, at, range, x);
-    });
+    read_list(k, v, max, "numbers", 1.0,
+              [&](const YAML::Node& e, const std::string& at, double& x) { yaml::read_number(p_, e, at, range, x); });
   }
   void integer_list(const Key& k, std::vector<int>& v, std::size_t max, long long lo, long long hi) override {
-    read_list(k, v, max, "integers", 0, [&](const YAML::Node& e, const std::string& at, int& x) {
-      yaml::read_int(p_, e, at, lo, hi, x);
-    });
+    read_list(k, v, max, "integers", 0,
+              [&](const YAML::Node& e, const std::string& at, int& x) { yaml::read_int(p_, e, at, lo, hi, x); });
   }
   void section(const Key& k, const Body& body, const char* shorthand) override {
     const std::size_t before = p_.count();
@@ -166,9 +164,9 @@ class Reader final : public Visitor {
       if (!spec) continue;
       const auto it = names.find(spec->name);
       if (it != names.end())
-        p_.add(at + ".name", fmt::format("duplicate controller name '{}' (also {}){}", spec->name,
-                                         index(path, it->second),
-                                         named((*n)[i]) ? "" : " (the name defaults to the kind)"));
+        p_.add(at + ".name",
+               fmt::format("duplicate controller name '{}' (also {}){}", spec->name, index(path, it->second),
+                           named((*n)[i]) ? "" : " (the name defaults to the kind)"));
       else
         names.emplace(spec->name, i);
       out.push_back(std::move(*spec));
@@ -223,11 +221,13 @@ class KeyCollector final : public Visitor {
   void text(const Key& k, std::string&) override { keys.emplace_back(k.name); }
   void name(const Key& k, std::string&) override { keys.emplace_back(k.name); }
   void choice(const Key& k, std::string&, const std::vector<std::string>&) override { keys.emplace_back(k.name); }
-  void choice_list(const Key& k, std::vector<std::string>&, std::size_t, std::size_t,
-                   const std::vector<std::string>&, const char*) override {
+  void choice_list(const Key& k, std::vector<std::string>&, std::size_t, std::size_t, const std::vector<std::string>&,
+                   const char*) override {
     keys.emplace_back(k.name);
   }
-  void number_list(const Key& k, std::vector<double>&, std::size_t, const Range&) override { keys.emplace_back(k.name); }
+  void number_list(const Key& k, std::vector<double>&, std::size_t, const Range&) override {
+    keys.emplace_back(k.name);
+  }
   void integer_list(const Key& k, std::vector<int>&, std::size_t, long long, long long) override {
     keys.emplace_back(k.name);
   }
@@ -260,8 +260,8 @@ class Writer final : public Visitor {
   void text(const Key& k, std::string& v) override { put(k, yaml_string(v)); }
   void name(const Key& k, std::string& v) override { put(k, yaml_string(v)); }
   void choice(const Key& k, std::string& v, const std::vector<std::string>&) override { put(k, YAML::Node(v)); }
-  void choice_list(const Key& k, std::vector<std::string>& v, std::size_t, std::size_t,
-                   const std::vector<std::string>&, const char*) override {
+  void choice_list(const Key& k, std::vector<std::string>& v, std::size_t, std::size_t, const std::vector<std::string>&,
+                   const char*) override {
     YAML::Node s(YAML::NodeType::Sequence);
     for (const auto& x : v) s.push_back(YAML::Node(x));
     put(k, flow(s));
@@ -345,8 +345,9 @@ std::optional<ControllerSpec> read_controller(Problems& p, const YAML::Node& c, 
   if (type) {
     spec = ControllerSpec::of_kind(type->kind, name);
     if (auto g = probe.get(type->params_key))
-      read_yaml(p, *g, path + "." + type->params_key, [&](Visitor& v) { type->describe(v, spec->params); }, nullptr,
-                type->unused_keys);
+      read_yaml(
+          p, *g, path + "." + type->params_key, [&](Visitor& v) { type->describe(v, spec->params); }, nullptr,
+          type->unused_keys);
     for (std::size_t i = 2; i < known.size(); ++i)
       if (known[i] != type->params_key && probe.has(known[i]))
         p.add(path + "." + known[i],
@@ -408,8 +409,10 @@ void emit_yaml(YAML::Emitter& e, const YAML::Node& n) {
       e << YAML::EndSeq;
       break;
     case YAML::NodeType::Scalar:
-      if (n.Tag() == "!") e << YAML::DoubleQuoted << n.Scalar();
-      else e << n.Scalar();
+      if (n.Tag() == "!")
+        e << YAML::DoubleQuoted << n.Scalar();
+      else
+        e << n.Scalar();
       break;
     default: e << YAML::Null; break;
   }

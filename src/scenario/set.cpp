@@ -118,8 +118,10 @@ class Setter final : public Visitor {
   std::string sub(const Key& k) const { return path_.empty() ? k.name : path_ + "." + k.name; }
   void set(double& v, const Range& r, const std::string& at) {
     found = true;
-    if (!r.contains(value_)) problem = fmt::format("{}: {}, got {}", at, r.requirement(value_), number_text(value_));
-    else v = value_;
+    if (!r.contains(value_))
+      problem = fmt::format("{}: {}, got {}", at, r.requirement(value_), number_text(value_));
+    else
+      v = value_;
   }
   void descend(const Body& body, std::size_t at, const std::string& path) {
     Setter s(t_, at, path, value_);

@@ -47,27 +47,27 @@ std::string walk_steps_csv(const WalkResult& r, bool double_support) {
                         "liftoff_valid,impulse_push,micro_flights,micro_flight_time,micro_flight_max_height\n"
                       : "\n";
   for (const StepStats& st : r.steps) {
-    s += fmt::format("{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
-                     "{:.6g},{:.6g},{:.3g},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{}\n",
-                     st.index, st.t_start_s, st.duration_s, st.length_m, st.speed_mps, st.impulse[0], st.impulse[1],
-                     st.ke_before_J, st.ke_after_J, st.ke_before_J - st.ke_after_J, st.impact_valid ? 1 : 0,
-                     st.max_abs_y, st.max_abs_y_late, st.min_foot_before_mid_m, st.scuffed ? 1 : 0,
-                     st.min_normal_force_N, st.max_friction_ratio, st.momentum_error, st.x_stance_world_m,
-                     st.q_plus[0], st.dq_plus[0], st.max_normal_force_N, st.contact_valid ? 1 : 0,
-                     st.time_normal_violated_s, st.time_friction_violated_s,
-                     st.first_violation.any() ? fmt::format("{:.9f}", st.first_violation.t_s) : std::string());
+    s += fmt::format(
+        "{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
+        "{:.6g},{:.6g},{:.3g},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{}\n",
+        st.index, st.t_start_s, st.duration_s, st.length_m, st.speed_mps, st.impulse[0], st.impulse[1], st.ke_before_J,
+        st.ke_after_J, st.ke_before_J - st.ke_after_J, st.impact_valid ? 1 : 0, st.max_abs_y, st.max_abs_y_late,
+        st.min_foot_before_mid_m, st.scuffed ? 1 : 0, st.min_normal_force_N, st.max_friction_ratio, st.momentum_error,
+        st.x_stance_world_m, st.q_plus[0], st.dq_plus[0], st.max_normal_force_N, st.contact_valid ? 1 : 0,
+        st.time_normal_violated_s, st.time_friction_violated_s,
+        st.first_violation.any() ? fmt::format("{:.9f}", st.first_violation.t_s) : std::string());
     s.pop_back();  // the row continues with the step's tracking metrics
     const RunMetrics& m = st.tracking;
     for (const Vec4* v : {&m.max_abs_error, &m.rms_error, &m.observer_correlation, &m.max_abs_upsilon})
       for (int l = 0; l < 4; ++l) s += fmt::format(",{:.6g}", (*v)[l]);
     if (double_support)
-      s += fmt::format(",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{},{},{:.6g},{:.6g}",
-                       st.double_support ? 1 : 0, st.touchdown_problem.empty() ? 0 : 1, st.rear_impulse[0],
-                       st.rear_impulse[1], st.ds_duration_s, st.ds_rear.min_normal_force_N,
-                       st.ds_rear.max_friction_ratio, st.ds_front.min_normal_force_N, st.ds_front.max_friction_ratio,
-                       st.liftoff_cause, st.liftoff_rear_force_N, st.liftoff_foot_accel_mps2,
-                       st.liftoff_valid ? 1 : 0, st.impulses_push ? 1 : 0, st.micro_flights, st.micro_flight_s,
-                       st.micro_flight_max_height_m);
+      s +=
+          fmt::format(",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{},{},{:.6g},{:.6g}",
+                      st.double_support ? 1 : 0, st.touchdown_problem.empty() ? 0 : 1, st.rear_impulse[0],
+                      st.rear_impulse[1], st.ds_duration_s, st.ds_rear.min_normal_force_N,
+                      st.ds_rear.max_friction_ratio, st.ds_front.min_normal_force_N, st.ds_front.max_friction_ratio,
+                      st.liftoff_cause, st.liftoff_rear_force_N, st.liftoff_foot_accel_mps2, st.liftoff_valid ? 1 : 0,
+                      st.impulses_push ? 1 : 0, st.micro_flights, st.micro_flight_s, st.micro_flight_max_height_m);
     s += "\n";
   }
   return s;
@@ -132,8 +132,8 @@ nlohmann::ordered_json last_steps_json(const std::vector<StepStats>& steps, std:
 
 std::string walk_tracking_line(const WalkResult& r, bool has_observer) {
   auto v4 = [](const Vec4& v) { return fmt::format("[{:.2e} {:.2e} {:.2e} {:.2e}]", v[0], v[1], v[2], v[3]); };
-  std::string s = fmt::format("max |e| {} RMS {} rad over the walk", v4(r.tracking.max_abs_error),
-                              v4(r.tracking.rms_error));
+  std::string s =
+      fmt::format("max |e| {} RMS {} rad over the walk", v4(r.tracking.max_abs_error), v4(r.tracking.rms_error));
   const LastSteps l = last_steps(r.steps, kLastSteps);
   if (l.count == 0) return s;
   s += fmt::format("; last {} steps: max |e| {} RMS {}", l.count, v4(l.max_e), v4(l.rms_e));
@@ -173,18 +173,21 @@ nlohmann::ordered_json walk_contact_json(const WalkResult& r, double mu) {
 std::string walk_contact_verdict(const WalkResult& r, double mu) {
   const WalkContact c = r.contact();
   if (c.valid)
-    return fmt::format("valid in every step (min F_y = {:.1f} N, max F_y = {:.1f} N, max |F_x|/F_y = {:.3f} <= mu = {})",
-                       c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
+    return fmt::format(
+        "valid in every step (min F_y = {:.1f} N, max F_y = {:.1f} N, max |F_x|/F_y = {:.3f} <= mu = {})",
+        c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
   const ContactViolation& v = c.first_violation;
   const std::string first = v.which == "normal_force" ? fmt::format("F_y = {:.1f} N < 0", v.value)
                                                       : fmt::format("|F_x|/F_y = {:.3f} > mu", v.value);
   std::string spent;
   if (c.time_normal_violated_s > 0.0) spent += fmt::format("; F_y < 0 for {:.3f} s", c.time_normal_violated_s);
-  if (c.time_friction_violated_s > 0.0) spent += fmt::format("; |F_x| > mu F_y for {:.3f} s", c.time_friction_violated_s);
-  return fmt::format("VIOLATED in {} of {} step(s), first at step {}, t = {:.4f} s (tau = {:.4f}): {}{}; min F_y = "
-                     "{:.1f} N, max F_y = {:.1f} N, max |F_x|/F_y = {:.3f} (mu = {})",
-                     c.steps_with_violation.size(), r.steps.size() + (r.unfinished ? 1 : 0), v.step, v.t_s, v.tau,
-                     first, spent, c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
+  if (c.time_friction_violated_s > 0.0)
+    spent += fmt::format("; |F_x| > mu F_y for {:.3f} s", c.time_friction_violated_s);
+  return fmt::format(
+      "VIOLATED in {} of {} step(s), first at step {}, t = {:.4f} s (tau = {:.4f}): {}{}; min F_y = "
+      "{:.1f} N, max F_y = {:.1f} N, max |F_x|/F_y = {:.3f} (mu = {})",
+      c.steps_with_violation.size(), r.steps.size() + (r.unfinished ? 1 : 0), v.step, v.t_s, v.tau, first, spent,
+      c.min_normal_force_N, c.max_normal_force_N, c.max_friction_ratio, mu);
 }
 
 bool walk_has_double_support(const WalkScenario& sc) {
@@ -252,9 +255,12 @@ nlohmann::ordered_json walk_summary_json(const WalkScenario& sc, const WalkResul
   j["last_steps"] = last_steps_json(r.steps, kLastSteps, observer);
   if (!r.steps.empty()) {
     const auto& l = r.steps.back();
-    j["last_step"] = {{"duration_s", l.duration_s},   {"length_m", l.length_m},
-                      {"speed_mps", l.speed_mps},     {"impulse_Ns", io::to_json_vector(l.impulse)},
-                      {"energy_lost_J", l.ke_before_J - l.ke_after_J}, {"q_plus", io::to_json_vector(l.q_plus)},
+    j["last_step"] = {{"duration_s", l.duration_s},
+                      {"length_m", l.length_m},
+                      {"speed_mps", l.speed_mps},
+                      {"impulse_Ns", io::to_json_vector(l.impulse)},
+                      {"energy_lost_J", l.ke_before_J - l.ke_after_J},
+                      {"q_plus", io::to_json_vector(l.q_plus)},
                       {"dq_plus", io::to_json_vector(l.dq_plus)}};
   }
   j["build"] = io::build_info();
@@ -275,10 +281,11 @@ std::filesystem::path write_walk_contact_figure(const std::filesystem::path& dir
   // the first run (step >= 1), from 40 ms before it to 160 ms after, in both runs.
   int k = 1;
   for (const auto& s : before.steps)
-    if (s.index >= 1 && s.min_normal_force_N < before.steps[static_cast<std::size_t>(k)].min_normal_force_N) k = s.index;
+    if (s.index >= 1 && s.min_normal_force_N < before.steps[static_cast<std::size_t>(k)].min_normal_force_N)
+      k = s.index;
   auto window = [&](const WalkResult& r) {
     const double t0 = static_cast<std::size_t>(k) < r.steps.size() ? r.steps[static_cast<std::size_t>(k)].t_start_s
-                                                                    : r.steps.back().t_start_s;
+                                                                   : r.steps.back().t_start_s;
     std::string d = "# t-t_touchdown(s) grf_x(N) grf_y(N) u1 u2 u3 u4 (N m)\n";
     for (const WalkRow& w : r.rows)
       if (w.t >= t0 - 0.04 && w.t <= t0 + 0.16)

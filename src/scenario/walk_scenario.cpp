@@ -34,13 +34,15 @@ std::vector<std::string> walk_bound_problems(const WalkOptions& o) {
   const double t = std::min(o.max_time_s, o.max_steps * o.max_step_time_s);
   const double steps = t / o.dt_s;
   if (steps > kMaxWalkSteps)
-    out.push_back(fmt::format("walk.dt_s: at most {:g} integration steps per walk (min(max_time_s, steps * "
-                              "max_step_time_s) / dt_s); raise dt_s or lower max_time_s, got dt_s = {} for {} s",
-                              kMaxWalkSteps, o.dt_s, t));
+    out.push_back(
+        fmt::format("walk.dt_s: at most {:g} integration steps per walk (min(max_time_s, steps * "
+                    "max_step_time_s) / dt_s); raise dt_s or lower max_time_s, got dt_s = {} for {} s",
+                    kMaxWalkSteps, o.dt_s, t));
   else if (steps / o.record_every > kMaxWalkRows)
-    out.push_back(fmt::format("walk.record_every: at most {:g} recorded rows per walk (min(max_time_s, steps * "
-                              "max_step_time_s) / dt_s / record_every); raise record_every, got {}",
-                              kMaxWalkRows, o.record_every));
+    out.push_back(
+        fmt::format("walk.record_every: at most {:g} recorded rows per walk (min(max_time_s, steps * "
+                    "max_step_time_s) / dt_s / record_every); raise record_every, got {}",
+                    kMaxWalkRows, o.record_every));
   return out;
 }
 
@@ -76,11 +78,13 @@ std::vector<std::string> WalkScenario::problems() const {
     out.insert(out.end(), v.begin(), v.end());
   if (controllers.empty()) out.push_back("controllers: at least one controller is required");
   for (std::size_t i = 0; i < controllers.size(); ++i)
-    for (const auto& s : controllers[i].problems(fmt::format("controllers[{}].{}.", i, controllers[i].type().params_key)))
+    for (const auto& s :
+         controllers[i].problems(fmt::format("controllers[{}].{}.", i, controllers[i].type().params_key)))
       out.push_back(s);
   if (walk.environment.active() && reference == ReferenceKind::Phase && phase_gait.double_support_fraction > 0.0)
-    out.push_back("environment: needs gait.double_support_fraction = 0 (the pushes and the ground act in single "
-                  "support)");
+    out.push_back(
+        "environment: needs gait.double_support_fraction = 0 (the pushes and the ground act in single "
+        "support)");
   if (!std::isfinite(initial_phase_rate_per_s) || !(initial_phase_rate_per_s > 0.0))
     out.push_back(fmt::format("initial.phase_rate_per_s: must be > 0, got {}", initial_phase_rate_per_s));
   return out;
@@ -148,11 +152,13 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc) {
 void describe(schema::Visitor& v, WalkScenario& sc) {
   v.text({"name", "", "names the walk"}, sc.name);
   v.text({"description", "", "free text"}, sc.description);
-  v.section({"model", "", "the nominal robot, as in a single-step scenario: `paper`, `rabbit`, `rabbit_book` or a map"},
-            [&](schema::Visitor& m) { schema::describe(m, sc.model); }, "base");
+  v.section(
+      {"model", "", "the nominal robot, as in a single-step scenario: `paper`, `rabbit`, `rabbit_book` or a map"},
+      [&](schema::Visitor& m) { schema::describe(m, sc.model); }, "base");
   // `none` (the default) and `paper` are the two laws; a map starts from none.
-  v.section({"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},
-            [&](schema::Visitor& u) { schema::describe(u, sc.uncertainty); }, "base");
+  v.section(
+      {"uncertainty", "", "how the true robot differs (`none`, `paper` or a map)"},
+      [&](schema::Visitor& u) { schema::describe(u, sc.uncertainty); }, "base");
   if (v.reading() && v.given("uncertainty")) {
     const std::string as_written = v.as_written("uncertainty", 0.0);
     sc.uncertainty_preset = as_written == "none" || as_written == "paper" ? as_written : "custom";
@@ -160,13 +166,18 @@ void describe(schema::Visitor& v, WalkScenario& sc) {
   // The kind first: it decides which keys the section has.
   v.section({"gait", "", "the reference the controllers track: a phase gait (the keys below) or a clock gait"},
             [&](schema::Visitor& g) {
-              schema::enumeration(g, {"kind", "", "phase: indexed by the hip's progress; clock: by time, with the keys "
-                                                  "of a single-step scenario's gait; bezier: virtual constraints, "
-                                                  "Bezier polynomials of a phase variable (biped design writes them)"},
+              schema::enumeration(g,
+                                  {"kind", "",
+                                   "phase: indexed by the hip's progress; clock: by time, with the keys "
+                                   "of a single-step scenario's gait; bezier: virtual constraints, "
+                                   "Bezier polynomials of a phase variable (biped design writes them)"},
                                   sc.reference, {"phase", "clock", "bezier"});
-              if (sc.reference == ReferenceKind::Phase) schema::describe(g, sc.phase_gait);
-              else if (sc.reference == ReferenceKind::Clock) schema::describe(g, sc.clock_gait);
-              else schema::describe(g, sc.bezier_gait);
+              if (sc.reference == ReferenceKind::Phase)
+                schema::describe(g, sc.phase_gait);
+              else if (sc.reference == ReferenceKind::Clock)
+                schema::describe(g, sc.clock_gait);
+              else
+                schema::describe(g, sc.bezier_gait);
             });
   v.section({"initial", "", "the initial state"}, [&](schema::Visitor& i) {
     i.number({"phase_rate_per_s", "1/s", "tau_dot at the start (phase reference)"}, sc.initial_phase_rate_per_s,
@@ -174,7 +185,8 @@ void describe(schema::Visitor& v, WalkScenario& sc) {
   });
   v.controllers({"controllers", "", "the controllers, each walked on the same robot (default: hybrid_smc)"},
                 sc.controllers);
-  v.section({"walk", "", "steps, integration, falls, impacts"}, [&](schema::Visitor& w) { schema::describe(w, sc.walk); });
+  v.section({"walk", "", "steps, integration, falls, impacts"},
+            [&](schema::Visitor& w) { schema::describe(w, sc.walk); });
   // Written out only when set, so the resolved dump of a walk on flat, quiet ground is what it always was.
   v.section({"environment", "", "pushes on the torso, slope, a step, random terrain (docs/MODEL.md §7, Environment)",
              sc.walk.environment.active() || sc.walk.environment.terrain_seed != EnvironmentOptions{}.terrain_seed},
@@ -218,9 +230,12 @@ WalkRig::WalkRig(const WalkScenario& sc, std::size_t controller_index)
       plant(sc.model, sc.uncertainty),
       controller(sc.controllers.at(controller_index).build()),
       reference(sc.reference) {
-  if (sc.reference == ReferenceKind::Phase) phase.emplace(sc.phase_gait, sc.model);
-  else if (sc.reference == ReferenceKind::Clock) clock.emplace(sc.clock_gait, sc.model);
-  else bezier.emplace(sc.bezier_gait);
+  if (sc.reference == ReferenceKind::Phase)
+    phase.emplace(sc.phase_gait, sc.model);
+  else if (sc.reference == ReferenceKind::Clock)
+    clock.emplace(sc.clock_gait, sc.model);
+  else
+    bezier.emplace(sc.bezier_gait);
 }
 
 WalkSetup WalkRig::setup() const {

@@ -51,10 +51,11 @@ std::filesystem::path write_walk_steps_figure(const std::filesystem::path& dir, 
     const WalkCurve& c = curves[i];
     if (c.result->steps.empty()) continue;
     const std::string name = gp::enhanced_literal(c.name);
-    errors += fmt::format("{}'steps_by_controller.dat' index {} u 1:2 w lp pt 7 ps 0.5 lw 2 lc rgb '{}' t {}, "
-                          "'' index {} u 1:3 w l lw 1.5 dt 2 lc rgb '{}' t {}",
-                          errors.empty() ? "" : ", ", i, colour(i), gp::quote(name + ": max |e|"), i, colour(i),
-                          gp::quote(name + ": RMS e"));
+    errors += fmt::format(
+        "{}'steps_by_controller.dat' index {} u 1:2 w lp pt 7 ps 0.5 lw 2 lc rgb '{}' t {}, "
+        "'' index {} u 1:3 w l lw 1.5 dt 2 lc rgb '{}' t {}",
+        errors.empty() ? "" : ", ", i, colour(i), gp::quote(name + ": max |e|"), i, colour(i),
+        gp::quote(name + ": RMS e"));
     if (!c.has_observer) continue;
     for (int l = 0; l < 4; ++l)
       corr += fmt::format("{}'steps_by_controller.dat' index {} u 1:{} w lp pt {} ps 0.5 lw 1.5 lc rgb '{}' t {}",

@@ -52,10 +52,10 @@ struct BdfIntegrator::Impl {
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
   std::vector<int> roots;
-  IntegratorStats base;            // the solutions before the last start()
-  mutable IntegratorStats total;   // what stats() returns
-  bool nonfinite = false;          // f was not finite during the last call
-  std::exception_ptr thrown;       // what f or g threw (a Python controller's exception), rethrown by the caller
+  IntegratorStats base;           // the solutions before the last start()
+  mutable IntegratorStats total;  // what stats() returns
+  bool nonfinite = false;         // f was not finite during the last call
+  std::exception_ptr thrown;      // what f or g threw (a Python controller's exception), rethrown by the caller
   std::string message;
 };
 
@@ -193,7 +193,8 @@ BdfIntegrator::Result BdfIntegrator::step(std::span<double> y, double& t) {
 void BdfIntegrator::dense(double t, std::span<double> y) const {
   const Impl& im = *impl_;
   if (CVodeGetDky(im.mem, t, 0, im.dky) < 0)
-    throw std::out_of_range(fmt::format("cvode_bdf: t = {} is outside the last step [{}, {}]", t, step_start(), time()));
+    throw std::out_of_range(
+        fmt::format("cvode_bdf: t = {} is outside the last step [{}, {}]", t, step_start(), time()));
   const double* v = N_VGetArrayPointer(im.dky);
   std::copy(v, v + im.n, y.begin());
 }

@@ -111,11 +111,13 @@ void simulate_batch(const Model& nominal, const ReferenceTable& table, const Con
                     std::span<BatchRunResult> out) {
   if (!batch_supports(controller, opt)) throw std::invalid_argument("simulate_batch: not a batch run");
   if (plants.empty() || plants.size() > static_cast<std::size_t>(batch_width()) || out.size() < plants.size())
-    throw std::invalid_argument(fmt::format("simulate_batch: 1 to {} plants (the lanes), a result for each", batch_width()));
+    throw std::invalid_argument(
+        fmt::format("simulate_batch: 1 to {} plants (the lanes), a result for each", batch_width()));
   const auto pr = opt.problems("sim.");
   if (!pr.empty()) throw std::invalid_argument("invalid simulation options: " + pr.front());
   const auto n_steps = static_cast<std::size_t>(std::llround(opt.duration_s / opt.dt_s));
-  if (!table.serves(opt.dt_s, n_steps, opt.mode == SimMode::Continuous)) throw std::invalid_argument("simulate_batch: the table does not serve the run");
+  if (!table.serves(opt.dt_s, n_steps, opt.mode == SimMode::Continuous))
+    throw std::invalid_argument("simulate_batch: the table does not serve the run");
 #if BIPED_HAVE_V3_PATH
   if (active_vector_path() == VectorPath::X86_64_V4) {
     w8::Batch b;

@@ -118,8 +118,8 @@ BIPED_KERNEL void plant_terms(const Robots& r, double t, PlantLanes& out) {
   // The sine of the torso mass once per distinct period (the lanes of a campaign share it).
   D sn_mass;
   for (int l = 0; l < kL; ++l)
-    sn_mass[l] = l > 0 && r.period[l] == r.period[l - 1] ? sn_mass[l - 1]
-                                                       : std::sin(2.0 * std::numbers::pi * t / r.period[l]);
+    sn_mass[l] =
+        l > 0 && r.period[l] == r.period[l - 1] ? sn_mass[l - 1] : std::sin(2.0 * std::numbers::pi * t / r.period[l]);
   const D m3 = r.m3_base * (1.0 + r.amplitude * sn_mass);
   const D w = m3 - r.m3_base;
   // Model::Inertial::plus_scaled, or the constant set where the mass does not vary.
@@ -129,7 +129,8 @@ BIPED_KERNEL void plant_terms(const Robots& r, double t, PlantLanes& out) {
     out.k.mu[i] = lanes::select(tv, r.k0.mu[i] + w * r.dk.mu[i], r.k0.mu[i]);
     out.k.h_diag[i] = lanes::select(tv, r.k0.h_diag[i] + w * r.dk.h_diag[i], r.k0.h_diag[i]);
   }
-  for (int c = 0; c < 8; ++c) out.k.coupling[c] = lanes::select(tv, r.k0.coupling[c] + w * r.dk.coupling[c], r.k0.coupling[c]);
+  for (int c = 0; c < 8; ++c)
+    out.k.coupling[c] = lanes::select(tv, r.k0.coupling[c] + w * r.dk.coupling[c], r.k0.coupling[c]);
   out.k.rotor = lanes::select(tv, r.k0.rotor + w * r.dk.rotor, r.k0.rotor);
   D arg[5], sn[5], cs[5];
   for (int i = 0; i < 5; ++i) arg[i] = r.omega[i] * t + r.phase[i];
@@ -246,10 +247,10 @@ BIPED_KERNEL void ground_reaction(const LaneInertial& k, double g, const LaneTri
 class LaneBuffer {
  public:
   explicit LaneBuffer(std::size_t n)
-      : n_(n), p_(static_cast<D*>(::operator new(7 * (n ? n : 1) * sizeof(D), std::align_val_t{kLaneAlign}))) {
+      : n_(n), p_(static_cast<D*>(::operator new (7 * (n ? n : 1) * sizeof(D), std::align_val_t{kLaneAlign}))) {
     for (std::size_t i = 0; i < 7 * n_; ++i) p_[i] = lanes::splat<D>(0.0);
   }
-  ~LaneBuffer() { ::operator delete(p_, std::align_val_t{kLaneAlign}); }
+  ~LaneBuffer() { ::operator delete (p_, std::align_val_t{kLaneAlign}); }
   LaneBuffer(const LaneBuffer&) = delete;
   LaneBuffer& operator=(const LaneBuffer&) = delete;
   D* array(int k) const { return p_ + static_cast<std::size_t>(k) * n_; }
@@ -444,8 +445,10 @@ BIPED_KERNEL void run_batch_body(const Batch& b, const InitialState& x0, BatchRu
         t_sub = ts + hs;
       }
       // pt_end: the next sample's terms, as continuous mode leaves them.
-      if (t_sub == t_end) *pt_end = pt_sub;
-      else plant_terms(b.robots, t_end, *pt_end);
+      if (t_sub == t_end)
+        *pt_end = pt_sub;
+      else
+        plant_terms(b.robots, t_end, *pt_end);
       for (std::size_t i = 0; i < nxs; ++i) x_try[i] = x[i] + h * k1[i];
     }
     // accept(): the new state's check (its trig is the next stage 1's).

@@ -88,8 +88,10 @@ BIPED_KERNEL void smc_compute(const SlidingModeController& ctl, const GaitSample
       }
     }
     // The paper's default network (five inputs) with its input loop unrolled; any other count at run time.
-    if (inputs == kDefaultWnnInputs) wnn_outputs<kDefaultWnnInputs>(ctl, p, xin, s, x, dx, ups_hat);
-    else wnn_outputs<0>(ctl, p, xin, s, x, dx, ups_hat);
+    if (inputs == kDefaultWnnInputs)
+      wnn_outputs<kDefaultWnnInputs>(ctl, p, xin, s, x, dx, ups_hat);
+    else
+      wnn_outputs<0>(ctl, p, xin, s, x, dx, ups_hat);
   }
   D e_hat[4];
   laws::smc(p.lambda1, p.lambda2, p.k, p.phi, p.compensator, p.lambda_e, eh, r, e, de, s, ups_hat, x, Ua, dx, e_hat);

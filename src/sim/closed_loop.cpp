@@ -16,9 +16,12 @@ namespace biped {
 
 const char* to_string(SimMode m) { return m == SimMode::Continuous ? "continuous" : "sampled"; }
 bool sim_mode_from_string(const std::string& s, SimMode& out) {
-  if (s == "continuous") out = SimMode::Continuous;
-  else if (s == "sampled") out = SimMode::Sampled;
-  else return false;
+  if (s == "continuous")
+    out = SimMode::Continuous;
+  else if (s == "sampled")
+    out = SimMode::Sampled;
+  else
+    return false;
   return true;
 }
 
@@ -56,8 +59,8 @@ std::vector<std::string> SimOptions::problems(const std::string& prefix) const {
   if (record_every < 1) out.push_back(fmt::format("{}record_every: must be >= 1, got {}", prefix, record_every));
   for (int l = 0; l < 4; ++l)
     if (!(torque_limit[l] > 0.0))
-      out.push_back(fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l,
-                                torque_limit[l]));
+      out.push_back(
+          fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l, torque_limit[l]));
   if (!std::isfinite(contact.mu) || !(contact.mu > 0.0))
     out.push_back(fmt::format("{}contact.mu: must be > 0, got {}", prefix, contact.mu));
   const auto sp = sensing_problems(sensing, actuation, dt_s, mode == SimMode::Sampled, integrator == Integrator::Rk4);
@@ -66,12 +69,13 @@ std::vector<std::string> SimOptions::problems(const std::string& prefix) const {
   const auto ep = environment_problems(EnvironmentOptions{pushes}, true);
   out.insert(out.end(), ep.begin(), ep.end());
   if (!pushes.empty() && integrator != Integrator::Rk4)
-    out.push_back(fmt::format("{}integrator: environment.pushes needs rk4 (the push is held over each fixed step), got {}",
-                              prefix, to_string(integrator)));
+    out.push_back(
+        fmt::format("{}integrator: environment.pushes needs rk4 (the push is held over each fixed step), got {}",
+                    prefix, to_string(integrator)));
   for (int i = 0; i < 5; ++i)
     if (!(limits.lower[i] < limits.upper[i]))
-      out.push_back(fmt::format("{}limits[{}]: need lower < upper, got [{}, {}]", prefix, i, limits.lower[i],
-                                limits.upper[i]));
+      out.push_back(
+          fmt::format("{}limits[{}]: need lower < upper, got [{}, {}]", prefix, i, limits.lower[i], limits.upper[i]));
   return out;
 }
 
@@ -200,8 +204,8 @@ void ClosedLoopStepper::dynamics(const PlantTerms& pt, const Trig& trig, const V
   const Vec5 dth = absolute_of(dq);
   if (with_nominal) {
     Dynamics d;
-    Model::dynamics_with(s_.nominal->inertial(), s_.nominal->params().gravity_mps2, d, pt.inertial,
-                         s_.plant->gravity(), ev.truth, trig, dth);
+    Model::dynamics_with(s_.nominal->inertial(), s_.nominal->params().gravity_mps2, d, pt.inertial, s_.plant->gravity(),
+                         ev.truth, trig, dth);
     to_relative(d, ev.nominal);
   } else {
     Model::dynamics_with(pt.inertial, s_.plant->gravity(), trig, dth, ev.truth);
@@ -299,8 +303,10 @@ void ClosedLoopStepper::evaluate() {
   }
   const double t = t_ref_;
   const GaitSample& ref = table_ && on_grid_ ? table_->start(n_) : source_at(t, q_, dq_, ref1_);
-  if (sensors_ || actuators_) evaluate_sensed(t, ref);
-  else evaluate_at(t, ref, ev_.trig, q_, dq_, x_, ev_, k1_);
+  if (sensors_ || actuators_)
+    evaluate_sensed(t, ref);
+  else
+    evaluate_at(t, ref, ev_.trig, q_, dq_, x_, ev_, k1_);
   ev_.inertial = plant_at(t0_ + t).inertial;  // for ground_reaction()
 }
 
@@ -400,8 +406,10 @@ RunStatus ClosedLoopStepper::accept(std::string& why) {
   dq_ = dq_try_;
   trig_ = trig_new;
   t_ref_ = t_try_;
-  if (try_full_ && on_grid_) ++n_;
-  else on_grid_ = false;
+  if (try_full_ && on_grid_)
+    ++n_;
+  else
+    on_grid_ = false;
   return st;
 }
 
@@ -469,8 +477,8 @@ RunStatus ClosedLoopStepper::check_state(const SimOptions& opt, const Vec5& hip_
   }
   for (int i = 0; i < 5; ++i)
     if (q[i] < opt.limits.lower[i] || q[i] > opt.limits.upper[i]) {
-      why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.{}f} s", i, q[i],
-                        opt.limits.lower[i], opt.limits.upper[i], t, time_digits);
+      why = fmt::format("joint q{} = {:.4f} rad left its range [{}, {}] at t = {:.{}f} s", i, q[i], opt.limits.lower[i],
+                        opt.limits.upper[i], t, time_digits);
       return RunStatus::JointLimit;
     }
   trig = Trig::of(absolute_of(q));  // also the next step's stage-1 trig

@@ -30,18 +30,20 @@ std::vector<std::string> environment_problems(const EnvironmentOptions& e, bool 
     if (!(std::isfinite(p.start_s) && p.start_s >= 0.0))
       out.push_back(fmt::format("{}start_s: must be a finite number >= 0, got {}", at, p.start_s));
     if (!(std::isfinite(p.duration_s) && p.duration_s > 0.0))
-      out.push_back(fmt::format("{}duration_s: must be > 0 (a pulse; impulse_Ns for an impulse), got {}", at,
-                                p.duration_s));
+      out.push_back(
+          fmt::format("{}duration_s: must be > 0 (a pulse; impulse_Ns for an impulse), got {}", at, p.duration_s));
     if (!(std::isfinite(p.impulse_Ns) && p.impulse_Ns >= 0.0))
       out.push_back(fmt::format("{}impulse_Ns: must be a finite number >= 0, got {}", at, p.impulse_Ns));
     else if (p.impulse_Ns > 0.0 && p.magnitude_N != 0.0)
-      out.push_back(fmt::format("{}impulse_Ns: an impulse has no magnitude_N (a pulse or an impulse), got "
-                                "magnitude_N = {}", at, p.magnitude_N));
+      out.push_back(
+          fmt::format("{}impulse_Ns: an impulse has no magnitude_N (a pulse or an impulse), got "
+                      "magnitude_N = {}",
+                      at, p.magnitude_N));
     if (!walking && (p.step >= 0 || p.phase >= 0.0))
       out.push_back(fmt::format("{}step: walking only (single support: start_s is the time)", at));
     if (walking && p.phase >= 0.0 && p.step < 0)
-      out.push_back(fmt::format("{}phase: needs step (the step whose phase starts the push), got step = {}", at,
-                                p.step));
+      out.push_back(
+          fmt::format("{}phase: needs step (the step whose phase starts the push), got step = {}", at, p.step));
   }
   if (!walking && e.ground_active())
     out.push_back("environment: slope_rad, step and terrain are walking's (a single step has no touchdown)");
@@ -50,11 +52,11 @@ std::vector<std::string> environment_problems(const EnvironmentOptions& e, bool 
   if (!(std::isfinite(e.step_height_m) && std::abs(e.step_height_m) <= 0.2))
     out.push_back(fmt::format("environment.step.height_m: must lie in [-0.2, 0.2], got {}", e.step_height_m));
   if (e.step_height_m != 0.0 && !(std::isfinite(e.step_at_m) && e.step_at_m > 0.0))
-    out.push_back(fmt::format("environment.step.at_m: must be > 0 (ahead of the first stance foot), got {}",
-                              e.step_at_m));
+    out.push_back(
+        fmt::format("environment.step.at_m: must be > 0 (ahead of the first stance foot), got {}", e.step_at_m));
   if (!(std::isfinite(e.terrain_height_std_m) && e.terrain_height_std_m >= 0.0 && e.terrain_height_std_m <= 0.1))
-    out.push_back(fmt::format("environment.terrain.height_std_m: must lie in [0, 0.1], got {}",
-                              e.terrain_height_std_m));
+    out.push_back(
+        fmt::format("environment.terrain.height_std_m: must lie in [0, 0.1], got {}", e.terrain_height_std_m));
   return out;
 }
 

@@ -11,9 +11,12 @@ const char* to_string(Integrator i) {
 }
 
 bool integrator_from_string(const std::string& s, Integrator& out) {
-  if (s == "rk4") out = Integrator::Rk4;
-  else if (s == "cvode_bdf") out = Integrator::CvodeBdf;
-  else return false;
+  if (s == "rk4")
+    out = Integrator::Rk4;
+  else if (s == "cvode_bdf")
+    out = Integrator::CvodeBdf;
+  else
+    return false;
   return true;
 }
 

@@ -51,11 +51,15 @@ std::vector<std::string> Scenario::problems() const {
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     const auto& c = controllers[i];
     const std::string path = fmt::format("controllers[{}].", i);
-    if (c.name.empty()) out.push_back(path + "name: must not be empty");
-    else if (!names.insert(c.name).second) out.push_back(fmt::format("{}name: duplicate name '{}'", path, c.name));
+    if (c.name.empty())
+      out.push_back(path + "name: must not be empty");
+    else if (!names.insert(c.name).second)
+      out.push_back(fmt::format("{}name: duplicate name '{}'", path, c.name));
     const ControllerType* type = find_controller_type(c.kind);
-    if (!type) out.push_back(fmt::format("{}kind: unknown controller kind '{}'", path, c.kind));
-    else add(c.problems(path + type->params_key + "."));
+    if (!type)
+      out.push_back(fmt::format("{}kind: unknown controller kind '{}'", path, c.kind));
+    else
+      add(c.problems(path + type->params_key + "."));
   }
   return out;
 }
@@ -82,7 +86,8 @@ const ReferenceTable& ReferenceCache::table_for(const Scenario& sc, const ClockG
 ScenarioResult run_scenario(const Scenario& sc, ReferenceCache* cache) {
   const auto pr = sc.problems();
   if (!pr.empty()) {
-    std::string msg = fmt::format("scenario '{}' is invalid ({} problem{}):", sc.name, pr.size(), pr.size() == 1 ? "" : "s");
+    std::string msg =
+        fmt::format("scenario '{}' is invalid ({} problem{}):", sc.name, pr.size(), pr.size() == 1 ? "" : "s");
     for (const auto& p : pr) msg += "\n  " + p;
     throw std::invalid_argument(msg);
   }

@@ -24,7 +24,9 @@ const char* to_string(VelocitySource v) { return v == VelocitySource::Measured ?
 
 bool SensingOptions::active() const { return !(*this == SensingOptions{}); }
 bool ActuationOptions::active() const { return !(*this == ActuationOptions{}); }
-bool ActuationOptions::friction() const { return (coulomb_Nm.array() != 0.0).any() || (viscous_Nms.array() != 0.0).any(); }
+bool ActuationOptions::friction() const {
+  return (coulomb_Nm.array() != 0.0).any() || (viscous_Nms.array() != 0.0).any();
+}
 
 std::vector<std::string> sensing_problems(const SensingOptions& s, const ActuationOptions& a, double h, bool sampled,
                                           bool rk4) {
@@ -38,9 +40,10 @@ std::vector<std::string> sensing_problems(const SensingOptions& s, const Actuati
   const bool needs_sampled = s.active() || no_friction.active();
   if (needs_sampled && !(sampled && rk4)) {
     const char* what = s.active() ? "sensing" : "actuation";
-    out.push_back(fmt::format("{}: needs sim.mode: sampled with sim.integrator: rk4 (the controller reads its sensors "
-                              "and commands its motors once per sample; friction alone works in any mode)",
-                              what));
+    out.push_back(
+        fmt::format("{}: needs sim.mode: sampled with sim.integrator: rk4 (the controller reads its sensors "
+                    "and commands its motors once per sample; friction alone works in any mode)",
+                    what));
   }
   return out;
 }
@@ -56,8 +59,12 @@ Vec5 friction_torque(const ActuationOptions& a, const Vec5& dq) {
 }
 
 Sensors::Sensors(const SensingOptions& opt, double h, std::uint64_t seed)
-    : o_(opt), h_(h), a_(std::isinf(opt.dq_cutoff_hz) ? 1.0 : -std::expm1(-2.0 * std::numbers::pi * opt.dq_cutoff_hz * h)),
-      seed_(seed), q_rng_(seed, kStreamQ), dq_rng_(seed, kStreamDq) {
+    : o_(opt),
+      h_(h),
+      a_(std::isinf(opt.dq_cutoff_hz) ? 1.0 : -std::expm1(-2.0 * std::numbers::pi * opt.dq_cutoff_hz * h)),
+      seed_(seed),
+      q_rng_(seed, kStreamQ),
+      dq_rng_(seed, kStreamDq) {
   const long long d = whole_steps(opt.delay_s, h);
   delay_ = d > 0 ? static_cast<std::size_t>(d) : 0;
   q_hist_.assign(delay_ + 1, Vec5::Zero());

@@ -36,9 +36,8 @@ struct ClosedLoopStepper::AdaptiveLoop final : OdeSystem {
     Vec5 q, dq;
     unpack(v, q, dq);
     if (!(q.allFinite() && dq.allFinite())) return false;
-    const Vec5 a = st.opt_.mode == SimMode::Continuous
-                       ? st.derivative(t, q, dq, v.subspan(10, nx), dv.subspan(10, nx))
-                       : st.held_derivative(t, q, dq);
+    const Vec5 a = st.opt_.mode == SimMode::Continuous ? st.derivative(t, q, dq, v.subspan(10, nx), dv.subspan(10, nx))
+                                                       : st.held_derivative(t, q, dq);
     bool finite = a.allFinite();
     for (int i = 0; i < 5; ++i) dv[static_cast<std::size_t>(i)] = dq[i], dv[static_cast<std::size_t>(5 + i)] = a[i];
     for (std::size_t i = 10; i < dv.size(); ++i) finite = finite && std::isfinite(dv[i]);

@@ -123,8 +123,10 @@ Evaluation Evaluator::evaluate(const std::vector<double>& x, std::vector<RobotRu
         campaign::run_samples_in_lanes(c, std::span<const std::uint64_t>(index, m), cache, shared,
                                        std::span<campaign::LaneSample>(lane, m));
         for (std::size_t i = 0; i < m; ++i) {
-          if (lane[i].in_lanes) runs[k + i] = robot_run(lane[i].runs.front(), s.constraints, k + i);
-          else one_robot(k + i);
+          if (lane[i].in_lanes)
+            runs[k + i] = robot_run(lane[i].runs.front(), s.constraints, k + i);
+          else
+            one_robot(k + i);
         }
       }
     } catch (...) {

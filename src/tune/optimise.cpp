@@ -90,8 +90,7 @@ pagmo::algorithm make_algorithm(Algorithm a, unsigned seed) {
       return pagmo::algorithm{pagmo::pso(1u, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, true, seed)};
     case Algorithm::Cmaes:
       return pagmo::algorithm{pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 1e-12, 1e-12, true, true, seed)};
-    case Algorithm::Sade:
-      return pagmo::algorithm{pagmo::sade(1u, 2u, 1u, 1e-12, 1e-12, true, seed)};
+    case Algorithm::Sade: return pagmo::algorithm{pagmo::sade(1u, 2u, 1u, 1e-12, 1e-12, true, seed)};
     case Algorithm::Nsga2: return pagmo::algorithm{pagmo::nsga2(1u, 0.95, 10., 0.01, 50., seed)};
   }
   throw std::logic_error("tune: unknown algorithm");
@@ -109,13 +108,13 @@ std::vector<std::size_t> pareto_front(const TuneResult& r) {
   const auto fronts = std::get<0>(pagmo::fast_non_dominated_sorting(points));
   std::vector<std::size_t> front;
   for (const auto j : fronts.front()) front.push_back(feasible[j]);
-  std::sort(front.begin(), front.end(), [&](std::size_t a, std::size_t b) {
-    return r.history[a].objectives < r.history[b].objectives;
-  });
+  std::sort(front.begin(), front.end(),
+            [&](std::size_t a, std::size_t b) { return r.history[a].objectives < r.history[b].objectives; });
   // Repeated points (the same objectives from the same x) once.
-  front.erase(std::unique(front.begin(), front.end(),
-                          [&](std::size_t a, std::size_t b) { return r.history[a].objectives == r.history[b].objectives; }),
-              front.end());
+  front.erase(
+      std::unique(front.begin(), front.end(),
+                  [&](std::size_t a, std::size_t b) { return r.history[a].objectives == r.history[b].objectives; }),
+      front.end());
   return front;
 }
 
@@ -136,7 +135,8 @@ TuneResult run_tune(const Evaluator& ev, const TuneOptions& opt) {
   r.budget = opt.budget ? opt.budget : spec.budget;
   r.seed = opt.seed_given ? opt.seed : spec.seed;
   r.population = population_of(spec);
-  if (const std::string why = budget_problem(spec, r.budget, "--budget"); !why.empty()) throw std::invalid_argument(why);
+  if (const std::string why = budget_problem(spec, r.budget, "--budget"); !why.empty())
+    throw std::invalid_argument(why);
 
   auto search = std::make_shared<Search>();
   search->ev = &ev;

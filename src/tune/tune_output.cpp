@@ -86,26 +86,31 @@ History read_history(const std::filesystem::path& path, const TuneSpec& s, std::
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (!std::filesystem::is_regular_file(st))
-    throw std::invalid_argument(file + (std::filesystem::exists(st) ? ": is not a regular file (a device, pipe or folder "
-                                                                       "cannot be a tuning's history)"
-                                                                     : ": cannot be read"));
+    throw std::invalid_argument(file + (std::filesystem::exists(st)
+                                            ? ": is not a regular file (a device, pipe or folder "
+                                              "cannot be a tuning's history)"
+                                            : ": cannot be read"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(file + ": cannot be read");
-  constexpr std::size_t kMaxLine = 1u << 16;  // a row is a few hundred bytes; `why` is one message
+  constexpr std::size_t kMaxLine = 1u << 16;       // a row is a few hundred bytes; `why` is one message
   const auto read_line = [&](std::string& line) {  // false at the end or on a line cut by a hard stop
     line.clear();
     for (int ch; (ch = in.get()) != EOF;) {
       if (ch == '\n') return true;
       line.push_back(static_cast<char>(ch));
-      if (line.size() > kMaxLine) throw std::invalid_argument(fmt::format("{}: a line of more than {} bytes: not a history.csv "
-                                                                          "biped tune wrote", file, kMaxLine));
+      if (line.size() > kMaxLine)
+        throw std::invalid_argument(
+            fmt::format("{}: a line of more than {} bytes: not a history.csv "
+                        "biped tune wrote",
+                        file, kMaxLine));
     }
     return false;
   };
   const std::string header = history_header(s);
   std::string line;
   if (!read_line(line) || line + "\n" != header)
-    throw std::invalid_argument(file + ":1: the columns differ from this tune file's (" + header.substr(0, header.size() - 1) + ")");
+    throw std::invalid_argument(file + ":1: the columns differ from this tune file's (" +
+                                header.substr(0, header.size() - 1) + ")");
   History h;
   h.complete_bytes = header.size();
   h.chain = history_chain_start(s);
@@ -122,13 +127,16 @@ History read_history(const std::filesystem::path& path, const TuneSpec& s, std::
     if (f.size() != 1 + np + no + 5) throw bad(fmt::format("{} fields, expected {}", f.size(), 1 + np + no + 5));
     const std::string fields = line.substr(0, line.rfind(','));
     if (f.back() != next_check(h.chain, fields))
-      throw bad("the row is not what biped tune wrote (its check does not follow from it and the rows before): the file "
-                "was edited; restore it, or start a new tuning in another folder");
-    if (f[0] != std::to_string(h.rows.size())) throw bad(fmt::format("evaluation {} where {} was expected", f[0], h.rows.size()));
+      throw bad(
+          "the row is not what biped tune wrote (its check does not follow from it and the rows before): the file "
+          "was edited; restore it, or start a new tuning in another folder");
+    if (f[0] != std::to_string(h.rows.size()))
+      throw bad(fmt::format("evaluation {} where {} was expected", f[0], h.rows.size()));
     Evaluation e;
     const auto number = [&](const std::string& t) {
       double v = 0;
-      if (!io::yaml::parse_number(t, v) || !std::isfinite(v)) throw bad("not a finite number: '" + io::yaml::printable(t) + "'");
+      if (!io::yaml::parse_number(t, v) || !std::isfinite(v))
+        throw bad("not a finite number: '" + io::yaml::printable(t) + "'");
       return v;
     };
     for (std::size_t i = 0; i < np; ++i) e.x.push_back(number(f[1 + i]));
@@ -219,8 +227,8 @@ std::string pareto_csv(const TuneSpec& s, const TuneResult& r) {
 }
 
 std::vector<std::string> tune_output_files() {
-  return {kHistoryFile, kBestFile, kSummaryFile, kParetoFile, kResumeFile, "convergence.dat", "convergence.gp",
-          "convergence.png", "pareto.dat", "pareto.gp", "pareto.png"};
+  return {kHistoryFile,     kBestFile,         kSummaryFile, kParetoFile, kResumeFile, "convergence.dat",
+          "convergence.gp", "convergence.png", "pareto.dat", "pareto.gp", "pareto.png"};
 }
 
 std::vector<std::filesystem::path> render_tune_figures(const std::filesystem::path& dir, const TuneSpec& s,
@@ -236,13 +244,14 @@ std::vector<std::filesystem::path> render_tune_figures(const std::filesystem::pa
   io::write_file_atomic(dir / "convergence.dat", dat);
   std::size_t infeasible = 0;
   for (const Evaluation& e : r.history) infeasible += e.feasible ? 0 : 1;
-  const std::string title = fmt::format("{} tuned by {}: {} over {} robots, {} evaluations ({} infeasible)", s.controller,
-                                        to_string(s.algorithm), s.objectives.front().text(), s.robots, r.history.size(),
-                                        infeasible);
+  const std::string title =
+      fmt::format("{} tuned by {}: {} over {} robots, {} evaluations ({} infeasible)", s.controller,
+                  to_string(s.algorithm), s.objectives.front().text(), s.robots, r.history.size(), infeasible);
   io::write_file_atomic(
       dir / "convergence.gp",
       fmt::format("set terminal pngcairo size 1000,600 enhanced font 'Sans,12'\nset output 'convergence.png'\n"
-                  "set title {}\nset grid\nset key top right box\nset logscale y\nset format y '10^{{%L}}'\nset xlabel 'evaluation'\n"
+                  "set title {}\nset grid\nset key top right box\nset logscale y\nset format y '10^{{%L}}'\nset xlabel "
+                  "'evaluation'\n"
                   "set ylabel {}\n"
                   "plot 'convergence.dat' u 1:2 w p pt 7 ps 0.6 lc rgb '#8080a0' t 'each feasible candidate', "
                   "'' u 1:3 w steps lw 2.5 lc rgb '#c03030' t 'best so far'\n",

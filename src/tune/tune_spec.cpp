@@ -46,16 +46,20 @@ void read_objective(Problems& p, const YAML::Node& n, const std::string& path, s
   static const std::regex form(R"(^\s*([A-Za-z0-9]+)\s*\(\s*([A-Za-z0-9_]+)(?:\[([0-3])\])?\s*\)\s*$)");
   std::smatch m;
   if (!std::regex_match(text, m, form)) {
-    p.add(path, "must be STATISTIC(METRIC) or STATISTIC(METRIC[j]), e.g. p95(max_abs_error), got " +
-                    io::yaml::quoted(text));
+    p.add(path,
+          "must be STATISTIC(METRIC) or STATISTIC(METRIC[j]), e.g. p95(max_abs_error), got " + io::yaml::quoted(text));
     return;
   }
   Objective o;
   const std::string stat = m[1], metric = m[2];
-  if (stat == "mean") o.statistic = Statistic::Mean;
-  else if (stat == "p50") o.statistic = Statistic::P50;
-  else if (stat == "p95") o.statistic = Statistic::P95;
-  else if (stat == "max") o.statistic = Statistic::Max;
+  if (stat == "mean")
+    o.statistic = Statistic::Mean;
+  else if (stat == "p50")
+    o.statistic = Statistic::P50;
+  else if (stat == "p95")
+    o.statistic = Statistic::P95;
+  else if (stat == "max")
+    o.statistic = Statistic::Max;
   else {
     p.add(path, fmt::format("unknown statistic '{}'{} (expected {})", stat, io::yaml::suggestion(stat, kStatistics),
                             io::yaml::list_of(kStatistics)));
@@ -145,13 +149,15 @@ void read_parameter(Problems& p, const std::string& key, const YAML::Node& n, co
       p.add(r.sub(k), "required");
       ok = false;
     } else {
-      ok = io::yaml::read_number(p, *v, r.sub(k), io::yaml::finite(), std::string(k) == "min" ? par.min : par.max) && ok;
+      ok =
+          io::yaml::read_number(p, *v, r.sub(k), io::yaml::finite(), std::string(k) == "min" ? par.min : par.max) && ok;
     }
   }
   if (const auto s = r.get("scale")) {
     std::string text;
     if (io::yaml::read_string(p, *s, r.sub("scale"), text)) {
-      if (text == "log") par.scale = Scale::Log;
+      if (text == "log")
+        par.scale = Scale::Log;
       else if (text != "linear") {
         p.add(r.sub("scale"), "must be linear or log, got " + io::yaml::quoted(text));
         ok = false;
@@ -185,7 +191,8 @@ void read_parameter(Problems& p, const std::string& key, const YAML::Node& n, co
     const std::string problem = schema::set_number([&](schema::Visitor& vis) { schema::describe(vis, sc); },
                                                    "controllers[0]." + key, v, &par.integer);
     if (par.integer && v != std::round(v)) {
-      p.add(path, fmt::format("{} is an integer: min and max must be integers, got min {} and max {}", key, par.min, par.max));
+      p.add(path, fmt::format("{} is an integer: min and max must be integers, got min {} and max {}", key, par.min,
+                              par.max));
       return;
     }
     if (!problem.empty()) {
@@ -271,8 +278,8 @@ std::uint64_t population_of(const TuneSpec& s) {
 std::string budget_problem(const TuneSpec& s, std::uint64_t budget, const std::string& option) {
   const std::uint64_t pop = population_of(s);
   if (budget >= 2 * pop) return "";
-  return fmt::format("{}: must be at least 2 x population = {} (the first population and one generation), got {}", option,
-                     2 * pop, budget);
+  return fmt::format("{}: must be at least 2 x population = {} (the first population and one generation), got {}",
+                     option, 2 * pop, budget);
 }
 
 bool is_tune_file(const YAML::Node& root) { return root.IsMap() && root["tune"].IsDefined(); }
@@ -289,9 +296,11 @@ std::string tune_schema_markdown() {
        "pagmo2's PSO, CMA-ES, self-adaptive DE, or NSGA-II for 2-3 objectives"},
       {"budget", "integer", "", std::to_string(d.budget), fmt::format("2 x population..{}", kMaxBudget),
        "evaluations, the file's gains included"},
-      {"seed", "integer", "", std::to_string(d.seed), "0..2^64-1", "the optimiser's seed (the robots' is campaign.seed)"},
+      {"seed", "integer", "", std::to_string(d.seed), "0..2^64-1",
+       "the optimiser's seed (the robots' is campaign.seed)"},
       {"population", "integer", "", "pso, sade 16; cmaes max(8, 4 + 3 ln n); nsga2 20",
-       fmt::format("4..{}; cmaes >= 5, sade >= 7, nsga2 >= 8 and a multiple of 4", kMaxPopulation), "candidates per generation"},
+       fmt::format("4..{}; cmaes >= 5, sade >= 7, nsga2 >= 8 and a multiple of 4", kMaxPopulation),
+       "candidates per generation"},
       {"parameters", "map KEY: {min, max, scale}", "the key's", "(required)",
        "min < max, both values the controller accepts; scale linear or log (min > 0); an integer key's bounds integers",
        "the gains searched: KEY is a path in the controller's entry (smc.k for every joint, smc.k[2] for one, "
@@ -304,8 +313,9 @@ std::string tune_schema_markdown() {
        "every robot's stance contact valid throughout"},
       {"constraints.max_torque_Nm", "number", "N m", "inf", "> 0", "every robot's peak |u_j| at most this"},
   };
-  return schema::key_table("`tune`", "A tune file is a single-step campaign file (without campaign.runs) with this "
-                                     "section; docs/TUNING.md.",
+  return schema::key_table("`tune`",
+                           "A tune file is a single-step campaign file (without campaign.runs) with this "
+                           "section; docs/TUNING.md.",
                            keys);
 }
 
@@ -317,13 +327,15 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
   YAML::Node tree = YAML::Clone(root);
   const YAML::Node t = tree["tune"];
   tree.remove("tune");
-  MapReader r(p, t, "tune",
-              {"controller", "robots", "algorithm", "budget", "seed", "population", "parameters", "objectives",
-               "constraints"});
+  MapReader r(
+      p, t, "tune",
+      {"controller", "robots", "algorithm", "budget", "seed", "population", "parameters", "objectives", "constraints"});
   if (!r.ok()) p.raise(source);
   TuneSpec& s = tp.spec;
-  if (const auto v = r.get("controller")) io::yaml::read_string(p, *v, r.sub("controller"), s.controller);
-  else p.add(r.sub("controller"), "required: the name of one of controllers:");
+  if (const auto v = r.get("controller"))
+    io::yaml::read_string(p, *v, r.sub("controller"), s.controller);
+  else
+    p.add(r.sub("controller"), "required: the name of one of controllers:");
   read_count(p, r, "robots", 1, kMaxRobots, s.robots);
   read_count(p, r, "budget", 1, kMaxBudget, s.budget);
   read_count(p, r, "population", 4, kMaxPopulation, s.population);
@@ -363,14 +375,14 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
   if (all.walking) p.add("tune", "tuning a walking campaign is not supported yet: tune a single-step campaign");
   const auto it = std::find(all.controllers.begin(), all.controllers.end(), s.controller);
   if (!s.controller.empty() && it == all.controllers.end())
-    p.add(r.sub("controller"), fmt::format("no controller named '{}'{} (controllers: {})", s.controller,
-                                           io::yaml::suggestion(s.controller, all.controllers),
-                                           io::yaml::list_of(all.controllers)));
+    p.add(r.sub("controller"),
+          fmt::format("no controller named '{}'{} (controllers: {})", s.controller,
+                      io::yaml::suggestion(s.controller, all.controllers), io::yaml::list_of(all.controllers)));
   if (!p.empty()) p.raise(source);
   const std::size_t ci = static_cast<std::size_t>(it - all.controllers.begin());
   if (s.robots > 1 && all.dists.empty())
-    p.add(r.sub("robots"), fmt::format("the file has no distributions, so every robot is the same: use robots: 1, got {}",
-                                       s.robots));
+    p.add(r.sub("robots"),
+          fmt::format("the file has no distributions, so every robot is the same: use robots: 1, got {}", s.robots));
   for (const auto& d : all.dists)
     if (d.path.rfind(fmt::format("controllers[{}].", ci), 0) == 0)
       p.add(d.path, "a tuned controller's parameter cannot also be drawn: tune it or randomise it, not both");
@@ -408,13 +420,17 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
                                            to_string(s.algorithm)));
   if (s.objectives.size() > 3) p.add(r.sub("objectives"), "at most 3 objectives");
   if (multi_objective(s.algorithm) && s.objectives.size() < 2)
-    p.add(r.sub("objectives"), "nsga2 finds the Pareto front of 2 or 3 objectives; with one objective use pso, cmaes or sade");
+    p.add(r.sub("objectives"),
+          "nsga2 finds the Pareto front of 2 or 3 objectives; with one objective use pso, cmaes or sade");
   // pagmo2's own preconditions on the population (checked in its evolve(), after the first population has run).
   const std::uint64_t pop = population_of(s);
-  const std::uint64_t least = s.algorithm == Algorithm::Sade ? 7 : s.algorithm == Algorithm::Cmaes ? 5
-                              : s.algorithm == Algorithm::Nsga2 ? 8 : 4;
+  const std::uint64_t least = s.algorithm == Algorithm::Sade    ? 7
+                              : s.algorithm == Algorithm::Cmaes ? 5
+                              : s.algorithm == Algorithm::Nsga2 ? 8
+                                                                : 4;
   if (pop < least)
-    p.add(r.sub("population"), fmt::format("{} needs a population of at least {}, got {}", to_string(s.algorithm), least, pop));
+    p.add(r.sub("population"),
+          fmt::format("{} needs a population of at least {}, got {}", to_string(s.algorithm), least, pop));
   else if (multi_objective(s.algorithm) && pop % 4 != 0)
     p.add(r.sub("population"), fmt::format("must be a multiple of 4 for nsga2, got {}", pop));
   p.throw_if_any(source);
@@ -424,7 +440,8 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
     try {
       (void)campaign::sample_scenario(tp.campaign, k);
     } catch (const io::ScenarioError& e) {
-      for (const auto& line : e.problems()) p.add(fmt::format("tune.robots: robot {} (campaign sample {})", k, k), line);
+      for (const auto& line : e.problems())
+        p.add(fmt::format("tune.robots: robot {} (campaign sample {})", k, k), line);
     } catch (const std::invalid_argument& e) {
       p.add(fmt::format("tune.robots: robot {} (campaign sample {})", k, k), e.what());
     }

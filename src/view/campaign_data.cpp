@@ -73,7 +73,8 @@ Json samples(const Ctx& c, const fs::path& dir, std::uint64_t total) {
       ++shown;
     }
     Json mets = Json::array();
-    for (const auto& mi : set.metrics) mets.push_back(Json{{"name", mi.name}, {"unit", mi.unit}, {"log", mi.log_scale}});
+    for (const auto& mi : set.metrics)
+      mets.push_back(Json{{"name", mi.name}, {"unit", mi.unit}, {"log", mi.log_scale}});
     for (std::size_t k = 0; k < ctrls.size(); ++k) {
       Json j;
       j["status"] = cols[k].status;
@@ -133,8 +134,9 @@ Json campaign_data(const Ctx& c, const fs::path& dir) {
       ctrls.push_back(j);
     }
   d["controllers"] = ctrls;
-  const std::uint64_t total =
-      camp.contains("samples_done") && camp["samples_done"].is_number_unsigned() ? camp["samples_done"].get<std::uint64_t>() : 0;
+  const std::uint64_t total = camp.contains("samples_done") && camp["samples_done"].is_number_unsigned()
+                                  ? camp["samples_done"].get<std::uint64_t>()
+                                  : 0;
   d["samples"] = samples(c, dir, total);
   // The command that reruns sample {K} as a normal run, into DIR/sample_{K}/ (which the next `biped view` links).
   const std::string file = str_at(camp, "file_path", str_at(camp, "file"));

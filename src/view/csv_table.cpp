@@ -66,9 +66,12 @@ bool split_csv_fields(const std::string& line, std::vector<std::string>& out) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        cell += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cell += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -123,10 +126,11 @@ CsvTable read_csv_table(const fs::path& path, const CsvSpec& spec) {
       }
       double v = 0;
       if (!parse_number(f[i], v))
-        throw ViewError(fmt::format("{}:{}: column '{}' is not a number: {}", where, lineno, t.names[i], shown_cell(f[i])));
-      if (must_be_finite[i] && !std::isfinite(v))
         throw ViewError(
-            fmt::format("{}:{}: column '{}' must be a finite number, got {}", where, lineno, t.names[i], shown_cell(f[i])));
+            fmt::format("{}:{}: column '{}' is not a number: {}", where, lineno, t.names[i], shown_cell(f[i])));
+      if (must_be_finite[i] && !std::isfinite(v))
+        throw ViewError(fmt::format("{}:{}: column '{}' must be a finite number, got {}", where, lineno, t.names[i],
+                                    shown_cell(f[i])));
       t.num[i].push_back(v);
     }
     if (ti >= 0) {

@@ -29,7 +29,7 @@ struct CsvTable {
   std::size_t rows_total = 0;                  // rows in the file
   int index(const std::string& name) const;    // -1 when absent
   bool has(const std::string& name) const { return index(name) >= 0; }
-  const std::vector<double>& col(const std::string& name) const;           // throws ViewError when absent
+  const std::vector<double>& col(const std::string& name) const;            // throws ViewError when absent
   const std::vector<std::string>& text_col(const std::string& name) const;  // throws ViewError when absent
 };
 

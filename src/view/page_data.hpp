@@ -48,11 +48,11 @@ std::string str_at(const Json& j, const char* key, const std::string& fallback =
 std::string shell_quote(const std::string& s);
 
 // The builders, one per kind of folder (their files: run_data.cpp ...).
-Json run_data(const Ctx& c);       // single step: <controller>.csv + summary.json
-Json walk_data(const Ctx& c);      // run.csv + steps.csv + summary.json, or DIR/<name>/ each
+Json run_data(const Ctx& c);   // single step: <controller>.csv + summary.json
+Json walk_data(const Ctx& c);  // run.csv + steps.csv + summary.json, or DIR/<name>/ each
 Json campaign_data(const Ctx& c, const std::filesystem::path& dir);  // samples.csv + summary.json
-Json tune_data(const Ctx& c);      // history.csv + summary.json (+ pareto.csv)
-Json compare_data(const Ctx& c);   // benchmark.json + <name>_mc/ folders
+Json tune_data(const Ctx& c);                                        // history.csv + summary.json (+ pareto.csv)
+Json compare_data(const Ctx& c);                                     // benchmark.json + <name>_mc/ folders
 
 // The folder holds a walk (run.csv), or sub-folders of walks (the manifest's "NAME/" entries with a run.csv).
 std::vector<std::filesystem::path> walk_folders(const std::filesystem::path& dir);

@@ -46,7 +46,8 @@ Robot nominal_robot(const fs::path& dir) {
   return r;
 }
 
-const Point kPoints[] = {Point::StanceFoot, Point::StanceKnee, Point::Hip, Point::TorsoTop, Point::SwingKnee, Point::SwingFoot};
+const Point kPoints[] = {Point::StanceFoot, Point::StanceKnee, Point::Hip,
+                         Point::TorsoTop,   Point::SwingKnee,  Point::SwingFoot};
 
 // A column that is zero at every sample carries nothing (s of CTC, Upsilon_hat without an observer).
 bool all_zero(const std::vector<double>& v) {
@@ -55,13 +56,16 @@ bool all_zero(const std::vector<double>& v) {
   return true;
 }
 
-Json controller_track(const Ctx& c, const std::string& name, const Json& entry, const Model& model, std::size_t budget) {
-  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos || name.find('\0') != std::string::npos)
+Json controller_track(const Ctx& c, const std::string& name, const Json& entry, const Model& model,
+                      std::size_t budget) {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos)
     throw ViewError(fmt::format("{}: controller name {} is not a file name", io::display_path(c.dir / "summary.json"),
                                 io::display_path(name)));
   const fs::path csv = c.dir / (name + ".csv");
   CsvSpec spec;
-  spec.required = {"t", "q0", "q1", "q2", "q3", "q4", "qd1", "qd2", "qd3", "qd4", "u1", "u2", "u3", "u4", "grf_x", "grf_y"};
+  spec.required = {"t",   "q0",  "q1", "q2", "q3", "q4", "qd1",   "qd2",
+                   "qd3", "qd4", "u1", "u2", "u3", "u4", "grf_x", "grf_y"};
   spec.finite = {"t"};
   spec.time_column = true;
   const CsvTable tab = read_csv_table(csv, spec);
@@ -121,16 +125,19 @@ Json run_data(const Ctx& c) {
   try {
     model.emplace(robot.model);
   } catch (const std::exception& e) {
-    throw ViewError(fmt::format("{}: the robot is not valid ({})", io::display_path(c.dir / "scenario.resolved.yaml"), e.what()));
+    throw ViewError(
+        fmt::format("{}: the robot is not valid ({})", io::display_path(c.dir / "scenario.resolved.yaml"), e.what()));
   }
   const std::size_t n = summary["controllers"].size();
   const std::size_t budget = std::max(kMinPointsPerController, c.opt.max_points / n);
   Json tracks = Json::array();
-  for (const auto& [name, entry] : summary["controllers"].items()) tracks.push_back(controller_track(c, name, entry, *model, budget));
+  for (const auto& [name, entry] : summary["controllers"].items())
+    tracks.push_back(controller_track(c, name, entry, *model, budget));
 
   Json d;
   d["kind"] = "run";
-  d["title"] = fmt::format("{} ({} mode, single step)", str_at(summary, "scenario", "run"), str_at(summary, "mode", "?"));
+  d["title"] =
+      fmt::format("{} ({} mode, single step)", str_at(summary, "scenario", "run"), str_at(summary, "mode", "?"));
   Json robot_j;
   robot_j["mu"] = robot.mu;
   robot_j["single_step"] = true;

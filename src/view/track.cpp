@@ -31,7 +31,8 @@ std::string num_text(const Json& v, const char* unit) {
 }
 
 // A row of the metrics table when the entry holds the value.
-void add(Json& rows, const Json& entry, std::initializer_list<const char*> path, const char* label, const char* unit = "") {
+void add(Json& rows, const Json& entry, std::initializer_list<const char*> path, const char* label,
+         const char* unit = "") {
   if (const Json* v = at(entry, path); v && !v->is_null()) rows.push_back(Json::array({label, num_text(*v, unit), ""}));
 }
 void add_flag(Json& rows, const Json& entry, std::initializer_list<const char*> path, const char* label,

@@ -51,12 +51,13 @@ Json tune_data(const Ctx& c) {
   const Json& t = summary["tune"];
   Json d;
   d["kind"] = "tune";
-  d["title"] = fmt::format("tuning of {} ({}, {} evaluations)", str_at(t, "controller", "?"), str_at(t, "algorithm", "?"),
-                           t.contains("evaluations") ? t["evaluations"].dump() : "?");
+  d["title"] = fmt::format("tuning of {} ({}, {} evaluations)", str_at(t, "controller", "?"),
+                           str_at(t, "algorithm", "?"), t.contains("evaluations") ? t["evaluations"].dump() : "?");
   Json tj;
-  for (const char* k : {"file", "controller", "algorithm", "seed", "budget", "population", "generations", "robots",
-                        "robot_seed", "evaluations", "status", "threads", "wall_time_s", "objectives", "parameters",
-                        "constraints", "initial_cost", "best_cost", "initial", "best"})
+  for (const char* k :
+       {"file",       "controller",  "algorithm",    "seed",      "budget",  "population",  "generations",
+        "robots",     "robot_seed",  "evaluations",  "status",    "threads", "wall_time_s", "objectives",
+        "parameters", "constraints", "initial_cost", "best_cost", "initial", "best"})
     tj[k] = t.contains(k) ? t[k] : Json(nullptr);
   tj["history"] = table_json(c, c.dir / "history.csv", c.opt.max_history);
   std::error_code ec;

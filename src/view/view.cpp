@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // The page's scripts, in the order they run (each defines what the next ones use).
-const char* const kScripts[] = {"util.js", "plots.js", "robot.js", "player.js", "tables.js",
+const char* const kScripts[] = {"util.js",     "plots.js",         "robot.js",     "player.js", "tables.js",
                                 "run_page.js", "campaign_page.js", "tune_page.js", "main.js"};
 
 Json kind_data(const Ctx& c) {
@@ -27,17 +27,19 @@ Json kind_data(const Ctx& c) {
   if (!fs::is_directory(fs::status(c.dir, ec))) throw ViewError(shown + ": not a folder");
   const io::FolderOwner o = io::folder_owner(c.dir);
   if (!o.ours)
-    throw ViewError(shown + ": not an output folder of biped (no .biped-outputs.json, summary.json or benchmark.json): "
-                            "nothing to view");
+    throw ViewError(shown +
+                    ": not an output folder of biped (no .biped-outputs.json, summary.json or benchmark.json): "
+                    "nothing to view");
   if (!o.unfinished.empty())
-    throw ViewError(fmt::format("{}: holds {}: finish it (`biped {} --resume {}`), then view it", shown, o.description(),
-                                o.kind == io::FolderKind::Campaign ? "mc" : "tune", shown));
+    throw ViewError(fmt::format("{}: holds {}: finish it (`biped {} --resume {}`), then view it", shown,
+                                o.description(), o.kind == io::FolderKind::Campaign ? "mc" : "tune", shown));
   switch (o.kind) {
     case io::FolderKind::Run:
       if (!walk_folders(c.dir).empty()) return walk_data(c);
       if (fs::exists(c.dir / "summary.json", ec)) {
         if (const Json s = read_summary(c.dir / "summary.json"); s.contains("tracking") && s.contains("steps"))
-          throw ViewError(io::display_path(c.dir / "run.csv") + ": missing (a walk's summary.json without its samples)");
+          throw ViewError(io::display_path(c.dir / "run.csv") +
+                          ": missing (a walk's summary.json without its samples)");
         return run_data(c);
       }
       throw ViewError(fmt::format("{}: holds {} but no summary.json nor run.csv (an unfinished run?): nothing to view",
@@ -49,15 +51,14 @@ Json kind_data(const Ctx& c) {
       d["title"] = fmt::format("Monte Carlo campaign {}", d["campaign"]["name"].get<std::string>());
       return d;
     }
-    case io::FolderKind::Tune:
-      return tune_data(c);
-    case io::FolderKind::Compare:
-      return compare_data(c);
+    case io::FolderKind::Tune: return tune_data(c);
+    case io::FolderKind::Compare: return compare_data(c);
     case io::FolderKind::Design:
       // A design folder holds the gait and a ready walk, not a motion: the walk's page is the design's.
-      throw ViewError(fmt::format("{}: a gait design (biped design) holds no motion to view: walk it, then view the "
-                                  "walk: `biped run {} --out WALK && biped view WALK`",
-                                  shown, io::display_path(c.dir / "walk.yaml")));
+      throw ViewError(
+          fmt::format("{}: a gait design (biped design) holds no motion to view: walk it, then view the "
+                      "walk: `biped run {} --out WALK && biped view WALK`",
+                      shown, io::display_path(c.dir / "walk.yaml")));
   }
   throw ViewError(shown + ": an unknown kind of folder");
 }
@@ -69,10 +70,14 @@ std::string script_safe_json(const Json& j) {
   std::string out;
   out.reserve(raw.size() + raw.size() / 64);
   for (char ch : raw) {
-    if (ch == '<') out += "\\u003c";
-    else if (ch == '>') out += "\\u003e";
-    else if (ch == '&') out += "\\u0026";
-    else out += ch;
+    if (ch == '<')
+      out += "\\u003c";
+    else if (ch == '>')
+      out += "\\u003e";
+    else if (ch == '&')
+      out += "\\u0026";
+    else
+      out += ch;
   }
   return out;
 }
@@ -117,8 +122,8 @@ Json folder_data(const fs::path& dir, const fs::path& page_dir, const ViewOption
 std::string page_html(const Json& data) {
   std::string page = assets::get("page.html");
   // The title's text is the folder's data: escaped, and invalid UTF-8 already replaced by json_text.
-  const std::string title = nlohmann::json::parse(io::json_text(Json(data.value("title", std::string("biped")))))
-                                .get<std::string>();
+  const std::string title =
+      nlohmann::json::parse(io::json_text(Json(data.value("title", std::string("biped"))))).get<std::string>();
   fill(page, "TITLE", html_escape("biped view: " + title));
   fill(page, "STYLE", assets::get("uPlot.min.css") + "\n" + assets::get("page.css"));
   fill(page, "DATA", script_safe_json(data));

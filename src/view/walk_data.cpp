@@ -47,7 +47,8 @@ Json walk_track(const Ctx& c, const fs::path& dir, std::size_t budget, double& m
   const Json summary = read_summary(summary_path);
   if (!summary.contains("tracking") || !summary.contains("steps"))
     throw ViewError(io::display_path(summary_path) + ": not a walk's summary (no 'steps' and 'tracking')");
-  if (const auto* m = summary.contains("contact") && summary["contact"].contains("mu") ? &summary["contact"]["mu"] : nullptr;
+  if (const auto* m =
+          summary.contains("contact") && summary["contact"].contains("mu") ? &summary["contact"]["mu"] : nullptr;
       m && m->is_number())
     mu = m->get<double>();
 
@@ -80,7 +81,8 @@ Json walk_track(const Ctx& c, const fs::path& dir, std::size_t budget, double& m
   tr["step"] = series(tab.col("step"), &rows);
   Json pos = Json::object();
   for (const char* p : kPointNames)
-    pos[p] = Json::array({series(tab.col(std::string(p) + "_x"), &rows), series(tab.col(std::string(p) + "_y"), &rows)});
+    pos[p] =
+        Json::array({series(tab.col(std::string(p) + "_x"), &rows), series(tab.col(std::string(p) + "_y"), &rows)});
   tr["pos"] = pos;
   Json s = Json::object();
   for (int j = 1; j <= 4; ++j) {
@@ -115,7 +117,8 @@ Json walk_track(const Ctx& c, const fs::path& dir, std::size_t budget, double& m
     impacts.push_back(rounded(ended_in_ds ? t[ds_start] : t[i], 9));
   }
   tr["impacts"] = impacts;
-  tr["data"] = decimation_note(link(c, csv), io::display_path(csv.lexically_relative(c.dir)), tab.rows, rows.size(), stride);
+  tr["data"] =
+      decimation_note(link(c, csv), io::display_path(csv.lexically_relative(c.dir)), tab.rows, rows.size(), stride);
   std::error_code ec;
   if (fs::exists(dir / "steps.csv", ec)) tr["steps"] = steps_table(c, dir / "steps.csv");
   return tr;

@@ -123,14 +123,17 @@ DoubleSupportTorque double_support_torque(const Model& m, const Vec5& q, const V
   out.ddq = K.partialPivLu().solve(b).head<5>();
   // 2. lambda: the ankle row and the equal friction ratios.
   const Vec5 r = dyn.H * out.ddq + dyn.B + dyn.G;
-  const Vec2 acom = m.jacobian(Point::Com, th) * to_absolute(out.ddq) + m.jacobian_dot_times_velocity(Point::Com, th, dth);
+  const Vec2 acom =
+      m.jacobian(Point::Com, th) * to_absolute(out.ddq) + m.jacobian_dot_times_velocity(Point::Com, th, dth);
   const Vec2 F = m.total_mass() * (acom + Vec2(0.0, m.params().gravity_mps2));
   //    [J00 J10; F_y -F_x] lambda = [r0; 0]; with no weight to share (F_y <= 0) the
   //    internal force is set to zero instead (lambda_x = F_x lambda_y / F_y has no meaning).
   Mat2 A;
   Vec2 rhs(r[0], 0.0);
-  if (F[1] > 0.0) A << Jq(0, 0), Jq(1, 0), F[1], -F[0];
-  else A << Jq(0, 0), Jq(1, 0), 1.0, 0.0;
+  if (F[1] > 0.0)
+    A << Jq(0, 0), Jq(1, 0), F[1], -F[0];
+  else
+    A << Jq(0, 0), Jq(1, 0), 1.0, 0.0;
   out.front_force = A.partialPivLu().solve(rhs);
   out.rear_force = F - out.front_force;
   // 3. the joint torques; row 0 is zero up to rounding, set exactly.

@@ -100,8 +100,8 @@ FixedPointResult find_fixed_point(const ReturnMap& map, const Vec9& z0, int max_
     }
   }
   if (!res.converged) {
-    res.message = fmt::format("Newton did not converge: |P(z) - z| = {:.3g} after {} iterations", res.residual,
-                              res.iterations);
+    res.message =
+        fmt::format("Newton did not converge: |P(z) - z| = {:.3g} after {} iterations", res.residual, res.iterations);
   }
   if (!jac(res.z, res.jacobian)) {
     res.message += "; Jacobian at the fixed point failed";

@@ -286,8 +286,8 @@ void Walker::Impl::run_double_support(double t_start) {
       take_off_height = ds_e.flying_height;
       flight_dt = std::max(0.125 * flight_time_left(0.0, ds_e.flying_vy, ds_e.flying_ay), kInstantFlight_s);
       if (ds_e.flying_ay < 0.0)  // the constant-acceleration apex, which the steps may not sample
-        cur.micro_flight_max_height_m = std::max(cur.micro_flight_max_height_m,
-                                                 take_off_height + 0.5 * ds_e.flying_vy * ds_e.flying_vy / -ds_e.flying_ay);
+        cur.micro_flight_max_height_m = std::max(
+            cur.micro_flight_max_height_m, take_off_height + 0.5 * ds_e.flying_vy * ds_e.flying_vy / -ds_e.flying_ay);
       if (ds_e.flying_ay < 0.0 && 2.0 * ds_e.flying_vy / -ds_e.flying_ay < kInstantFlight_s) {
         land(t);
         if (ended) return;
@@ -308,8 +308,8 @@ void Walker::Impl::run_double_support(double t_start) {
                                 o.min_hip_height_m, ds_t0 + t, step),
                     &ds_q, &ds_dq);
     if (ds_t0 + t >= o.max_time_s - 1e-12)
-      return finish(WalkStatus::TimeLimit, fmt::format("walk.max_time_s = {} s reached after {} of {} steps",
-                                                       o.max_time_s, step, o.max_steps),
+      return finish(WalkStatus::TimeLimit,
+                    fmt::format("walk.max_time_s = {} s reached after {} of {} steps", o.max_time_s, step, o.max_steps),
                     &ds_q, &ds_dq);
     if (end) {
       if (feet == Feet::FrontInAir)

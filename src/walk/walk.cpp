@@ -37,18 +37,20 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
                               prefix, to_string(integrator)));
   if (record_every < 1) out.push_back(fmt::format("{}record_every: must be >= 1, got {}", prefix, record_every));
   if (!std::isfinite(min_hip_height_m)) out.push_back(fmt::format("{}min_hip_height_m: must be finite", prefix));
-  if (!(scuff_report_m >= 0.0)) out.push_back(fmt::format("{}scuff_report_m: must be >= 0, got {}", prefix, scuff_report_m));
+  if (!(scuff_report_m >= 0.0))
+    out.push_back(fmt::format("{}scuff_report_m: must be >= 0, got {}", prefix, scuff_report_m));
   if (!(scuff_fall_m >= scuff_report_m))
     out.push_back(fmt::format("{}scuff_fall_m: must be >= scuff_report_m, got {}", prefix, scuff_fall_m));
   if (!std::isfinite(double_support_pull_tol_Ns) || double_support_pull_tol_Ns < 0.0)
-    out.push_back(fmt::format("{}double_support_pull_tol_Ns: must be >= 0, got {}", prefix, double_support_pull_tol_Ns));
+    out.push_back(
+        fmt::format("{}double_support_pull_tol_Ns: must be >= 0, got {}", prefix, double_support_pull_tol_Ns));
   for (int l = 0; l < 4; ++l)
     if (!(torque_limit[l] > 0.0))
-      out.push_back(fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l,
-                                torque_limit[l]));
+      out.push_back(
+          fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l, torque_limit[l]));
   if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
-    out.push_back(fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix,
-                              post_impact_blend_tau));
+    out.push_back(
+        fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix, post_impact_blend_tau));
   const auto env = environment_problems(environment, true);  // the scenario's environment section, not walk.
   out.insert(out.end(), env.begin(), env.end());
   return out;
@@ -226,7 +228,6 @@ std::string contact_lost_reason(const ContactViolation& v, double mu) {
                      v.t_s, v.step, v.tau, what);
 }
 
-
 SimOptions stepper_options(const WalkOptions& o) {
   SimOptions so;
   so.mode = SimMode::Continuous;
@@ -242,7 +243,6 @@ SimOptions stepper_options(const WalkOptions& o) {
   so.pushes = o.environment.pushes;
   return so;
 }
-
 
 void check_setup(const WalkSetup& setup, const WalkOptions& opt) {
   if (!setup.nominal || !setup.plant || !setup.controller ||

@@ -19,7 +19,6 @@
 namespace biped {
 namespace walker_detail {
 
-
 // Illinois (regula falsi halving the stale end) on f over [a, b], fa = f(a) > 0 >=
 // fb = f(b): the final bracket, b - a <= tol (a = b at an exact zero).
 struct Bracket {
@@ -121,7 +120,6 @@ void check_setup(const WalkSetup& setup, const WalkOptions& opt);
 }  // namespace walker_detail
 
 using namespace walker_detail;
-
 
 // The walk: the closed-loop stepper (sim/stepper.hpp) on the step's
 // reference, a touchdown search with partial steps of the same integrator, the
@@ -276,10 +274,12 @@ struct Walker::Impl {
     st.integrate(b);
     const double fb = foot_height(st.trial_q());
     if (fb > 0.0) return -1.0;  // the interpolant dipped, the integrator's solution does not
-    return illinois(0.0, g0, b, fb, o.event_tol_s, [&](double c) {
-             st.integrate(c);
-             return foot_height(st.trial_q());
-           }).b;
+    return illinois(0.0, g0, b, fb, o.event_tol_s,
+                    [&](double c) {
+                      st.integrate(c);
+                      return foot_height(st.trial_q());
+                    })
+        .b;
   }
 
   // The impact of the TRUE robot at the current (touchdown) state, the step's
@@ -329,7 +329,6 @@ struct Walker::Impl {
     ref.start_step(tr.q_plus, tr.dq_plus);
   }
 
-
   // ---- The touchdown's contact cases, double support, micro-flights and lift-off (two_foot_phase.cpp) ----
   //
   // The phase from a touchdown with gait.double_support_fraction > 0 to the rear
@@ -343,8 +342,8 @@ struct Walker::Impl {
   struct DsEval {
     GaitSample ref;
     ControlOutput control;
-    Vec5 tau_q = Vec5::Zero(), ddq = Vec5::Zero();  // rear labels; ddq in the phase state's labels
-    Vec2 rear_force = Vec2::Zero(), front_force = Vec2::Zero();  // N, the ground on each foot
+    Vec5 tau_q = Vec5::Zero(), ddq = Vec5::Zero();                 // rear labels; ddq in the phase state's labels
+    Vec2 rear_force = Vec2::Zero(), front_force = Vec2::Zero();    // N, the ground on each foot
     double flying_height = 0.0, flying_vy = 0.0, flying_ay = 0.0;  // the foot in the air (micro-flight)
   };
   // The touchdown's two contact cases (model/two_foot_touchdown.hpp): false when
@@ -369,12 +368,12 @@ struct Walker::Impl {
   bool sample_and_step(bool& impacted) {
     const double h = o.dt_s;
     const double t = st.time();
-    if (initial_bad)
-      return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
+    if (initial_bad) return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
     st.evaluate();
     const StepEvaluation& ev = st.evaluation();
     const Vec5& q = st.q();
-    if (!ev.ddq.allFinite()) return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
+    if (!ev.ddq.allFinite())
+      return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
     const double tau = ref.last().tau;
     if (phase_pushes) st.push_schedule().at_phase(step, tau, t + h);
     const Vec2 hip = point(Point::Hip, q);
@@ -481,15 +480,14 @@ struct Walker::Impl {
   DoubleSupportReference dsref;
   double ds_t0 = 0.0;  // plant time of the touchdown
   Feet feet = Feet::Both;
-  int bounces = 0;            // micro-flights since the touchdown
-  double x_pinned = 0.0;      // world x of the pinned foot in a micro-flight
-  double flight_t0 = 0.0;     // phase time at the current micro-flight's start
+  int bounces = 0;         // micro-flights since the touchdown
+  double x_pinned = 0.0;   // world x of the pinned foot in a micro-flight
+  double flight_t0 = 0.0;  // phase time at the current micro-flight's start
   Vec5 ds_q = Vec5::Zero(), ds_dq = Vec5::Zero(), ds_q1 = Vec5::Zero(), ds_dq1 = Vec5::Zero();
   std::vector<double> ds_x, ds_x1, ds_k1, ds_k2;
   Rk4Work ds_work;
   DsEval ds_e, ds_e2;
   bool ended = false, initial_bad = false;
 };
-
 
 }  // namespace biped

@@ -81,7 +81,9 @@ void table2(SimMode mode) {
   sc.sim.mode = mode;
   const auto r = run_scenario(sc);
   std::printf("\n### %s mode (Scenario::paper(), one step, h = T = 1 ms)\n\n", to_string(mode));
-  std::printf("| controller | max e1 | max e2 | max e3 | max e4 | RMS e1 | RMS e2 | RMS e3 | RMS e4 | chattering (max over joints, N m) |\n");
+  std::printf(
+      "| controller | max e1 | max e2 | max e3 | max e4 | RMS e1 | RMS e2 | RMS e3 | RMS e4 | chattering (max over "
+      "joints, N m) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::printf("| paper CTC (Table 2) | 0.0835 | 0.0631 | 0.0233 | 0.0292 | - | - | - | - | - |\n");
   std::printf("| paper hybrid SMC (Table 2) | 5.7e-08 | 5.7e-08 | 1.3e-07 | 2.6e-08 | - | - | - | - | - |\n");
@@ -97,8 +99,10 @@ void explanation() {
   const auto& smcp = hyb.spec.params_as<SmcParams>();
   const UpsStats u = ups_stats(hyb.result.trajectory);
   std::printf("\n## B. Why the error is 1e-5..1e-4 and not 1e-7 (Scenario::paper(), continuous)\n\n");
-  std::printf("Boundary-layer residual: s ~ Phi (Upsilon - Upsilon_hat) / k, e ~ s / lambda1, so e ~ Phi |Upsilon - Upsilon_hat| / (k lambda1) = %.1e x |Upsilon - Upsilon_hat|.\n\n",
-              smcp.phi / (smcp.k[0] * smcp.lambda1[0]));
+  std::printf(
+      "Boundary-layer residual: s ~ Phi (Upsilon - Upsilon_hat) / k, e ~ s / lambda1, so e ~ Phi |Upsilon - "
+      "Upsilon_hat| / (k lambda1) = %.1e x |Upsilon - Upsilon_hat|.\n\n",
+      smcp.phi / (smcp.k[0] * smcp.lambda1[0]));
   std::printf("| hybrid SMC, paper gains | joint 1 | joint 2 | joint 3 | joint 4 |\n|---|---|---|---|---|\n");
   std::printf("| max abs Upsilon (rad/s^2) | %s |\n", v4(u.max_ups, "%.1f").c_str());
   std::printf("| RMS Upsilon (rad/s^2) | %s |\n", v4(u.rms_ups, "%.1f").c_str());
@@ -118,10 +122,14 @@ void explanation() {
   for (const auto& s : hyb.result.trajectory.samples) max_hat = max_hat.cwiseMax(s.upsilon_hat.cwiseAbs());
   std::printf("| max abs Upsilon_hat (rad/s^2) | %s |\n", v4(max_hat).c_str());
   std::printf("| final E_hat (rad/s^2) | %s |\n", v4(hyb.result.trajectory.samples.back().e_hat).c_str());
-  std::printf("\nWNN weight norm at the end of the step: %.2e (paper lambda_C = %.1f; effective LMS rate lambda_C Phi / k = %.1e 1/s).\n",
-              hyb.result.trajectory.samples.back().wnn_weight_norm, smcp.lambda_c[0], smcp.lambda_c[0] * smcp.phi / smcp.k[0]);
+  std::printf(
+      "\nWNN weight norm at the end of the step: %.2e (paper lambda_C = %.1f; effective LMS rate lambda_C Phi / k = "
+      "%.1e 1/s).\n",
+      hyb.result.trajectory.samples.back().wnn_weight_norm, smcp.lambda_c[0], smcp.lambda_c[0] * smcp.phi / smcp.k[0]);
 
-  std::printf("\nNominal plant (UncertaintyLaw::none(), Upsilon = 0): classical SMC error vs RK4 step h (integration error only).\n\n");
+  std::printf(
+      "\nNominal plant (UncertaintyLaw::none(), Upsilon = 0): classical SMC error vs RK4 step h (integration error "
+      "only).\n\n");
   std::printf("| h (ms) | max e1 | max e2 | max e3 | max e4 |\n|---|---|---|---|---|\n");
   for (double h : {1e-3, 5e-4, 2.5e-4}) {
     Scenario n = Scenario::paper();
@@ -131,7 +139,8 @@ void explanation() {
     const auto rn = run_scenario(n);
     std::printf("| %.2f | %s |\n", h * 1e3, v4(rn.runs[0].metrics.max_abs_error).c_str());
   }
-  std::printf("\nPaper uncertainty, classical SMC vs RK4 step h (the boundary-layer residual does not depend on h):\n\n");
+  std::printf(
+      "\nPaper uncertainty, classical SMC vs RK4 step h (the boundary-layer residual does not depend on h):\n\n");
   std::printf("| h (ms) | max e1 | max e2 | max e3 | max e4 |\n|---|---|---|---|---|\n");
   for (double h : {1e-3, 5e-4, 2.5e-4}) {
     Scenario n = Scenario::paper();
@@ -165,15 +174,19 @@ Scenario learning_scenario(int trials, SimMode mode = SimMode::Continuous) {
 void learning() {
   const auto p = analysis::learning_hybrid();
   std::printf("\n## C. Learning configuration (analysis::learning_hybrid(), tools/analysis/learning_config.hpp)\n\n");
-  std::printf("inputs = {phase}, input_scale = {1}, nodes = %d, grid_inputs = {0}, centres [%g, %g], dilation %g..%g, lambda_C = %g, sigma = %g, dead_zone = %g, lambda_E = %g, lambda1 = %g, lambda2 = %g, k = %g, Phi = %g; trials = %d (continuous mode).\n\n",
-              p.wnn.nodes, p.wnn.centre_min, p.wnn.centre_max, p.wnn.dilation_min, p.wnn.dilation_max, p.lambda_c[0],
-              p.sigma[0], p.dead_zone[0], p.lambda_e[0], p.lambda1[0], p.lambda2[0], p.k[0], p.phi,
-              analysis::kLearningTrials);
+  std::printf(
+      "inputs = {phase}, input_scale = {1}, nodes = %d, grid_inputs = {0}, centres [%g, %g], dilation %g..%g, lambda_C "
+      "= %g, sigma = %g, dead_zone = %g, lambda_E = %g, lambda1 = %g, lambda2 = %g, k = %g, Phi = %g; trials = %d "
+      "(continuous mode).\n\n",
+      p.wnn.nodes, p.wnn.centre_min, p.wnn.centre_max, p.wnn.dilation_min, p.wnn.dilation_max, p.lambda_c[0],
+      p.sigma[0], p.dead_zone[0], p.lambda_e[0], p.lambda1[0], p.lambda2[0], p.k[0], p.phi, analysis::kLearningTrials);
   const int N = 100;
   const auto r = run_scenario(learning_scenario(N));
   const auto& smc = find(r, "smc");
   const auto& hl = find(r, "hybrid_learn");
-  std::printf("| trial | SMC max e (j1..j4) | learning hybrid max e (j1..j4) | SMC RMS e | learning hybrid RMS e | corr(Ups_hat, Ups) | explained |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| trial | SMC max e (j1..j4) | learning hybrid max e (j1..j4) | SMC RMS e | learning hybrid RMS e | "
+      "corr(Ups_hat, Ups) | explained |\n|---|---|---|---|---|---|---|\n");
   for (int t : {1, 2, 5, 10, 20, 30, 40, 50, 75, 100}) {
     const auto& ms = smc.trial_metrics[t - 1];
     const auto& mh = hl.trial_metrics[t - 1];
@@ -191,11 +204,15 @@ void learning() {
   std::printf("Worst max e of the learning hybrid over trials 20..%d: %s (SMC: %s).\n", N, v4(worst).c_str(),
               v4(ms.max_abs_error).c_str());
   std::printf("Final weight norm after %d trials: %.1f; final E_hat: %s.\n", N,
-              hl.result.trajectory.samples.back().wnn_weight_norm, v4(hl.result.trajectory.samples.back().e_hat).c_str());
+              hl.result.trajectory.samples.back().wnn_weight_norm,
+              v4(hl.result.trajectory.samples.back().e_hat).c_str());
 
   // Robustness of the drift levers: sigma-modification with the same configuration.
-  std::printf("\nSigma-modification (same configuration, %d trials): trade-off between drift protection and bias.\n\n", N);
-  std::printf("| sigma | leak lambda_C sigma (1/s) | max e at trial 30 | max e at trial 100 | RMS e at trial 100 | min corr at trial 100 |\n|---|---|---|---|---|---|\n");
+  std::printf("\nSigma-modification (same configuration, %d trials): trade-off between drift protection and bias.\n\n",
+              N);
+  std::printf(
+      "| sigma | leak lambda_C sigma (1/s) | max e at trial 30 | max e at trial 100 | RMS e at trial 100 | min corr at "
+      "trial 100 |\n|---|---|---|---|---|---|\n");
   for (double sg : {0.0, 1e-7, 1e-6, 1e-5}) {
     Scenario sc = learning_scenario(N);
     sc.controllers[1].params_as<SmcParams>().sigma = Vec4::Constant(sg);
@@ -206,7 +223,9 @@ void learning() {
                 v4(tm[N - 1].max_abs_error).c_str(), v4(tm[N - 1].rms_error).c_str(),
                 tm[N - 1].observer_correlation.minCoeff());
   }
-  std::printf("\nLearning-rate sensitivity (trial 30):\n\n| lambda_C | max e (j1..j4) | RMS e | min corr |\n|---|---|---|---|\n");
+  std::printf(
+      "\nLearning-rate sensitivity (trial 30):\n\n| lambda_C | max e (j1..j4) | RMS e | min corr "
+      "|\n|---|---|---|---|\n");
   for (double lc : {1e5, 3e5, 1e6, 3e6, 1e7}) {
     Scenario sc = learning_scenario(analysis::kLearningTrials);
     sc.controllers[1].params_as<SmcParams>().lambda_c = Vec4::Constant(lc);
@@ -217,10 +236,12 @@ void learning() {
       std::printf("| %g | %s at trial %zu, t = %.3f s | - | - |\n", lc, to_string(run.result.status),
                   run.trial_metrics.size(), run.result.end_time_s);
     else
-      std::printf("| %g | %s | %s | %.3f |\n", lc, v4(run.metrics.max_abs_error).c_str(), v4(run.metrics.rms_error).c_str(),
-                  run.metrics.observer_correlation.minCoeff());
+      std::printf("| %g | %s | %s | %.3f |\n", lc, v4(run.metrics.max_abs_error).c_str(),
+                  v4(run.metrics.rms_error).c_str(), run.metrics.observer_correlation.minCoeff());
   }
-  std::printf("\nRandom vs grid translations (same configuration otherwise, trial 30):\n\n| translations | max e | RMS e | corr |\n|---|---|---|---|\n");
+  std::printf(
+      "\nRandom vs grid translations (same configuration otherwise, trial 30):\n\n| translations | max e | RMS e | "
+      "corr |\n|---|---|---|---|\n");
   for (bool grid : {false, true}) {
     Scenario sc = learning_scenario(analysis::kLearningTrials);
     if (!grid) sc.controllers[1].params_as<SmcParams>().wnn.grid_inputs.clear();
@@ -234,7 +255,9 @@ void learning() {
 
 void ablation(SimMode mode) {
   std::printf("\n### Ablation, %s mode\n\n", to_string(mode));
-  std::printf("| configuration | controller | max e (j1..j4) | mean RMS e | min corr | final E_hat (max over joints) |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| configuration | controller | max e (j1..j4) | mean RMS e | min corr | final E_hat (max over joints) "
+      "|\n|---|---|---|---|---|---|\n");
   for (int cfg = 0; cfg < 2; ++cfg) {
     const SmcParams base = cfg == 0 ? SmcParams::paper_hybrid() : analysis::learning_hybrid();
     SmcParams noE = base, noW = base;
@@ -244,18 +267,15 @@ void ablation(SimMode mode) {
     sc.sim.mode = mode;
     sc.trials = cfg == 0 ? 1 : analysis::kLearningTrials;
     const ControllerSpec ctc = ControllerSpec::of_kind("ctc", "CTC");
-    sc.controllers = {ctc,
-                      spec("SMC", "smc", SmcParams::classical()),
-                      spec("hybrid SMC", "hybrid_smc", base),
-                      spec("hybrid without E_hat", "hybrid_smc", noE),
-                      spec("hybrid without WNN", "hybrid_smc", noW)};
+    sc.controllers = {ctc, spec("SMC", "smc", SmcParams::classical()), spec("hybrid SMC", "hybrid_smc", base),
+                      spec("hybrid without E_hat", "hybrid_smc", noE), spec("hybrid without WNN", "hybrid_smc", noW)};
     const auto r = run_scenario(sc);
     for (const auto& run : r.runs) {
       const bool wnn = run.spec.observer_seed().has_value();
       char corr[32] = "-";
       if (wnn) std::snprintf(corr, sizeof corr, "%.3f", run.metrics.observer_correlation.minCoeff());
-      std::printf("| %s | %s%s | %s | %.2e | %s | %.2e |\n",
-                  cfg == 0 ? "paper (1 step)" : "learning (trial 30)", run.spec.name.c_str(),
+      std::printf("| %s | %s%s | %s | %.2e | %s | %.2e |\n", cfg == 0 ? "paper (1 step)" : "learning (trial 30)",
+                  run.spec.name.c_str(),
                   run.result.ok() ? "" : (" [" + std::string(to_string(run.result.status)) + "]").c_str(),
                   v4(run.metrics.max_abs_error).c_str(), mean4(run.metrics.rms_error), corr,
                   run.result.trajectory.samples.back().e_hat.maxCoeff());
@@ -305,18 +325,26 @@ void sampled_analysis() {
   std::printf("Input gain B = d(true qdd)/d(U) of the actuated joints at t = 0 (nominal robot: B = I); eigenvalues: ");
   const auto ev = B.eigenvalues();
   for (int i = 0; i < 4; ++i) std::printf("%s%.3f%+.3fi", i ? ", " : "", ev[i].real(), ev[i].imag());
-  std::printf("\n\nSpectral radius rho of the linearised sampled error dynamics inside the boundary layer (rho < 1: stable; rho near 1 with a negative eigenvalue: sample-to-sample oscillation):\n\n");
-  std::printf("| lambda1 | k | Phi | k/Phi (1/s) | T k/Phi | rho (B = I) | rho (true B) |\n|---|---|---|---|---|---|---|\n");
-  struct G { double l1, k, phi; };
-  const std::vector<G> grid{{500, 200, 0.1}, {500, 200, 0.2}, {500, 200, 0.4}, {500, 200, 0.8},
-                            {500, 100, 0.1}, {500, 50, 0.1},  {200, 200, 0.4}, {200, 200, 1.0},
-                            {100, 200, 1.0}, {100, 100, 1.0}};
+  std::printf(
+      "\n\nSpectral radius rho of the linearised sampled error dynamics inside the boundary layer (rho < 1: stable; "
+      "rho near 1 with a negative eigenvalue: sample-to-sample oscillation):\n\n");
+  std::printf(
+      "| lambda1 | k | Phi | k/Phi (1/s) | T k/Phi | rho (B = I) | rho (true B) |\n|---|---|---|---|---|---|---|\n");
+  struct G {
+    double l1, k, phi;
+  };
+  const std::vector<G> grid{{500, 200, 0.1}, {500, 200, 0.2}, {500, 200, 0.4}, {500, 200, 0.8}, {500, 100, 0.1},
+                            {500, 50, 0.1},  {200, 200, 0.4}, {200, 200, 1.0}, {100, 200, 1.0}, {100, 100, 1.0}};
   for (const auto& g : grid)
     std::printf("| %g | %g | %g | %g | %.2f | %.3f | %.3f |\n", g.l1, g.k, g.phi, g.k / g.phi, T * g.k / g.phi,
                 spectral_radius(I, T, g.l1, g.k / g.phi), spectral_radius(B, T, g.l1, g.k / g.phi));
 
-  std::printf("\nSimulated, classical SMC on the paper's plant, one step (chattering = RMS of the torque change per sample; d2 = RMS of the second difference of torque, ~4x a period-2 oscillation's amplitude), max over joints:\n\n");
-  std::printf("| lambda1 | k | Phi | mode | max e (j1..j4) | mean RMS e | chattering (N m) | d2 (N m) |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\nSimulated, classical SMC on the paper's plant, one step (chattering = RMS of the torque change per sample; d2 "
+      "= RMS of the second difference of torque, ~4x a period-2 oscillation's amplitude), max over joints:\n\n");
+  std::printf(
+      "| lambda1 | k | Phi | mode | max e (j1..j4) | mean RMS e | chattering (N m) | d2 (N m) "
+      "|\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& g : grid)
     for (SimMode mode : {SimMode::Continuous, SimMode::Sampled}) {
       Scenario sc = Scenario::paper();
@@ -336,7 +364,9 @@ void sampled_analysis() {
     }
 
   std::printf("\nSampled mode, the paper's hybrid SMC and the learning configuration (trial 30), Phi varied:\n\n");
-  std::printf("| controller | Phi | trials | status | max e (j1..j4) | mean RMS e | min corr | chattering (N m) | d2 (N m) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| controller | Phi | trials | status | max e (j1..j4) | mean RMS e | min corr | chattering (N m) | d2 (N m) "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (int cfg = 0; cfg < 2; ++cfg)
     for (double phi : {0.1, 0.4}) {
       Scenario sc = Scenario::paper();
@@ -347,10 +377,11 @@ void sampled_analysis() {
       sc.controllers = {spec("h", "hybrid_smc", p)};
       const auto r = run_scenario(sc);
       const auto& run = r.runs[0];
-      std::printf("| %s | %g | %zu | %s | %s | %.2e | %.3f | %.3f | %.3f |\n", cfg == 0 ? "paper hybrid" : "learning hybrid",
-                  phi, run.trial_metrics.size(), to_string(run.result.status), v4(run.metrics.max_abs_error).c_str(),
-                  mean4(run.metrics.rms_error), run.metrics.observer_correlation.minCoeff(),
-                  run.metrics.chattering.maxCoeff(), second_difference_rms(run.result.trajectory).maxCoeff());
+      std::printf("| %s | %g | %zu | %s | %s | %.2e | %.3f | %.3f | %.3f |\n",
+                  cfg == 0 ? "paper hybrid" : "learning hybrid", phi, run.trial_metrics.size(),
+                  to_string(run.result.status), v4(run.metrics.max_abs_error).c_str(), mean4(run.metrics.rms_error),
+                  run.metrics.observer_correlation.minCoeff(), run.metrics.chattering.maxCoeff(),
+                  second_difference_rms(run.result.trajectory).maxCoeff());
     }
 }
 

@@ -40,7 +40,8 @@ namespace {
 
 // One closed loop: the paper's plant and reference, classical SMC at phi.
 struct Problem {
-  explicit Problem(double phi) : sc(Scenario::paper()), nominal(sc.model), plant(sc.model, sc.uncertainty), gait(sc.gait, sc.model) {
+  explicit Problem(double phi)
+      : sc(Scenario::paper()), nominal(sc.model), plant(sc.model, sc.uncertainty), gait(sc.gait, sc.model) {
     SmcParams p = SmcParams::classical();
     p.phi = phi;
     controller = ControllerSpec::make("smc", "smc", p).build();
@@ -293,7 +294,9 @@ int main(int argc, char** argv) {
     std::printf("\n### classical SMC, Phi = %g (paper plant, 0.6 s, grid 1 ms)\n\n", phi);
     const Outcome ref = run_odeint(phi, 1e-13, 1e-15);
     std::printf("reference: odeint dopri5 rtol 1e-13 atol 1e-15: %ld steps, %.2f s\n\n", ref.steps, ref.wall);
-    std::printf("| method | rtol or h | steps | rejected | rhs evals | jacobians | wall s | max dev q0 | max dev q1..q4 | max e1..e4 |\n");
+    std::printf(
+        "| method | rtol or h | steps | rejected | rhs evals | jacobians | wall s | max dev q0 | max dev q1..q4 | max "
+        "e1..e4 |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
     if (want("refcheck")) {
       print(run_odeint(phi, 1e-12, 1e-14), ref);

@@ -102,11 +102,13 @@ void row(const char* method, const char* setting, const Timed& t, const RunResul
 int main() {
   const Rig rig;
   const Timed ref = run(rig, bdf(1e-12, 1e-14));
-  std::printf("Classical SMC, Phi = 1e-4, paper plant, continuous mode, 0.6 s. Reference: cvode_bdf rtol 1e-12, "
-              "atol 1e-14 (%zu steps, %.3f s); max |e| of the reference: %s\n\n",
-              ref.r.integrator_stats.steps, ref.wall_s, v4(ref.r.metrics.max_abs_error).c_str());
-  std::printf("| integrator | h or rtol (atol) | steps | f evaluations | wall s | max abs e1..e4 (rad) | "
-              "max abs (q - q_ref) 1..4 on the 1 ms grid (rad) |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "Classical SMC, Phi = 1e-4, paper plant, continuous mode, 0.6 s. Reference: cvode_bdf rtol 1e-12, "
+      "atol 1e-14 (%zu steps, %.3f s); max |e| of the reference: %s\n\n",
+      ref.r.integrator_stats.steps, ref.wall_s, v4(ref.r.metrics.max_abs_error).c_str());
+  std::printf(
+      "| integrator | h or rtol (atol) | steps | f evaluations | wall s | max abs e1..e4 (rad) | "
+      "max abs (q - q_ref) 1..4 on the 1 ms grid (rad) |\n|---|---|---|---|---|---|---|\n");
   for (const double h : {1e-3, 1e-4, 1e-5, 1e-6}) {
     char s[32];
     std::snprintf(s, sizeof s, "h = %g s", h);

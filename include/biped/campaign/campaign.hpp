@@ -44,12 +44,12 @@ inline constexpr std::size_t kMaxSweepValues = 100;
 // scenario (scenario/walk_scenario.hpp), a walk: each sample walks every
 // controller on the same sampled robot.
 struct Campaign {
-  std::string source;                // file name, for messages
-  YAML::Node tree;                   // the scenario tree, `campaign:` removed, distributions kept
+  std::string source;  // file name, for messages
+  YAML::Node tree;     // the scenario tree, `campaign:` removed, distributions kept
   bool walking = false;
-  Scenario base;                     // the tree parsed once (sample 0); sample k sets its draws by path
-  WalkScenario walk_base;            // the same, for a walking campaign
-  std::vector<Distribution> dists;   // in document order
+  Scenario base;                    // the tree parsed once (sample 0); sample k sets its draws by path
+  WalkScenario walk_base;           // the same, for a walking campaign
+  std::vector<Distribution> dists;  // in document order
   std::uint64_t runs = 100;
   std::uint64_t seed = 1;
   std::vector<std::string> controllers;  // names, from sample 0
@@ -73,8 +73,9 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
 const std::vector<std::string>& metric_names();  // "max_abs_error[0]", ..., "ankle_drift"
 
 struct ControllerRow {
-  std::string status;  // "completed", another RunStatus / WalkStatus, or "invalid" (the sample was not a valid scenario)
-  std::string reason;  // empty when completed
+  std::string
+      status;  // "completed", another RunStatus / WalkStatus, or "invalid" (the sample was not a valid scenario)
+  std::string reason;           // empty when completed
   std::vector<double> metrics;  // the campaign's MetricSet, in order
   bool contact_valid = false;
   bool completed() const { return status == "completed"; }
@@ -84,7 +85,7 @@ struct ControllerRow {
 
 struct SampleRow {
   std::uint64_t index = 0;
-  std::vector<double> values;          // one per distribution, in Campaign::dists order
+  std::vector<double> values;              // one per distribution, in Campaign::dists order
   std::vector<ControllerRow> controllers;  // in Campaign::controllers order
 };
 
@@ -125,8 +126,12 @@ void run_samples_in_lanes(const Campaign& c, std::span<const std::uint64_t> inde
 struct Shard {
   std::uint64_t i = 0, n = 1;  // samples with index % n == i
   bool contains(std::uint64_t index) const { return index % n == i; }
-  std::uint64_t size(std::uint64_t runs) const { return runs > i ? (runs - i - 1) / n + 1 : 0; }  // samples in this shard
-  std::uint64_t index(std::uint64_t position) const { return i + position * n; }  // the position-th sample of this shard
+  std::uint64_t size(std::uint64_t runs) const {
+    return runs > i ? (runs - i - 1) / n + 1 : 0;
+  }  // samples in this shard
+  std::uint64_t index(std::uint64_t position) const {
+    return i + position * n;
+  }                          // the position-th sample of this shard
   std::string text() const;  // "i/N"
 };
 bool parse_shard(const std::string& text, Shard& out);  // "i/N", 0 <= i < N
@@ -305,7 +310,7 @@ struct CampaignMeta {
   // How the samples ran: "lanes4" or "lanes8" (robots per step, runs_in_lanes, sim/batch.hpp's batch_width()),
   // "one_robot", or "merged" (mc-merge); the rows are the same either way.
   std::string engine = "one_robot";
-  double wall_time_s = 0.0;  // over every session of a resumed campaign
+  double wall_time_s = 0.0;                                   // over every session of a resumed campaign
   std::vector<std::string> value_paths, value_distributions;  // path and describe(), in order
   Sweep sweep;  // summary.json's `sweep` (sweep_statistics_csv) when active
 };

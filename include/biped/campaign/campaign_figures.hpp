@@ -12,8 +12,7 @@ namespace biped::campaign {
 
 // DIR/figures/<metric>.gp and .png: a box plot of the completed runs per controller.
 // Without gnuplot, or when it fails, calls warn and returns what was drawn.
-std::vector<std::filesystem::path> render_campaign_figures(const std::filesystem::path& dir,
-                                                           std::size_t n_value_paths,
+std::vector<std::filesystem::path> render_campaign_figures(const std::filesystem::path& dir, std::size_t n_value_paths,
                                                            const std::vector<std::string>& controllers,
                                                            const MetricSet& metrics,
                                                            const std::function<void(const std::string&)>& warn);

@@ -10,9 +10,9 @@ namespace biped::campaign {
 enum class MetricSetKind { SingleStep, Walking };
 
 struct MetricInfo {
-  std::string name;       // the column after "<controller>." ("max_abs_error[0]", "mean_speed_mps")
-  std::string unit;       // the figure's axis label
-  bool log_scale = false; // the figure's y axis
+  std::string name;        // the column after "<controller>." ("max_abs_error[0]", "mean_speed_mps")
+  std::string unit;        // the figure's axis label
+  bool log_scale = false;  // the figure's y axis
 };
 
 struct MetricSet {

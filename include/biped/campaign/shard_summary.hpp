@@ -16,7 +16,7 @@ struct ShardSummary {
   std::uint64_t runs = 0, seed = 0;
   double wall_time_s = 0.0;
   std::vector<std::string> value_paths, value_distributions;  // campaign.distributions[i].path / .distribution
-  std::string sweep_key;             // sweep.key and sweep.values (campaign.hpp, Sweep) when the campaign swept
+  std::string sweep_key;  // sweep.key and sweep.values (campaign.hpp, Sweep) when the campaign swept
   std::vector<double> sweep_values;
 };
 

@@ -29,13 +29,13 @@ class Visitor;
 }
 
 struct AdaptiveSmcParams {
-  Vec4 lambda1 = Vec4::Constant(500.0);   // 1/s
-  Vec4 lambda2 = Vec4::Constant(10.0);    // 1/s^2
-  double phi = 0.1;                       // boundary layer, rad/s
-  Vec4 k0 = Vec4::Constant(20.0);         // initial switching gain, rad/s^2
-  Vec4 gain_rate = Vec4::Constant(1e5);   // K_bar, rad/s^3 per rad/s of |s|
-  Vec4 epsilon = Vec4::Constant(0.04);    // |s| the gain adapts to, rad/s
-  Vec4 k_min = Vec4::Constant(1.0);       // rad/s^2, > 0
+  Vec4 lambda1 = Vec4::Constant(500.0);  // 1/s
+  Vec4 lambda2 = Vec4::Constant(10.0);   // 1/s^2
+  double phi = 0.1;                      // boundary layer, rad/s
+  Vec4 k0 = Vec4::Constant(20.0);        // initial switching gain, rad/s^2
+  Vec4 gain_rate = Vec4::Constant(1e5);  // K_bar, rad/s^3 per rad/s of |s|
+  Vec4 epsilon = Vec4::Constant(0.04);   // |s| the gain adapts to, rad/s
+  Vec4 k_min = Vec4::Constant(1.0);      // rad/s^2, > 0
   std::vector<std::string> problems(const std::string& prefix = "") const;
 };
 // Its keys (schema/visitor.hpp); the kind `adaptive_smc` is registered in adaptive_smc.cpp.

@@ -84,8 +84,10 @@ void close_phase_indexed(const RelativeDynamics& nominal, const GaitSample& ref,
 // a clock reference, close_phase_indexed for a phase-indexed one.
 inline void close_loop(const RelativeDynamics& nominal, const GaitSample& ref, const Vec4& U_actuated, Vec5& U,
                        Vec5& tau_q) {
-  if (ref.phase_indexed) close_phase_indexed(nominal, ref, U_actuated, U, tau_q);
-  else close_unactuated_row(nominal, U_actuated, U, tau_q);
+  if (ref.phase_indexed)
+    close_phase_indexed(nominal, ref, U_actuated, U, tau_q);
+  else
+    close_unactuated_row(nominal, U_actuated, U, tau_q);
 }
 
 // A per-joint gain's range problems, "PREFIXkey[l]: must be >= 0, got v" (or "> 0"

@@ -37,14 +37,14 @@ class Visitor;
 }
 
 struct SmcParams {
-  Vec4 lambda1 = Vec4::Constant(500.0);  // 1/s
-  Vec4 lambda2 = Vec4::Constant(10.0);   // 1/s^2
-  Vec4 k = Vec4::Constant(200.0);        // switching gain, rad/s^2
-  double phi = 0.1;                      // boundary-layer thickness Phi, rad/s
-  bool observer = true;                  // WNN uncertainty observer (Upsilon_hat)
-  bool compensator = true;               // adaptive error compensator (E_hat)
-  Vec4 lambda_c = Vec4::Constant(0.1);   // WNN learning rate
-  Vec4 lambda_e = Vec4::Constant(0.001); // compensator learning rate
+  Vec4 lambda1 = Vec4::Constant(500.0);   // 1/s
+  Vec4 lambda2 = Vec4::Constant(10.0);    // 1/s^2
+  Vec4 k = Vec4::Constant(200.0);         // switching gain, rad/s^2
+  double phi = 0.1;                       // boundary-layer thickness Phi, rad/s
+  bool observer = true;                   // WNN uncertainty observer (Upsilon_hat)
+  bool compensator = true;                // adaptive error compensator (E_hat)
+  Vec4 lambda_c = Vec4::Constant(0.1);    // WNN learning rate
+  Vec4 lambda_e = Vec4::Constant(0.001);  // compensator learning rate
   // [options, not in the paper; 0 = off = law (15) as printed] Robust
   // modifications of law (15) against parameter drift over repeated steps:
   //   dw_l/dt = lambda_C (s_l Gamma_l - sigma_l w_l)   when |s_l| > dead_zone_l,

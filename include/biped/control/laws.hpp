@@ -59,8 +59,7 @@ BIPED_KERNEL void tracking_errors(const D* q, const D* dq, const GaitSample& r, 
 
 // The sliding surface (eq. 11): s = de + lambda1 e + lambda2 int(e), the integral x[0..3].
 template <typename D>
-BIPED_KERNEL void sliding_surface(const Vec4& lambda1, const Vec4& lambda2, const D* e, const D* de, const D* x,
-                                  D* s) {
+BIPED_KERNEL void sliding_surface(const Vec4& lambda1, const Vec4& lambda2, const D* e, const D* de, const D* x, D* s) {
   for (int l = 0; l < 4; ++l) s[l] = de[l] + lambda1[l] * e[l] + lambda2[l] * x[l];
 }
 
@@ -86,8 +85,8 @@ BIPED_KERNEL void ctc(const CtcParams& p, bool integral, const D* q, const D* dq
 // on the surface (v_out, the observer's column).
 template <typename D>
 BIPED_KERNEL void super_twisting(const Vec4& lambda1, const Vec4& lambda2, const Vec4& k1, const Vec4& k2,
-                                 const Vec4& k3, const D* q, const D* dq, const GaitSample& r, const D* x, D* Ua,
-                                 D* dx, D* s) {
+                                 const Vec4& k3, const D* q, const D* dq, const GaitSample& r, const D* x, D* Ua, D* dx,
+                                 D* s) {
   D e[4], de[4];
   tracking_errors(q, dq, r, e, de);
   sliding_surface(lambda1, lambda2, e, de, x, s);

@@ -46,12 +46,12 @@ class Visitor;
 }
 
 struct SuperTwistingParams {
-  Vec4 lambda1 = Vec4::Constant(500.0);   // 1/s
-  Vec4 lambda2 = Vec4::Constant(10.0);    // 1/s^2
-  Vec4 lipschitz = Vec4::Constant(500.0); // L, bound of |dUpsilon/dt|, rad/s^3
-  Vec4 k1 = Vec4::Zero();                 // rad^(1/2)/s^(3/2); 0: 1.5 sqrt(L)
-  Vec4 k2 = Vec4::Zero();                 // rad/s^3; 0: 1.1 L
-  Vec4 k3 = Vec4::Zero();                 // 1/s, the generalized algorithm's linear term; 0: Levant's
+  Vec4 lambda1 = Vec4::Constant(500.0);    // 1/s
+  Vec4 lambda2 = Vec4::Constant(10.0);     // 1/s^2
+  Vec4 lipschitz = Vec4::Constant(500.0);  // L, bound of |dUpsilon/dt|, rad/s^3
+  Vec4 k1 = Vec4::Zero();                  // rad^(1/2)/s^(3/2); 0: 1.5 sqrt(L)
+  Vec4 k2 = Vec4::Zero();                  // rad/s^3; 0: 1.1 L
+  Vec4 k3 = Vec4::Zero();                  // 1/s, the generalized algorithm's linear term; 0: Levant's
   // The gains in use: k1, k2 where given, Levant's rule elsewhere.
   Vec4 k1_used() const;
   Vec4 k2_used() const;

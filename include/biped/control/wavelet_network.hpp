@@ -71,10 +71,9 @@ static_assert(sizeof(WnnSignals) == kWnnSignalKinds * sizeof(double), "one WnnSi
 
 // The signal of kind `in` (a table of members, not a switch: no branch).
 inline double wnn_signal(const WnnSignals& sg, WnnInput in) {
-  static constexpr double WnnSignals::*kField[kWnnSignalKinds] = {&WnnSignals::e,    &WnnSignals::de,    &WnnSignals::q,
-                                                   &WnnSignals::dq,   &WnnSignals::qd,    &WnnSignals::dqd,
-                                                   &WnnSignals::ddqd, &WnnSignals::phase, &WnnSignals::q0,
-                                                   &WnnSignals::dq0};
+  static constexpr double WnnSignals::*kField[kWnnSignalKinds] = {
+      &WnnSignals::e,   &WnnSignals::de,   &WnnSignals::q,     &WnnSignals::dq, &WnnSignals::qd,
+      &WnnSignals::dqd, &WnnSignals::ddqd, &WnnSignals::phase, &WnnSignals::q0, &WnnSignals::dq0};
   return sg.*kField[static_cast<int>(in)];
 }
 // The value input `in` takes before scaling: the signal, the phase as

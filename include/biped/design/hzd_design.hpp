@@ -31,13 +31,13 @@ struct DesignSpec {
   double weight_torque_sq = 1.0, weight_peak_torque = 0.0;
   // Constraints along the orbit.
   double min_normal_force_N = 20.0;
-  double mu = 0.5;               // design friction coefficient (below the walk's)
-  double clearance_m = 0.03;     // swing foot above clearance (4 s (1 - s))^2 (a profile it lands through)
+  double mu = 0.5;            // design friction coefficient (below the walk's)
+  double clearance_m = 0.03;  // swing foot above clearance (4 s (1 - s))^2 (a profile it lands through)
   Vec4 torque_limit_Nm = Vec4::Constant(150.0);
   Vec4 joint_lower_rad = (Vec4() << 0.05, -3.0, -10.0, 0.05).finished();  // q1..q4 (knees not hyperextended)
   Vec4 joint_upper_rad = (Vec4() << 2.5, 3.0, 10.0, 2.5).finished();
-  double max_map_slope = 0.9;    // delta^2 <= this (a stable orbit)
-  double min_phase_rate = 0.3;   // s_dot >= this over the step (1/s)
+  double max_map_slope = 0.9;   // delta^2 <= this (a stable orbit)
+  double min_phase_rate = 0.3;  // s_dot >= this over the step (1/s)
   // The start: a phase gait of this shape at the step length, fitted (gait/bezier_fit.hpp).
   PhaseGaitParams start{};
   // IPOPT.
@@ -49,23 +49,23 @@ struct DesignSpec {
 };
 
 struct DesignSummary {
-  double cost = 0.0;              // the objective
-  double torque_sq_per_m = 0.0;   // int |u|^2 dt / step length (N^2 m^2 s / m)
+  double cost = 0.0;             // the objective
+  double torque_sq_per_m = 0.0;  // int |u|^2 dt / step length (N^2 m^2 s / m)
   double peak_torque_Nm = 0.0;
   double step_length_m = 0.0, step_time_s = 0.0, speed_mps = 0.0;
   double cost_of_transport = 0.0;  // int sum |u_j dq_j| dt / (m g step length)
   double min_normal_force_N = 0.0, max_friction_ratio = 0.0;
-  double max_violation = 0.0;            // the worst constraint on a grid 8 times finer than the nodes
-  std::string max_violation_where;       // its name and phase
-  double fine_cost = 0.0;                // the cost on that grid
-  ZeroDynamics zd;                       // of the designed gait (fine quadrature)
+  double max_violation = 0.0;       // the worst constraint on a grid 8 times finer than the nodes
+  std::string max_violation_where;  // its name and phase
+  double fine_cost = 0.0;           // the cost on that grid
+  ZeroDynamics zd;                  // of the designed gait (fine quadrature)
   double impact_impulse_y_Ns = 0.0, impact_friction_ratio = 0.0, old_foot_lift_mps = 0.0;
 };
 
 struct DesignResult {
   bool converged = false;
-  std::string status;       // IPOPT's
-  std::string worst;        // on failure: the worst violated constraint and where on the step
+  std::string status;  // IPOPT's
+  std::string worst;   // on failure: the worst violated constraint and where on the step
   int iterations = 0;
   double time_s = 0.0, derivative_time_s = 0.0;
   int evaluations = 0, derivative_evaluations = 0;

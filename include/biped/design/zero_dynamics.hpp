@@ -26,11 +26,11 @@ namespace biped {
 struct ZeroDynamics {
   // Impact invariance: |q+ - Phi(0)|_inf (rad) and |v+ / r - Phi'(0)|_inf (rad per unit s).
   double position_defect = 0.0, velocity_defect = 0.0;
-  double I_plus = 0.0, I_minus = 0.0;  // I(0), I(1)
-  double rate_ratio = 0.0;             // r = s_dot+ / s_dot-
-  double delta = 0.0, slope = 0.0;     // sigma+ / sigma-, delta^2
-  double V_end = 0.0, V_max = 0.0;     // V(1), max over the step
-  double zeta_minus = 0.0;             // the fixed point zeta* (0 when none)
+  double I_plus = 0.0, I_minus = 0.0;        // I(0), I(1)
+  double rate_ratio = 0.0;                   // r = s_dot+ / s_dot-
+  double delta = 0.0, slope = 0.0;           // sigma+ / sigma-, delta^2
+  double V_end = 0.0, V_max = 0.0;           // V(1), max over the step
+  double zeta_minus = 0.0;                   // the fixed point zeta* (0 when none)
   double sdot_minus = 0.0, sdot_plus = 0.0;  // s_dot at the fixed point, before and after the impact
   double step_time_s = 0.0;
   bool exists = false;  // 0 < delta^2 < 1, V(1) < 0, zeta > 0 over the step

@@ -21,7 +21,9 @@ struct Jet {
 inline Jet operator+(Jet a, Jet b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
 inline Jet operator-(Jet a, Jet b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
 inline Jet operator-(Jet a) { return {-a.v, -a.d, -a.dd}; }
-inline Jet operator*(Jet a, Jet b) { return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * a.d * b.d + a.v * b.dd}; }
+inline Jet operator*(Jet a, Jet b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * a.d * b.d + a.v * b.dd};
+}
 inline Jet operator/(Jet a, Jet b) {
   const double h = a.v / b.v;
   const double h1 = (a.d - h * b.d) / b.v;

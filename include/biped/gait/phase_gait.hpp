@@ -37,11 +37,11 @@
 namespace biped {
 
 struct PhaseGaitParams {
-  double step_length_m = 0.30;   // S
-  double hip_height_m = 0.60;    // y_h
-  double clearance_m = 0.04;     // h: peak of the swing-foot parabola
+  double step_length_m = 0.30;  // S
+  double hip_height_m = 0.60;   // y_h
+  double clearance_m = 0.04;    // h: peak of the swing-foot parabola
   double torso_angle_rad = -0.07;
-  double hip_bob_m = 0.0;        // b: hip rises by b at mid-step (y_h + b sin(pi tau))
+  double hip_bob_m = 0.0;                // b: hip rises by b at mid-step (y_h + b sin(pi tau))
   double double_support_fraction = 0.0;  // f in [0, 0.5): share of the step's hip travel in double support
   // The hip's horizontal speed at the end of double support (m/s, walk/double_support.hpp);
   // 0: the touchdown's (no speed regulation).

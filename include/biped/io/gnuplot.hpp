@@ -42,8 +42,8 @@ struct Run {
 
 // gnuplot [extra_args...] ./SCRIPT in the folder `dir`. Throws
 // std::runtime_error(kMissing) when gnuplot is not installed.
-Run run_script(const std::filesystem::path& dir, const std::string& script, const std::vector<std::string>& extra_args = {},
-               const std::string& exe = "gnuplot");
+Run run_script(const std::filesystem::path& dir, const std::string& script,
+               const std::vector<std::string>& extra_args = {}, const std::string& exe = "gnuplot");
 
 // Runs DIR/SCRIPT (already written) that draws DIR/PNG and returns DIR/PNG.
 // Throws std::runtime_error naming the script when gnuplot is missing (the

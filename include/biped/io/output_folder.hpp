@@ -19,10 +19,10 @@ enum class FolderKind { Run, Campaign, Tune, Compare, Design };
 const char* to_string(FolderKind k);  // "run", "campaign", "tune", "compare", "design": the manifest's "kind"
 
 struct FolderOwner {
-  bool ours = false;       // the folder holds outputs of a biped command
+  bool ours = false;  // the folder holds outputs of a biped command
   FolderKind kind = FolderKind::Run;
-  std::string command;     // "biped mc", as recorded or recognised
-  std::string unfinished;  // an interrupted campaign or tuning: why ("status interrupted", "no summary.json")
+  std::string command;              // "biped mc", as recorded or recognised
+  std::string unfinished;           // an interrupted campaign or tuning: why ("status interrupted", "no summary.json")
   std::string description() const;  // "an unfinished Monte Carlo campaign (status interrupted) written by biped mc"
 };
 

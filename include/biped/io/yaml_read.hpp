@@ -163,12 +163,12 @@ Range between_open(double lo, double hi);                                       
 // before anything is derived from them (a gravity of 1e300 used to surface as
 // "foot-to-hip distance -nan m" from the gait check).
 namespace limits {
-Range gravity();        // (0, 100] m/s^2
-Range mass();           // (0, 1000] kg
-Range inertia();        // (0, 1000] kg m^2
-Range length();         // (0, 10] m
-Range mass_factor();    // (0, 100]
-Range length_factor();  // (0, 10]
+Range gravity();               // (0, 100] m/s^2
+Range mass();                  // (0, 1000] kg
+Range inertia();               // (0, 1000] kg m^2
+Range length();                // (0, 10] m
+Range mass_factor();           // (0, 100]
+Range length_factor();         // (0, 10]
 Range torso_mass_amplitude();  // (-1, 1): the torso mass stays positive
 }  // namespace limits
 

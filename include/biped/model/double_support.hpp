@@ -24,7 +24,7 @@
 namespace biped {
 
 struct DoubleSupportDynamics {
-  Vec5 ddtheta = Vec5::Zero();   // rad/s^2, absolute angles
+  Vec5 ddtheta = Vec5::Zero();      // rad/s^2, absolute angles
   Vec2 front_force = Vec2::Zero();  // N, the ground on the front (swing) foot
   Vec2 rear_force = Vec2::Zero();   // N, the ground on the rear (stance) foot
 };
@@ -54,7 +54,7 @@ Vec5 double_support_velocity(const Model& m, const Vec5& theta, const Vec5& dthe
 // accepted whatever its direction, as the limit of the micro-impacts by which a
 // rear foot that is pressed down right after re-lands (docs/WALKING.md); 0 = strict.
 struct DoubleSupportImpact {
-  Vec5 dtheta_plus = Vec5::Zero();   // rad/s, the rear foot the origin, both feet at rest
+  Vec5 dtheta_plus = Vec5::Zero();    // rad/s, the rear foot the origin, both feet at rest
   Vec2 front_impulse = Vec2::Zero();  // N s, the ground on the front foot
   Vec2 rear_impulse = Vec2::Zero();   // N s, the ground on the rear foot
   double ke_before_J = 0.0, ke_after_J = 0.0;

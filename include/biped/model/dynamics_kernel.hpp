@@ -22,9 +22,8 @@ struct Pair {
   double sigma;
   bool rotor;
 };
-inline constexpr Pair kPairs[8] = {{0, 1, 1.0, true},  {0, 2, 1.0, false},  {0, 3, -1.0, false},
-                                   {0, 4, -1.0, false}, {1, 2, 1.0, true},   {1, 3, -1.0, false},
-                                   {1, 4, -1.0, false}, {3, 4, 1.0, true}};
+inline constexpr Pair kPairs[8] = {{0, 1, 1.0, true}, {0, 2, 1.0, false},  {0, 3, -1.0, false}, {0, 4, -1.0, false},
+                                   {1, 2, 1.0, true}, {1, 3, -1.0, false}, {1, 4, -1.0, false}, {3, 4, 1.0, true}};
 // R's diagonal: each of the four joint rates q1..q4 holds the angle of the links
 // it joins, once each: theta_1 and theta_5 one joint, theta_2..4 two.
 inline constexpr double kRotorDiagonal[5] = {1.0, 2.0, 2.0, 2.0, 1.0};

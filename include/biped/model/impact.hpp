@@ -23,9 +23,9 @@
 namespace biped {
 
 struct ImpactResult {
-  Vec5 dtheta_plus = Vec5::Zero();  // post-impact absolute rates, OLD labels
+  Vec5 dtheta_plus = Vec5::Zero();         // post-impact absolute rates, OLD labels
   Vec2 base_velocity_plus = Vec2::Zero();  // old stance foot velocity after the impact (m/s)
-  Vec2 impulse = Vec2::Zero();      // F = (F_x, F_y) on the landing foot (N s)
+  Vec2 impulse = Vec2::Zero();             // F = (F_x, F_y) on the landing foot (N s)
   double ke_before_J = 0.0, ke_after_J = 0.0;
   double mu = defaults::kFriction;
   bool normal_ok = false;    // F_y > 0

@@ -15,7 +15,7 @@ namespace biped::impact_kernel {
 
 template <typename T>
 struct Unit {
-  T dtheta_plus[5];  // post-impact absolute rates, old labels
+  T dtheta_plus[5];    // post-impact absolute rates, old labels
   T base_velocity[2];  // old stance foot's velocity after the impact
   T impulse[2];        // on the landing foot
 };

@@ -68,12 +68,11 @@ class Model {
   static Inertial inertial_of(const ModelParams& params);
   const Inertial& inertial() const { return k_; }
   // dynamics with other inertial constants (same kinematics and gravity).
-  static void dynamics_with(const Inertial& k, double gravity, const Trig& trig, const Vec5& dtheta,
-                            Dynamics& out);
+  static void dynamics_with(const Inertial& k, double gravity, const Trig& trig, const Vec5& dtheta, Dynamics& out);
   // Two robots at the same state (the nominal model and the true plant), the
   // state's trigonometric products computed once.
-  static void dynamics_with(const Inertial& ka, double gravity_a, Dynamics& a, const Inertial& kb,
-                            double gravity_b, Dynamics& b, const Trig& trig, const Vec5& dtheta);
+  static void dynamics_with(const Inertial& ka, double gravity_a, Dynamics& a, const Inertial& kb, double gravity_b,
+                            Dynamics& b, const Trig& trig, const Vec5& dtheta);
 
   const ModelParams& params() const { return p_; }
   double total_mass() const { return k_.total_mass; }
@@ -114,7 +113,7 @@ class Model {
   ModelParams p_;
   // couplings in k_ are for the pairs (0,1),(0,2),(0,3),(0,4),(1,2),(1,3),(1,4),(3,4)
   Inertial k_;
-  double a_[5] = {};      // COM distance from the joint nearer the stance foot
+  double a_[5] = {};  // COM distance from the joint nearer the stance foot
 };
 
 }  // namespace biped

@@ -16,9 +16,9 @@
 
 namespace biped {
 
-const Mat5& T_matrix();  // q = T theta
-const Mat5& S_matrix();  // theta = S q  (S = T^-1)
-const Mat54& E_matrix(); // tau_theta = E u
+const Mat5& T_matrix();   // q = T theta
+const Mat5& S_matrix();   // theta = S q  (S = T^-1)
+const Mat54& E_matrix();  // tau_theta = E u
 
 // q = T theta with T's structure (each row has at most two entries of +-1):
 // the same values as T_matrix() * theta, without the 5x5 product.

@@ -21,8 +21,8 @@ const char* to_string(TwoFootOutcome o);
 
 struct TwoFootTouchdown {
   TwoFootOutcome outcome = TwoFootOutcome::Invalid;
-  DoubleSupportImpact both;  // the case with the stance foot held (strict: no pull tolerance)
-  ImpactResult lifts;        // the case with the stance foot free (OLD labels)
+  DoubleSupportImpact both;     // the case with the stance foot held (strict: no pull tolerance)
+  ImpactResult lifts;           // the case with the stance foot free (OLD labels)
   std::string problem() const;  // why neither case holds; empty otherwise
 };
 

@@ -34,7 +34,7 @@ class StreamRng {
     return b ^ splitmix64(t);
   }
   double uniform01() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }  // [0, 1), 53 bits
-  double uniform(double a, double b) {  // [a, b); a when a == b
+  double uniform(double a, double b) {                                          // [a, b); a when a == b
     if (a == b) return a;
     const double x = a + (b - a) * uniform01();
     return x < b ? x : a;  // guard the rounding up to b

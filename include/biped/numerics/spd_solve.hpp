@@ -76,11 +76,10 @@ class BasicSpdFactor {
       x[i] = t;
     }
     if constexpr (!std::is_same_v<D, double>)
-      for (int i = 0; i < n; ++i) x[i] = lanes::select(ok_, x[i], lanes::splat<D>(std::numeric_limits<double>::quiet_NaN()));
+      for (int i = 0; i < n; ++i)
+        x[i] = lanes::select(ok_, x[i], lanes::splat<D>(std::numeric_limits<double>::quiet_NaN()));
   }
-  Vec5 solve(const Vec5& b) const
-    requires std::is_same_v<D, double>
-  {
+  Vec5 solve(const Vec5& b) const requires std::is_same_v<D, double> {
     if (!ok_) return Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
     Vec5 x;
     solve(b.data(), x.data());

@@ -22,9 +22,9 @@
 namespace biped {
 
 struct Sinusoid {
-  double amplitude = 0.0;      // N m
-  double omega_radps = 0.0;    // rad/s
-  double phase_rad = 0.0;      // rad
+  double amplitude = 0.0;    // N m
+  double omega_radps = 0.0;  // rad/s
+  double phase_rad = 0.0;    // rad
   double operator()(double t) const;
 };
 

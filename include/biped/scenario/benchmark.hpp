@@ -39,6 +39,7 @@ struct ChatteringPoint {
 std::vector<ChatteringPoint> chattering_points(const std::vector<BenchmarkRow>& rows);
 // DIR/error_vs_chattering.dat, .gp and .png (log-log, one labelled point per row).
 // Throws std::runtime_error when gnuplot is missing or fails (the script is kept).
-std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir, const std::vector<ChatteringPoint>& points);
+std::filesystem::path write_benchmark_figure(const std::filesystem::path& dir,
+                                             const std::vector<ChatteringPoint>& points);
 
 }  // namespace biped

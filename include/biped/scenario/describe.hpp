@@ -13,8 +13,8 @@ void describe(Visitor& v, ModelParams& m);
 void describe(Visitor& v, RotorParams& r);
 void describe(Visitor& v, Sinusoid& s);
 void describe(Visitor& v, UncertaintyLaw& u);
-void describe(Visitor& v, GaitParams& g);       // the clock gait
-void describe(Visitor& v, PhaseGaitParams& g);  // the phase gait
+void describe(Visitor& v, GaitParams& g);        // the clock gait
+void describe(Visitor& v, PhaseGaitParams& g);   // the phase gait
 void describe(Visitor& v, BezierGaitParams& g);  // the Bezier gait (virtual constraints)
 void describe(Visitor& v, SimOptions& s);
 void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed);  // with the noise streams' seed

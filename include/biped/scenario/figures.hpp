@@ -67,7 +67,6 @@ std::vector<std::filesystem::path> write_figure_scripts(const std::filesystem::p
 // Throws std::runtime_error: "gnuplot not found: install gnuplot-nox
 // (scripts/install-deps.sh)" when gnuplot is missing (the scripts are still
 // written), or naming the script and gnuplot's output when gnuplot fails.
-std::vector<std::filesystem::path> render_figures(const std::filesystem::path& run_dir,
-                                                  const FigureOptions& opt = {});
+std::vector<std::filesystem::path> render_figures(const std::filesystem::path& run_dir, const FigureOptions& opt = {});
 
 }  // namespace biped::io

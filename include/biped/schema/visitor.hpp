@@ -40,10 +40,10 @@ using RowBody = std::function<void(Visitor&, int)>;
 // A fixed number of maps under one key (links, disturbance rows).
 struct Rows {
   int count = 5;
-  std::vector<std::string> names;  // non-empty: the file may also give them as a map by these names
+  std::vector<std::string> names;   // non-empty: the file may also give them as a map by these names
   const char* none_word = nullptr;  // a scalar that stands for every row at zero: `none` is then called
   std::function<void()> none;
-  const char* row_doc = "";        // how to write a row, for messages ("{amplitude_Nm, omega_radps, phase_rad}")
+  const char* row_doc = "";  // how to write a row, for messages ("{amplitude_Nm, omega_radps, phase_rad}")
   // max > 0: a list of 0..max rows instead of exactly `count` (count is then the
   // current size): a reader calls resize(n) before reading them, and row(v, -1)
   // must describe a default row (the docs' table).
@@ -77,7 +77,10 @@ class Visitor {
 
   // Checks across keys (see the header comment). Only a reader reports.
   virtual bool reading() const { return false; }
-  virtual bool given(const char* key) const { (void)key; return false; }
+  virtual bool given(const char* key) const {
+    (void)key;
+    return false;
+  }
   // The value of `key` as the file wrote it, or `v` printed when it was not given.
   virtual std::string as_written(const char* key, double v) const;
   // A problem at `key` of the current section ("" = the section itself).

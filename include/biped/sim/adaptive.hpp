@@ -26,14 +26,12 @@ class OdeSystem {
   virtual bool rhs(double t, std::span<const double> y, std::span<double> dy) = 0;
   // The event functions' values at (t, y), one per event (events() of them).
   virtual int events() const { return 0; }
-  virtual void event_values(double t, std::span<const double> y, std::span<double> g) {
-    (void)t, (void)y, (void)g;
-  }
+  virtual void event_values(double t, std::span<const double> y, std::span<double> g) { (void)t, (void)y, (void)g; }
 };
 
 struct AdaptiveOptions {
-  double rtol = 1e-10;  // relative tolerance of the local error
-  double atol = 1e-12;  // absolute tolerance, in each component's unit
+  double rtol = 1e-10;       // relative tolerance of the local error
+  double atol = 1e-12;       // absolute tolerance, in each component's unit
   long max_steps = 1000000;  // accepted steps at most, over every start() (then StepLimit)
   // The smallest step: a non-finite f is located to this (each retry shortens by 4).
   double min_step = 2.5e-13;
@@ -70,9 +68,9 @@ class BdfIntegrator {
   // The dense output: y(t) for t in the last step [step_start(), time()].
   void dense(double t, std::span<double> y) const;
 
-  double time() const;        // where the integrator is (the end of its last step)
-  double step_start() const;  // the start of its last step
-  double last_step() const;   // the size of its last step (0 before the first)
+  double time() const;                      // where the integrator is (the end of its last step)
+  double step_start() const;                // the start of its last step
+  double last_step() const;                 // the size of its last step (0 before the first)
   int root_event() const { return root_; }  // the event of the last Root
   const IntegratorStats& stats() const;
   const std::string& message() const;  // CVODE's last error message

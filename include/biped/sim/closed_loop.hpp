@@ -52,9 +52,9 @@ inline constexpr double kMinRtol = 1e-14, kMaxRtol = 1e-2, kMaxAtol = 1.0;
 
 struct SimOptions {
   SimMode mode = SimMode::Continuous;
-  double dt_s = 1e-3;        // RK4 step (continuous) or sample time (sampled)
-  double duration_s = 0.6;   // the paper's single step
-  int substeps = 1;          // plant RK4 steps per sample (sampled mode)
+  double dt_s = 1e-3;       // RK4 step (continuous) or sample time (sampled)
+  double duration_s = 0.6;  // the paper's single step
+  int substeps = 1;         // plant RK4 steps per sample (sampled mode)
   Integrator integrator = Integrator::Rk4;
   // The adaptive integrator's local error control and step bound (unused by RK4):
   // rtol relative, atol absolute in each state's unit (rad, rad/s, the controller
@@ -105,9 +105,9 @@ struct RunResult {
   RunStatus status = RunStatus::Completed;
   double end_time_s = 0.0;  // time of the last recorded state
   std::string reason;       // empty when Completed
-  std::size_t steps = 0;  // grid steps of dt_s (cvode_bdf: its own steps are integrator_stats.steps)
+  std::size_t steps = 0;    // grid steps of dt_s (cvode_bdf: its own steps are integrator_stats.steps)
   Trajectory trajectory;
-  RunMetrics metrics;  // of every grid sample up to end_time_s, whatever was recorded
+  RunMetrics metrics;                          // of every grid sample up to end_time_s, whatever was recorded
   std::vector<double> final_controller_state;  // adaptive state x at end_time_s
   // What integrated the run, the adaptive integrator's work (zero under RK4) and,
   // when a limit event or a non-finite closed loop ended the run, its time, located

@@ -40,7 +40,7 @@ struct Push {
   double duration_s = 0.1;   // > 0 (a pulse)
   double impulse_Ns = 0.0;   // > 0: an impulse of this size instead (magnitude_N 0, duration_s unused)
   int step = -1;             // walking: the step it happens in (-1: start_s is plant time)
-  double phase = -1.0;       // walking, with step: starts at the first sample after the phase reaches this (< 0: start_s)
+  double phase = -1.0;  // walking, with step: starts at the first sample after the phase reaches this (< 0: start_s)
   Vec2 force() const;
   Vec2 impulse() const;
   bool is_impulse() const { return impulse_Ns > 0.0; }
@@ -51,13 +51,13 @@ inline constexpr int kMaxPushes = 16;
 
 struct EnvironmentOptions {
   std::vector<Push> pushes;
-  double slope_rad = 0.0;          // walking: ground slope, positive uphill
-  double step_at_m = 0.0;          // walking: world x of a step's edge (from the first stance foot)
-  double step_height_m = 0.0;      // walking: its height (0: no step)
+  double slope_rad = 0.0;             // walking: ground slope, positive uphill
+  double step_at_m = 0.0;             // walking: world x of a step's edge (from the first stance foot)
+  double step_height_m = 0.0;         // walking: its height (0: no step)
   double terrain_height_std_m = 0.0;  // walking: std of the random height of each landing spot
-  std::uint64_t terrain_seed = 1;  // its stream (a campaign sample derives its own)
-  bool active() const;             // anything but today's flat, quiet world
-  bool ground_active() const;      // the walking ground differs from y = 0
+  std::uint64_t terrain_seed = 1;     // its stream (a campaign sample derives its own)
+  bool active() const;                // anything but today's flat, quiet world
+  bool ground_active() const;         // the walking ground differs from y = 0
   bool operator==(const EnvironmentOptions&) const = default;
 };
 

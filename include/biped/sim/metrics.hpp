@@ -13,7 +13,7 @@
 namespace biped {
 
 struct ContactLimits {
-  double mu = defaults::kFriction;  // Coulomb friction coefficient at the stance foot
+  double mu = defaults::kFriction;                                // Coulomb friction coefficient at the stance foot
   double swing_foot_tolerance_m = defaults::kSwingFootTolerance;  // allowed dip of the swing foot below ground
 };
 
@@ -42,10 +42,10 @@ struct RunMetrics {
   // Stance-foot contact (pinned-foot assumption, the rule of sim/contact.hpp):
   // the ground must push (F_y >= 0) and the force must stay in the friction
   // cone |F_x| <= mu F_y.
-  double min_normal_force = 0.0;      // N
-  double max_friction_ratio = 0.0;    // max |F_x| / F_y over samples with F_y > 0 (inf if F_y <= 0 occurs)
-  double time_normal_violated = 0.0;  // s with F_y < 0
-  double time_friction_violated = 0.0;  // s with F_y > 0 and |F_x| > mu F_y
+  double min_normal_force = 0.0;            // N
+  double max_friction_ratio = 0.0;          // max |F_x| / F_y over samples with F_y > 0 (inf if F_y <= 0 occurs)
+  double time_normal_violated = 0.0;        // s with F_y < 0
+  double time_friction_violated = 0.0;      // s with F_y > 0 and |F_x| > mu F_y
   double first_contact_violation_t = -1.0;  // s, -1 when the contact held throughout
   bool contact_valid = true;
   double min_swing_foot_height = 0.0;  // m

@@ -59,8 +59,7 @@ struct MetricsCore {
     const M prev = live & (n > 0.0);
     last_dt = select(prev, t - last_t, last_dt);
     time_normal_violated = select(prev & last_normal_bad, time_normal_violated + last_dt, time_normal_violated);
-    time_friction_violated =
-        select(prev & last_friction_bad, time_friction_violated + last_dt, time_friction_violated);
+    time_friction_violated = select(prev & last_friction_bad, time_friction_violated + last_dt, time_friction_violated);
     for (int l = 0; l < 4; ++l)
       time_saturated[l] = select(prev & last_saturated[l], time_saturated[l] + last_dt, time_saturated[l]);
     ise = select(prev, ise + last_e2 * last_dt, ise);

@@ -46,8 +46,8 @@ struct Scenario {
 
 struct ControllerRun {
   ControllerSpec spec;
-  RunResult result;    // the last trial
-  RunMetrics metrics;  // of the last trial
+  RunResult result;                       // the last trial
+  RunMetrics metrics;                     // of the last trial
   std::vector<RunMetrics> trial_metrics;  // one per trial, in order (size trials)
 };
 

@@ -46,7 +46,7 @@ struct SensingOptions {
   VelocitySource dq_source = VelocitySource::Measured;
   double dq_cutoff_hz = std::numeric_limits<double>::infinity();  // difference: low-pass cut-off f_c
   double delay_s = 0.0;                                           // pure delay d
-  bool active() const;  // anything but the exact state
+  bool active() const;                                            // anything but the exact state
   bool operator==(const SensingOptions&) const = default;
 };
 

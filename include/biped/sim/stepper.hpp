@@ -52,8 +52,8 @@ struct StepEvaluation {
   RelativeDynamics nominal;  // the controller's model, in q (what ControlContext carries)
   Dynamics truth;            // the true robot, in absolute angles (solved there: no S^T H S)
   ControlOutput control;
-  Vec5 ddq = Vec5::Zero();  // true acceleration
-  unsigned saturated = 0;   // bit l: u_{l+1} was clipped
+  Vec5 ddq = Vec5::Zero();     // true acceleration
+  unsigned saturated = 0;      // bit l: u_{l+1} was clipped
   Model::Inertial inertial{};  // the true robot's constants at t (set by evaluate(), not by the RK4 stages)
 };
 
@@ -113,9 +113,9 @@ class ClosedLoopStepper {
   // The adaptive integrator (null under RK4): its stats, dense output and last step.
   const BdfIntegrator* adaptive_integrator() const;
 
-  double time() const { return t0_ + t_ref_; }  // plant time
-  double step_time() const { return t_ref_; }   // reference time (since reset() / restart())
-  std::size_t step_index() const { return n_; }  // full steps since reset() / restart()
+  double time() const { return t0_ + t_ref_; }          // plant time
+  double step_time() const { return t_ref_; }           // reference time (since reset() / restart())
+  std::size_t step_index() const { return n_; }         // full steps since reset() / restart()
   std::size_t total_steps() const { return n_steps_; }  // steps of duration_s
   const Vec5& q() const { return q_; }
   const Vec5& dq() const { return dq_; }
@@ -198,7 +198,7 @@ class ClosedLoopStepper {
   RunStatus check(double t, const Vec5& q, const Vec5& dq, std::span<const double> x, Trig& trig,
                   std::string& why) const;
   // The adaptive integrator's path (src/sim/stepper_adaptive.cpp).
-  struct AdaptiveLoop;  // the closed loop (or the held plant) as its OdeSystem, the limits as its events
+  struct AdaptiveLoop;         // the closed loop (or the held plant) as its OdeSystem, the limits as its events
   struct AdaptiveLoopDelete {  // defined where AdaptiveLoop is complete
     void operator()(AdaptiveLoop* a) const;
   };
@@ -210,9 +210,9 @@ class ClosedLoopStepper {
   SimOptions opt_;
   int nx_ = 0;
   std::size_t n_steps_ = 0;
-  Vec5 hip_coef_, foot_coef_;  // true robot kinematics (lengths do not vary in time)
-  std::unique_ptr<ReferenceTable> own_table_;  // when the setup brings none that serves
-  const ReferenceTable* table_ = nullptr;      // the clock reference's fast path (null with a source)
+  Vec5 hip_coef_, foot_coef_;                         // true robot kinematics (lengths do not vary in time)
+  std::unique_ptr<ReferenceTable> own_table_;         // when the setup brings none that serves
+  const ReferenceTable* table_ = nullptr;             // the clock reference's fast path (null with a source)
   std::optional<ClockReferenceSource> clock_source_;  // the clock reference off the table's times
   ReferenceSource* source_ = nullptr;
   TimeCache<PlantTerms> plant_cache_;

@@ -31,8 +31,8 @@ struct Evaluation {
   std::vector<double> x;           // the parameters, in spec order, as set
   std::vector<double> objectives;  // spec order; penalised when infeasible
   bool feasible = false;
-  std::uint64_t violating = 0;     // robots that failed or broke a constraint
-  std::string why;                 // the first violation ("robot 3: contact lost at t = 0.21 s")
+  std::uint64_t violating = 0;  // robots that failed or broke a constraint
+  std::string why;              // the first violation ("robot 3: contact lost at t = 0.21 s")
   double cost() const { return objectives.front(); }
 };
 

@@ -20,7 +20,7 @@ namespace biped::tune {
 struct TuneOptions {
   std::uint64_t budget = 0;  // 0: the spec's
   std::uint64_t seed = 0;
-  bool seed_given = false;   // else the spec's
+  bool seed_given = false;  // else the spec's
   // Evaluations already made by a stopped run of the same file and seed, in
   // order: each is checked against the candidate the search proposes (same x,
   // bit for bit) and reused instead of recomputed.

@@ -35,9 +35,9 @@ std::string history_chain_start(const TuneSpec& s);
 std::string history_row(std::uint64_t index, const Evaluation& e, double best_so_far, std::string& chain);
 
 struct History {
-  std::vector<Evaluation> rows;   // in order
+  std::vector<Evaluation> rows;      // in order
   std::uint64_t complete_bytes = 0;  // where the complete rows end (a resumed run appends there)
-  std::string chain;              // the last row's check (the chain's start when there is none)
+  std::string chain;                 // the last row's check (the chain's start when there is none)
 };
 // The rows of a history.csv written for spec s, in order: a regular file, lines
 // of bounded length, at most max_rows rows, every check matching. A last line

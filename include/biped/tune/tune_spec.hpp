@@ -63,12 +63,12 @@ const char* to_string(Algorithm a);
 bool multi_objective(Algorithm a);
 
 struct TuneSpec {
-  std::string controller;         // the name in controllers:
-  std::uint64_t robots = 16;      // campaign samples 0..robots-1 per evaluation
+  std::string controller;     // the name in controllers:
+  std::uint64_t robots = 16;  // campaign samples 0..robots-1 per evaluation
   Algorithm algorithm = Algorithm::Pso;
-  std::uint64_t budget = 200;     // evaluations, the file's gains included
-  std::uint64_t seed = 1;         // the optimiser's seed (the robots' is campaign.seed)
-  std::uint64_t population = 0;   // 0: the algorithm's default (default_population)
+  std::uint64_t budget = 200;    // evaluations, the file's gains included
+  std::uint64_t seed = 1;        // the optimiser's seed (the robots' is campaign.seed)
+  std::uint64_t population = 0;  // 0: the algorithm's default (default_population)
   std::vector<Parameter> parameters;
   std::vector<Objective> objectives;
   Constraints constraints;
@@ -81,9 +81,9 @@ std::uint64_t population_of(const TuneSpec& s);
 std::string budget_problem(const TuneSpec& s, std::uint64_t budget, const std::string& option);
 
 struct TuneProblem {
-  std::string source;        // the file, for messages
+  std::string source;  // the file, for messages
   TuneSpec spec;
-  YAML::Node tree;           // the file without tune:, only the tuned controller under controllers:
+  YAML::Node tree;              // the file without tune:, only the tuned controller under controllers:
   campaign::Campaign campaign;  // that tree as a campaign (sample k = robot k)
 };
 

@@ -24,7 +24,7 @@ struct ViewOptions {
   // Recorded samples shown per page, shared by its controllers (each gets at
   // least kMinPointsPerController); the rest are in the CSVs the page links.
   std::size_t max_points = 8000;
-  std::size_t max_samples = 5000;  // campaign samples shipped for histograms and the sample table
+  std::size_t max_samples = 5000;   // campaign samples shipped for histograms and the sample table
   std::size_t max_history = 20000;  // tuning evaluations shipped
 };
 inline constexpr std::size_t kMinPointsPerController = 1000;

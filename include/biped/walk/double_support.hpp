@@ -62,8 +62,8 @@ class DoubleSupportReference {
 //     total, which is the split with the smallest largest ratio |F_x| / F_y;
 //  3. tau_q = H_q q_dd + B_q + G_q - J_q^T lambda (tau_q,0 = 0 exactly).
 struct DoubleSupportTorque {
-  Vec5 ddq = Vec5::Zero();        // the realised accelerations (nominal model)
-  Vec5 tau_q = Vec5::Zero();      // [0, u]
+  Vec5 ddq = Vec5::Zero();                                     // the realised accelerations (nominal model)
+  Vec5 tau_q = Vec5::Zero();                                   // [0, u]
   Vec2 front_force = Vec2::Zero(), rear_force = Vec2::Zero();  // what the nominal model expects (N)
 };
 DoubleSupportTorque double_support_torque(const Model& nominal, const Vec5& q, const Vec5& dq,

@@ -51,11 +51,11 @@ struct WalkOptions {
   double max_time_s = 60.0;
   double mu = defaults::kFriction;  // friction coefficient, impacts and stance contact
   Integrator integrator = Integrator::Rk4;
-  double min_hip_height_m = 0.40;   // fall below this
-  double knee_min_rad = -0.05;      // q1, q4 below this: knee hyperextended (fall)
-  double scuff_report_m = 1e-4;     // swing foot lower than -this before mid-step: scuff reported
-  double scuff_fall_m = 0.01;       // lower than -this: fall
-  double max_step_time_s = 2.0;     // a step longer than this: stalled
+  double min_hip_height_m = 0.40;  // fall below this
+  double knee_min_rad = -0.05;     // q1, q4 below this: knee hyperextended (fall)
+  double scuff_report_m = 1e-4;    // swing foot lower than -this before mid-step: scuff reported
+  double scuff_fall_m = 0.01;      // lower than -this: fall
+  double max_step_time_s = 2.0;    // a step longer than this: stalled
   double event_tol_s = 1e-12;
   bool reset_integral_at_impact = true;
   bool stop_on_invalid_impact = true;
@@ -138,14 +138,14 @@ struct WalkSetup {
   const TruePlant* plant = nullptr;
   const Controller* controller = nullptr;  // any controller of the single-support experiment
   ReferenceKind reference = ReferenceKind::Phase;
-  const PhaseGait* phase = nullptr;   // for Phase
-  const ClockGait* clock = nullptr;   // for Clock
+  const PhaseGait* phase = nullptr;    // for Phase
+  const ClockGait* clock = nullptr;    // for Clock
   const BezierGait* bezier = nullptr;  // for Bezier
 };
 
 // Where the pinned-stance-foot assumption first broke.
 struct ContactViolation {
-  int step = -1;       // -1: none
+  int step = -1;  // -1: none
   double t_s = 0.0;
   double tau = 0.0;
   double value = 0.0;  // F_y (N) for "normal_force", |F_x| / F_y for "friction_ratio"
@@ -156,14 +156,14 @@ struct ContactViolation {
 struct StepStats {
   int index = 0;
   double t_start_s = 0.0, duration_s = 0.0;
-  double length_m = 0.0;    // landing foot x relative to the stance foot (true robot)
-  double speed_mps = 0.0;   // length / duration
+  double length_m = 0.0;        // landing foot x relative to the stance foot (true robot)
+  double speed_mps = 0.0;       // length / duration
   Vec2 impulse = Vec2::Zero();  // N s
   double ke_before_J = 0.0, ke_after_J = 0.0;
   bool impact_valid = false;
   std::string impact_problem;
-  double max_abs_y = 0.0;         // max |y| over the step (rad)
-  double max_abs_y_late = 0.0;    // over tau > 0.25 (after the impact transient)
+  double max_abs_y = 0.0;              // max |y| over the step (rad)
+  double max_abs_y_late = 0.0;         // over tau > 0.25 (after the impact transient)
   double min_foot_before_mid_m = 0.0;  // lowest swing-foot height before mid-step
   bool scuffed = false;
   // Stance contact over the step's samples (every accepted RK4 step and the
@@ -172,7 +172,7 @@ struct StepStats {
   double min_normal_force_N = 0.0, max_normal_force_N = 0.0, max_friction_ratio = 0.0;
   double time_normal_violated_s = 0.0, time_friction_violated_s = 0.0;  // samples x dt
   bool contact_valid = true;
-  ContactViolation first_violation;  // first sample of the step outside the limits
+  ContactViolation first_violation;                    // first sample of the step outside the limits
   Vec5 q_plus = Vec5::Zero(), dq_plus = Vec5::Zero();  // after impact + relabel
   double x_stance_world_m = 0.0;
   double momentum_error = 0.0;  // |L+ - L-| about the impact point (should be ~1e-12)
@@ -184,23 +184,23 @@ struct StepStats {
   struct Foot {
     double min_normal_force_N = 0.0, max_friction_ratio = 0.0;  // over the phase's samples (ratio: F_y > 0)
   };
-  bool double_support = false;     // the touchdown kept the rear foot down
-  std::string touchdown_problem;   // why it could not (the swap impact of model/impact.hpp was used)
+  bool double_support = false;       // the touchdown kept the rear foot down
+  std::string touchdown_problem;     // why it could not (the swap impact of model/impact.hpp was used)
   Vec2 rear_impulse = Vec2::Zero();  // N s, the two-foot touchdown's rear-foot impulse
   double ds_duration_s = 0.0;
-  Foot ds_rear, ds_front;          // both feet's contact over the double support
-  std::string liftoff_cause;       // "scheduled" (the reference's end), "rear_force_zero" (the event) or
-                                   // "in_flight" (the rear foot was in a micro-flight at the phase's end)
+  Foot ds_rear, ds_front;     // both feet's contact over the double support
+  std::string liftoff_cause;  // "scheduled" (the reference's end), "rear_force_zero" (the event) or
+                              // "in_flight" (the rear foot was in a micro-flight at the phase's end)
   // Exact contact (model/two_foot_touchdown.hpp): a touchdown whose rear foot would
   // have to pull lifts it; it re-lands (a plastic impact), and a re-landing may in
   // turn lift the other foot. impulse and rear_impulse then sum every impact of the sequence.
-  int micro_flights = 0;                  // flights of either foot after this touchdown
-  double micro_flight_s = 0.0;            // their total duration
+  int micro_flights = 0;                   // flights of either foot after this touchdown
+  double micro_flight_s = 0.0;             // their total duration
   double micro_flight_max_height_m = 0.0;  // the highest a flying foot rose (sampled, or the take-off's v^2 / 2|a|)
   // Both feet's impulses of the touchdown's sequence push (F_y >= 0 each) inside the
   // friction cone (|F_x| <= mu F_y); a foot that carried none counts as pushing.
   bool impulses_push = true;
-  double liftoff_rear_force_N = 0.0;    // the rear foot's normal force at the lift-off (>= 0: no pull)
+  double liftoff_rear_force_N = 0.0;     // the rear foot's normal force at the lift-off (>= 0: no pull)
   double liftoff_foot_accel_mps2 = 0.0;  // its vertical acceleration just after, in single support (>= 0: it leaves)
   bool liftoff_valid = true;
   // The single-support metrics of sim/metrics.hpp over the step's samples (the
@@ -241,12 +241,12 @@ struct WalkContact {
 // Double support over a walk (the unfinished step included): how much of the
 // time it took and both feet's contact in it.
 struct WalkDoubleSupport {
-  int steps = 0;             // steps whose touchdown kept the rear foot down
-  int swap_touchdowns = 0;   // touchdowns where the rear foot had to lift at once
+  int steps = 0;                             // steps whose touchdown kept the rear foot down
+  int swap_touchdowns = 0;                   // touchdowns where the rear foot had to lift at once
   double time_s = 0.0, time_fraction = 0.0;  // of the finished steps' time
   StepStats::Foot rear, front;
   bool transitions_valid = true;  // every two-foot touchdown and lift-off
-  bool impulses_push = true;      // every two-foot touchdown's impulses pushed, inside the cone (StepStats::impulses_push)
+  bool impulses_push = true;  // every two-foot touchdown's impulses pushed, inside the cone (StepStats::impulses_push)
   int micro_flights = 0;
   double micro_flight_s = 0.0, micro_flight_max_height_m = 0.0;
 };
