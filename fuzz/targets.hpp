@@ -97,14 +97,16 @@ inline std::string check_campaign(const std::string& text) {
   } catch (const io::ScenarioError&) {  // CampaignError included
     return "";
   }
-  if (campaign::value_paths(c).size() != c.dists.size()) return "value paths and distributions differ in number";
+  // samples.csv's value columns: the swept key's (a sweep) and each distribution's.
+  const std::size_t columns = c.dists.size() + (c.sweep.active() ? 1 : 0);
+  if (campaign::value_paths(c).size() != columns) return "value paths differ from the sweep and distributions";
   try {
     std::vector<campaign::SampledValue> values;
     if (c.walking)
       (void)campaign::sample_walk_scenario(c, 1, &values);
     else
       (void)campaign::sample_scenario(c, 1, &values);
-    if (values.size() != c.dists.size()) return "sample 1 drew a different number of values than distributions";
+    if (values.size() != columns) return "sample 1 drew a different number of values than value paths";
   } catch (const std::invalid_argument&) {
   }
   return "";
