@@ -79,4 +79,21 @@ inline std::vector<std::string> lines_of(const std::string& s) {
   return v;
 }
 
+// `biped mc FILE` at 1 and 2 threads and as two shards merged by mc-merge, into d/t1, d/t2,
+// d/s0, d/s1 and d/m: every samples.csv the same (a campaign's random streams are per sample).
+// `one` gets the 1-thread samples.csv. Fatal failures: call under ASSERT_NO_FATAL_FAILURE.
+inline void expect_samples_identical_across_threads_and_shards(const std::filesystem::path& d, const std::string& f,
+                                                               std::string& one) {
+  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--out", (d / "t1").string()}).code, 0);
+  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--out", (d / "t2").string()}).code, 0);
+  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);
+  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--shard", "1/2", "--out", (d / "s1").string()}).code, 0);
+  ASSERT_EQ(
+      run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()}).code,
+      0);
+  one = slurp(d / "t1" / "samples.csv");
+  EXPECT_EQ(one, slurp(d / "t2" / "samples.csv"));
+  EXPECT_EQ(one, slurp(d / "m" / "samples.csv"));
+}
+
 }  // namespace biped::test_support

@@ -10,6 +10,7 @@
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
+using biped::test_support::expect_samples_identical_across_threads_and_shards;
 using biped::test_support::fresh_test_dir;
 using biped::test_support::run_cli;
 using biped::test_support::slurp;
@@ -87,16 +88,8 @@ TEST(EnvironmentCli, TerrainIsIdenticalForEveryThreadCountAndSharding) {
   const fs::path d = fresh_test_dir("environment-cli");
   write(d / "terrain.yaml", kTerrain);
   const std::string f = (d / "terrain.yaml").string();
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--out", (d / "t1").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--out", (d / "t2").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--shard", "1/2", "--out", (d / "s1").string()}).code, 0);
-  ASSERT_EQ(
-      run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()}).code,
-      0);
-  const std::string one = slurp(d / "t1" / "samples.csv");
-  EXPECT_EQ(one, slurp(d / "t2" / "samples.csv"));
-  EXPECT_EQ(one, slurp(d / "m" / "samples.csv"));
+  std::string one;
+  ASSERT_NO_FATAL_FAILURE(expect_samples_identical_across_threads_and_shards(d, f, one));
   // The terrain changes the walks: another terrain seed gives other numbers.
   std::string other = kTerrain;
   other.replace(other.find("seed: 11"), 8, "seed: 12");

@@ -13,6 +13,7 @@
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
+using biped::test_support::expect_samples_identical_across_threads_and_shards;
 using biped::test_support::fresh_test_dir;
 using biped::test_support::run_cli;
 using biped::test_support::slurp;
@@ -101,16 +102,8 @@ TEST(SensingCli, NoiseIsIdenticalForEveryThreadCountAndSharding) {
   const fs::path d = fresh_test_dir("sensing-cli");
   write(d / "noisy.yaml", kNoisy);
   const std::string f = (d / "noisy.yaml").string();
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--out", (d / "t1").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--out", (d / "t2").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "2", "--shard", "0/2", "--out", (d / "s0").string()}).code, 0);
-  ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--shard", "1/2", "--out", (d / "s1").string()}).code, 0);
-  ASSERT_EQ(
-      run_cli({"mc-merge", "--no-plots", "--out", (d / "m").string(), (d / "s0").string(), (d / "s1").string()}).code,
-      0);
-  const std::string one = slurp(d / "t1" / "samples.csv");
-  EXPECT_EQ(one, slurp(d / "t2" / "samples.csv"));
-  EXPECT_EQ(one, slurp(d / "m" / "samples.csv"));
+  std::string one;
+  ASSERT_NO_FATAL_FAILURE(expect_samples_identical_across_threads_and_shards(d, f, one));
   // The noise changes the run: the same campaign without it gives other numbers.
   std::string quiet = kNoisy;
   quiet.replace(quiet.find("sensing:"), quiet.find("controllers:") - quiet.find("sensing:"), "");
