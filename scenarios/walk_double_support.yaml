@@ -5,9 +5,11 @@
 # single support is symmetric about the stance foot, and the double support, where the
 # robot is fully actuated, brakes or pushes the hip to 0.6 m/s (|a| <= 1 m/s^2): that is
 # what holds the speed now that the impacts remove nothing. Both feet push inside the
-# friction cone (mu = 0.7) throughout, in single and double support; the remaining rear
-# impulse of a touchdown (<= 0.0094 N s, the true robot's longer legs landing the foot
-# slightly early) is accepted by double_support_pull_tol_Ns.
+# friction cone (mu = 0.7) throughout, in single and double support. Contact is exact
+# (docs/WALKING.md, "Exact contact"): the true robot's longer legs land the foot slightly
+# early, and the rigid touchdown lifts the rear foot; the feet then hop (micro-flights of
+# nanometres) and slide (tens of nanometres) for ~0.1 ms until both stick, each impact
+# and force a solution of the friction LCP, all reported in steps.csv and summary.json.
 name: walk_double_support
 description: paper uncertainty, phase reference with double support, hybrid WNN-SMC, post-impact blend, 50 steps
 uncertainty: paper
@@ -31,4 +33,3 @@ walk:
   dt_s: 0.001
   mu: 0.7
   post_impact_blend_tau: 0.4
-  double_support_pull_tol_Ns: 0.02

@@ -273,10 +273,24 @@ TEST(DoubleSupportWalk, ShippedScenarioWalks50StepsWithBothFeetsContactValid) {
   }
   report("shipped_ds_rear_impulse_Ns", rear_impulse);
   report("shipped_ds_time_fraction", d.time_fraction);
-  EXPECT_LE(rear_impulse, sc.walk.double_support_pull_tol_Ns);
-  // The named approximation keeps every rear foot down: no micro-flight.
-  EXPECT_GT(sc.walk.double_support_pull_tol_Ns, 0.0);
-  EXPECT_EQ(d.micro_flights, 0);
+  // Exact contact, no tolerance: every touchdown lifts the rear foot, the feet hop
+  // and slide (nanometres) until both stick, and every impulse of each sequence is
+  // the friction LCP's: each foot's total pushes inside the cone.
+  EXPECT_EQ(sc.walk.double_support_pull_tol_Ns, 0.0);
+  EXPECT_TRUE(d.impulses_push);
+  EXPECT_GE(d.micro_flights, 50);
+  EXPECT_GT(d.micro_slides, 0);
+  EXPECT_LT(d.micro_flight_max_height_m, 1e-8);
+  report("shipped_ds_micro_flights", d.micro_flights);
+  report("shipped_ds_micro_slides", d.micro_slides);
+  report("shipped_ds_micro_flight_max_height_m", d.micro_flight_max_height_m);
+  report("shipped_ds_micro_slide_distance_m", d.micro_slide_dist_m);
+  for (const StepStats& s : r.steps) {
+    EXPECT_TRUE(s.impulses_push) << s.index;
+    EXPECT_GE(s.micro_flights, 1) << s.index;
+    EXPECT_LT(s.micro_slide_dist_m, 1e-6) << s.index;
+    EXPECT_LT(s.micro_flight_s + s.micro_slide_s, 1e-3) << s.index;
+  }
   // Both feet at every double-support sample (the recorded rows): pushing, inside the cone.
   for (const WalkRow& w : r.rows) {
     if (!w.double_support) continue;
@@ -287,36 +301,35 @@ TEST(DoubleSupportWalk, ShippedScenarioWalks50StepsWithBothFeetsContactValid) {
   }
 }
 
-// Exact contact (walk.double_support_pull_tol_Ns = 0): keeping the rear foot down
-// at a touchdown needs it to pull, by a little, at every landing of this robot, so
-// the rigid impact lifts it (the consistent one of the two cases). It flies for
-// microseconds under the double support's torques, the robot on its front foot,
-// and comes back sliding forward; its re-landing then has no sticking impact (both
-// cases would pull: a sliding impact, which is not modelled), and the walk ends
-// there with that reason. Measured, nominal: a 0.15 us flight, apex 2e-13 m (under the paper's
-// uncertainty, scenarios/walk_double_support.yaml without its tolerance: 25 us, 4.4e-9 m).
-TEST(DoubleSupportWalk, ExactContactLiftsTheRearFootWhoseReLandingWouldSlide) {
+// Exact contact (walk.double_support_pull_tol_Ns = 0), nominal: keeping the rear
+// foot down at a touchdown needs it to pull, by a little, at every landing of this
+// robot, so the friction LCP lifts it. It flies for a fraction of a microsecond
+// under the double support's torques and re-lands; the sequence of micro-impacts
+// ends with both feet stuck, and the walk goes on. Each step's sequence is reported
+// (micro-flights, their time and height) and every impulse in it pushes inside the cone.
+TEST(DoubleSupportWalk, ExactContactLiftsTheRearFootWhichReLands) {
   WalkScenario sc = ds_walk(3);
   sc.walk.double_support_pull_tol_Ns = 0.0;
   const WalkRun run = run_walk(sc);
   const WalkResult& r = run.result;
-  ASSERT_EQ(r.status, WalkStatus::InvalidImpact) << r.reason;
-  EXPECT_NE(r.reason.find("rear foot's re-landing at t = "), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("with the stance foot held: front-foot impulse F_y = -"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("with it free: ground would pull the landing foot"), std::string::npos) << r.reason;
-  ASSERT_TRUE(r.steps.empty());
-  ASSERT_TRUE(r.unfinished.has_value());
-  const StepStats& s = *r.unfinished;
-  EXPECT_TRUE(s.double_support);
-  EXPECT_EQ(s.micro_flights, 1);
-  EXPECT_EQ(s.rear_impulse, Vec2::Zero()) << "the lifted foot carries no impulse";
-  EXPECT_GT(s.impulse[1], 0.0);
-  report("exact_contact_micro_flight_s", s.micro_flight_s);
-  report("exact_contact_micro_flight_max_height_m", s.micro_flight_max_height_m);
-  EXPECT_GT(s.micro_flight_s, 1e-9) << "integrated, not the instantaneous rule";
-  EXPECT_LT(s.micro_flight_s, 1e-4);
-  EXPECT_GT(s.micro_flight_max_height_m, 0.0);
-  EXPECT_LT(s.micro_flight_max_height_m, 1e-9);
+  ASSERT_EQ(r.status, WalkStatus::Completed) << r.reason;
+  ASSERT_EQ(r.steps.size(), 3u);
+  for (const StepStats& s : r.steps) {
+    EXPECT_TRUE(s.double_support);
+    EXPECT_GE(s.micro_flights, 1) << s.index;
+    EXPECT_TRUE(s.impulses_push) << s.index;
+    EXPECT_GT(s.impulse[1], 0.0);
+    EXPECT_GE(s.rear_impulse[1], 0.0) << "the lifted foot's re-landing pushes";
+    EXPECT_GT(s.micro_flight_s, 0.0);
+    EXPECT_LT(s.micro_flight_s, 1e-4);
+    EXPECT_GE(s.micro_flight_max_height_m, 0.0);
+    EXPECT_LT(s.micro_flight_max_height_m, 1e-9);
+    EXPECT_TRUE(s.contact_valid) << s.index;
+    EXPECT_TRUE(s.liftoff_valid) << s.index;
+  }
+  report("exact_contact_micro_flight_s", r.steps[0].micro_flight_s);
+  report("exact_contact_micro_flight_max_height_m", r.steps[0].micro_flight_max_height_m);
+  report("exact_contact_micro_flights", r.steps[0].micro_flights);
 }
 
 // Without a fraction nothing changes: the walk and its tables are today's.

@@ -31,17 +31,20 @@ void report_walk(const WalkScenario& c, const WalkResult& r, bool quiet) {
     // max Fx/Fy above are the stance foot in single support and the rear foot in double
     // support together).
     if (walk_has_double_support(c)) {
-      std::cout << fmt::format("{:>4} {:>8} {:>10} {:>10} {:>10} {:>10} {:>11} {:>15}\n", "step", "DS T (s)",
-                               "rear minFy", "rear Fx/Fy", "frnt minFy", "frnt Fx/Fy", "rear |P| Ns", "lift-off");
+      std::cout << fmt::format("{:>4} {:>8} {:>10} {:>10} {:>10} {:>10} {:>11} {:>5} {:>9} {:>6} {:>9} {:>15}\n",
+                               "step", "DS T (s)", "rear minFy", "rear Fx/Fy", "frnt minFy", "frnt Fx/Fy",
+                               "rear |P| Ns", "hops", "apex m", "slides", "slid m", "lift-off");
       for (const auto& s : r.steps) {
         if (!s.double_support) {
           std::cout << fmt::format("{:>4} swap touchdown: {}\n", s.index, s.touchdown_problem);
           continue;
         }
-        std::cout << fmt::format("{:>4} {:>8.4f} {:>10.1f} {:>10.3f} {:>10.1f} {:>10.3f} {:>11.2e} {:>15}{}\n", s.index,
-                                 s.ds_duration_s, s.ds_rear.min_normal_force_N, s.ds_rear.max_friction_ratio,
-                                 s.ds_front.min_normal_force_N, s.ds_front.max_friction_ratio, s.rear_impulse.norm(),
-                                 s.liftoff_cause, s.liftoff_valid ? "" : " INVALID");
+        std::cout << fmt::format(
+            "{:>4} {:>8.4f} {:>10.1f} {:>10.3f} {:>10.1f} {:>10.3f} {:>11.2e} {:>5} {:>9.2e} {:>6} {:>9.2e} {:>15}{}\n",
+            s.index, s.ds_duration_s, s.ds_rear.min_normal_force_N, s.ds_rear.max_friction_ratio,
+            s.ds_front.min_normal_force_N, s.ds_front.max_friction_ratio, s.rear_impulse.norm(), s.micro_flights,
+            s.micro_flight_max_height_m, s.micro_slides, s.micro_slide_dist_m, s.liftoff_cause,
+            s.liftoff_valid ? "" : " INVALID");
       }
     }
   }

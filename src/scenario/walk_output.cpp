@@ -41,11 +41,13 @@ std::string walk_steps_csv(const WalkResult& r, bool double_support) {
       "x_stance_world,q0_plus,dq0_plus,max_normal_force,contact_valid,time_normal_violated,time_friction_violated,"
       "first_violation_t,max_e1,max_e2,max_e3,max_e4,rms_e1,rms_e2,rms_e3,rms_e4,corr1,corr2,corr3,corr4,"
       "max_upsilon1,max_upsilon2,max_upsilon3,max_upsilon4";
-  s += double_support ? ",double_support,swap_touchdown,rear_impulse_x,rear_impulse_y,ds_duration,"
-                        "ds_rear_min_normal_force,ds_rear_max_friction_ratio,ds_front_min_normal_force,"
-                        "ds_front_max_friction_ratio,liftoff_cause,liftoff_rear_force,liftoff_foot_accel,"
-                        "liftoff_valid,impulse_push,micro_flights,micro_flight_time,micro_flight_max_height\n"
-                      : "\n";
+  s += double_support
+           ? ",double_support,swap_touchdown,rear_impulse_x,rear_impulse_y,ds_duration,"
+             "ds_rear_min_normal_force,ds_rear_max_friction_ratio,ds_front_min_normal_force,"
+             "ds_front_max_friction_ratio,liftoff_cause,liftoff_rear_force,liftoff_foot_accel,"
+             "liftoff_valid,impulse_push,micro_flights,micro_flight_time,micro_flight_max_height,micro_slides,"
+             "micro_slide_time,micro_slide_distance\n"
+           : "\n";
   for (const StepStats& st : r.steps) {
     s += fmt::format(
         "{},{:.9f},{:.9f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.6g},{:.6g},{:.6g},{},"
@@ -61,13 +63,14 @@ std::string walk_steps_csv(const WalkResult& r, bool double_support) {
     for (const Vec4* v : {&m.max_abs_error, &m.rms_error, &m.observer_correlation, &m.max_abs_upsilon})
       for (int l = 0; l < 4; ++l) s += fmt::format(",{:.6g}", (*v)[l]);
     if (double_support)
-      s +=
-          fmt::format(",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{},{},{:.6g},{:.6g}",
-                      st.double_support ? 1 : 0, st.touchdown_problem.empty() ? 0 : 1, st.rear_impulse[0],
-                      st.rear_impulse[1], st.ds_duration_s, st.ds_rear.min_normal_force_N,
-                      st.ds_rear.max_friction_ratio, st.ds_front.min_normal_force_N, st.ds_front.max_friction_ratio,
-                      st.liftoff_cause, st.liftoff_rear_force_N, st.liftoff_foot_accel_mps2, st.liftoff_valid ? 1 : 0,
-                      st.impulses_push ? 1 : 0, st.micro_flights, st.micro_flight_s, st.micro_flight_max_height_m);
+      s += fmt::format(
+          ",{},{},{:.9g},{:.9g},{:.9f},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{},{},{:.6g},{:.6g},{},{:.6g},{:"
+          ".6g}",
+          st.double_support ? 1 : 0, st.touchdown_problem.empty() ? 0 : 1, st.rear_impulse[0], st.rear_impulse[1],
+          st.ds_duration_s, st.ds_rear.min_normal_force_N, st.ds_rear.max_friction_ratio,
+          st.ds_front.min_normal_force_N, st.ds_front.max_friction_ratio, st.liftoff_cause, st.liftoff_rear_force_N,
+          st.liftoff_foot_accel_mps2, st.liftoff_valid ? 1 : 0, st.impulses_push ? 1 : 0, st.micro_flights,
+          st.micro_flight_s, st.micro_flight_max_height_m, st.micro_slides, st.micro_slide_s, st.micro_slide_dist_m);
     s += "\n";
   }
   return s;
@@ -210,6 +213,9 @@ nlohmann::ordered_json walk_double_support_json(const WalkScenario& sc, const Wa
           {"micro_flights", d.micro_flights},
           {"micro_flight_time_s", d.micro_flight_s},
           {"micro_flight_max_height_m", d.micro_flight_max_height_m},
+          {"micro_slides", d.micro_slides},
+          {"micro_slide_time_s", d.micro_slide_s},
+          {"micro_slide_distance_m", d.micro_slide_dist_m},
           {"pull_tolerance_Ns", sc.walk.double_support_pull_tol_Ns},
           {"rear_foot", foot(d.rear)},
           {"front_foot", foot(d.front)}};

@@ -1,7 +1,7 @@
 // From a touchdown with gait.double_support_fraction > 0 to the rear foot's
 // lift-off (docs/WALKING.md, "Double support" and "Exact contact"): the
-// touchdown's two contact cases, the double support, the micro-flights of a foot
-// that the rigid impact lifts and its re-landing, and the lift-off.
+// touchdown's contact LCP, the double support, the feet's micro-flights and
+// slides with their events, and the lift-off.
 #include <algorithm>
 
 #include "walker_impl.hpp"
@@ -9,63 +9,65 @@
 namespace biped {
 
 namespace {
-// A micro-flight predicted (from its take-off speed and the foot's acceleration)
-// to last less than this is taken as instantaneous: its apex, v^2 / 2|a|, is
-// below 1e-16 m at the robot's accelerations, under the rounding of a foot's
-// position; its re-landing impact is applied at once at the same configuration.
-constexpr double kInstantFlight_s = 1e-9;
-// A touchdown followed by more micro-flights than this ends the walk (status zeno).
-constexpr int kMaxMicroFlights = 100;
+// A micro-flight or slide predicted (from its start's speed and acceleration) to
+// last less than this ends at once: a flight's apex, v^2 / 2|a|, is then below
+// 1e-16 m at the robot's accelerations, under the rounding of a foot's position.
+constexpr double kInstant_s = 1e-9;
+// A touchdown followed by more contact changes than this ends the walk (status zeno).
+constexpr int kMaxTransitions = 100;
+// A foot slower than this along the ground may stick: the speed left after the
+// event that finds a slide's stop (walk.event_tol_s times the foot's acceleration).
+constexpr double kRestTol_mps = 1e-8;
+
+bool is_slide(FootMode m) { return m == FootMode::SlideForward || m == FootMode::SlideBack; }
+int slide_dir(FootMode m) { return m == FootMode::SlideForward ? 1 : m == FootMode::SlideBack ? -1 : 0; }
+const char* foot_name(int k) { return k == 0 ? "rear" : "front"; }
 }  // namespace
 
-namespace {
-// The time a foot at height d above its take-off, rising at v with acceleration
-// a, takes to come back there (constant a); infinite when a >= 0.
-double flight_time_left(double d, double v, double a) {
-  if (!(a < 0.0)) return std::numeric_limits<double>::infinity();
-  return (v + std::sqrt(std::max(0.0, v * v - 2.0 * a * std::max(d, 0.0)))) / -a;
+// The controller at the phase's state and its torques on the true robot (absolute angles).
+Vec5 Walker::Impl::ds_torque(double t_ds, const Vec5& q, const Vec5& dq, std::span<const double> x,
+                             std::span<double> dx, DsEval& e) {
+  dsref.at(t_ds, e.ref);
+  const RelativeDynamics nom = relative_dynamics(*s.nominal, q, dq);
+  const ControlContext ctx{t_ds, &q, &dq, &e.ref, &nom};
+  s.controller->compute(ctx, x.first(nc), e.control, dx.first(nc));
+  e.tau_q = double_support_torque(*s.nominal, q, dq, nom, e.control.U).tau_q;
+  for (int l = 0; l < 4; ++l) e.tau_q[l + 1] = std::clamp(e.tau_q[l + 1], -o.torque_limit[l], o.torque_limit[l]);
+  return torque_to_absolute(e.tau_q - s.plant->disturbance(ds_t0 + t_ds));
 }
-}  // namespace
 
-Vec5 Walker::Impl::to_rear_labels(const Vec5& q) const { return feet == Feet::RearInAir ? relabel_relative(q) : q; }
+Model Walker::Impl::true_model_at(double t) const { return s.plant->model_at(t); }
 
-// The closed loop at t_ds into the phase (plant time ds_t0 + t_ds), writing dx:
-// the controller on the rear-labelled state, the true robot with the current feet.
+// The closed loop at t_ds into the phase (plant time ds_t0 + t_ds), writing dx
+// (the controller's state rates, then the rear foot's velocity and acceleration).
 void Walker::Impl::ds_evaluate(double t_ds, const Vec5& q, const Vec5& dq, std::span<const double> x,
                                std::span<double> dx, DsEval& e) {
-  const Vec5 qr = to_rear_labels(q), dqr = to_rear_labels(dq);
-  dsref.at(t_ds, e.ref);
-  const RelativeDynamics nom = relative_dynamics(*s.nominal, qr, dqr);
-  const ControlContext ctx{t_ds, &qr, &dqr, &e.ref, &nom};
-  s.controller->compute(ctx, x, e.control, dx);
-  e.tau_q = double_support_torque(*s.nominal, qr, dqr, nom, e.control.U).tau_q;
-  for (int l = 0; l < 4; ++l) e.tau_q[l + 1] = std::clamp(e.tau_q[l + 1], -o.torque_limit[l], o.torque_limit[l]);
-  const double t = ds_t0 + t_ds;
-  const Vec5 tau_theta = torque_to_absolute(e.tau_q - s.plant->disturbance(t));  // rear labels
+  const Vec5 tau_theta = ds_torque(t_ds, q, dq, x, dx, e);
   std::optional<Model> varying;
-  if (s.plant->law().time_varying()) varying.emplace(s.plant->model_at(t));
+  if (s.plant->law().time_varying()) varying.emplace(true_model_at(ds_t0 + t_ds));
   const Model& m = varying ? *varying : true0;
   const Vec5 th = to_absolute(q), dth = to_absolute(dq);
-  if (feet == Feet::Both) {
+  e.painleve = false;
+  if (both_stuck()) {  // the closed chain, the rear foot at rest where it stands
     const DoubleSupportDynamics d = double_support_dynamics(m, th, dth, tau_theta);
     e.ddq = to_relative(d.ddtheta);
-    e.rear_force = d.rear_force;
-    e.front_force = d.front_force;
+    e.foot[0].force = d.rear_force;
+    e.foot[1].force = d.front_force;
+    for (std::size_t i = nc; i < nc + 4; ++i) dx[i] = 0.0;
     return;
   }
-  // One foot pinned (the origin of q), the other in the air: single support on the
-  // pinned foot. Generalised forces in absolute angles map by the relabelling R
-  // (a symmetric signed permutation: R^-T = R).
-  const Vec5 tau_pinned = feet == Feet::RearInAir ? relabel_absolute(tau_theta) : tau_theta;
-  const Vec5 ddth = m.forward_dynamics(th, dth, tau_pinned);
+  const Vec2 pb(x[nc], x[nc + 1]), vb(x[nc + 2], x[nc + 3]);
+  const ContactSolution c = contact_dynamics(m, FloatingState{th, dth, vb}, tau_theta, modes[0], modes[1], o.mu);
+  e.painleve = !c.solvable;
+  const Vec5 ddth = c.solution.head<5>();
+  const Vec2 ab = c.solution.tail<2>();
   e.ddq = to_relative(ddth);
-  const Vec2 pinned = ground_reaction(m.inertial(), m.params().gravity_mps2, Trig::of(th), dth, ddth);
-  e.rear_force = feet == Feet::RearInAir ? Vec2::Zero() : pinned;
-  e.front_force = feet == Feet::RearInAir ? pinned : Vec2::Zero();
+  dx[nc] = vb[0], dx[nc + 1] = vb[1], dx[nc + 2] = ab[0], dx[nc + 3] = ab[1];
   const Mat25 J = m.jacobian(Point::SwingFoot, th);
-  e.flying_height = m.position(Point::SwingFoot, th)[1];
-  e.flying_vy = (J * dth)[1];
-  e.flying_ay = (J * ddth + m.jacobian_dot_times_velocity(Point::SwingFoot, th, dth))[1];
+  e.foot[0] = {pb, vb, ab, c.rear.force};
+  e.foot[1] = {pb + m.position(Point::SwingFoot, th), vb + J * dth,
+               ab + J * ddth + m.jacobian_dot_times_velocity(Point::SwingFoot, th, dth), c.front.force};
+  e.foot[1].p[1] -= front_ground_y;  // heights above each foot's own ground
 }
 
 // One RK4 step of size h from the phase's state (its stage 1 in ds_e, ds_k1) into ds_q1, ds_dq1, ds_x1.
@@ -92,16 +94,19 @@ void Walker::Impl::foot_sample(StepStats::Foot& f, const Vec2& force) {
 // same rule; a foot in the air carries no force and is not sampled), and the record.
 void Walker::Impl::ds_sample(double t_ds, double weight) {
   const double t = ds_t0 + t_ds;
-  const Vec5 qr = to_rear_labels(ds_q), dqr = to_rear_labels(ds_dq);
-  const Vec5 th = to_absolute(qr);
+  const Vec5 th = to_absolute(ds_q);
   const double tau = (s.nominal->position(Point::Hip, th)[0] + 0.5 * s.phase->params().step_length_m) /
                      s.phase->params().step_length_m;
-  const Vec2 rear = ds_e.rear_force, front = ds_e.front_force;
-  if (feet != Feet::RearInAir) {
+  // Both feet stuck: the closed chain's forces as they are; otherwise the LCP's,
+  // within its sign tolerance (kForceZero_N) of the cone.
+  const bool lcp = !both_stuck();
+  const Vec2 rear = lcp ? onto_cone(ds_e.foot[0].force, o.mu) : ds_e.foot[0].force;
+  const Vec2 front = lcp ? onto_cone(ds_e.foot[1].force, o.mu) : ds_e.foot[1].force;
+  if (modes[0] != FootMode::Air) {
     contact_sample(rear, t, tau, weight);
     foot_sample(cur.ds_rear, rear);
   }
-  if (feet != Feet::FrontInAir) {
+  if (modes[1] != FootMode::Air) {
     foot_sample(cur.ds_front, front);
     const ContactCheck c = check_contact(front, o.mu);
     if (c.normal_violated) cur.time_normal_violated_s += weight;
@@ -112,19 +117,19 @@ void Walker::Impl::ds_sample(double t_ds, double weight) {
                                              c.normal_violated ? "front_normal_force" : "front_friction_ratio"};
     }
   }
-  const Vec4 y = qr.tail<4>() - ds_e.ref.q.tail<4>();
+  const Vec4 y = ds_q.tail<4>() - ds_e.ref.q.tail<4>();
   cur.max_abs_y = std::max(cur.max_abs_y, y.cwiseAbs().maxCoeff());
-  if (feet != Feet::Both) {  // a micro-flight's short steps are checked, not recorded
-    cur.micro_flight_max_height_m = std::max(cur.micro_flight_max_height_m, ds_e.flying_height);
-    return;
-  }
+  for (int k = 0; k < 2; ++k)
+    if (modes[k] == FootMode::Air)
+      cur.micro_flight_max_height_m = std::max(cur.micro_flight_max_height_m, ds_e.foot[k].p[1]);
+  if (!both_stuck()) return;  // a micro-flight's or slide's short steps are checked, not recorded
   if (o.record && n % o.record_every == 0) {
     WalkRow r;
     r.t = t;
     r.step = step;
     r.tau = tau;
-    r.q = qr;
-    r.dq = dqr;
+    r.q = ds_q;
+    r.dq = ds_dq;
     r.u = ds_e.tau_q.tail<4>();
     r.y = y;
     r.grf = rear;
@@ -137,7 +142,7 @@ void Walker::Impl::ds_sample(double t_ds, double weight) {
 }
 
 // The touchdown's impact statistics are in `cur`; the phase starts from (q, dq) in
-// rear labels (both feet down, or the rear foot leaving the ground) at plant time te.
+// rear labels, both feet stuck, the rear foot at rest at its place, at plant time te.
 void Walker::Impl::start_phase(const Vec5& q, const Vec5& dq, double te) {
   cur.double_support = true;
   cur.x_stance_world_m = xs;
@@ -145,17 +150,20 @@ void Walker::Impl::start_phase(const Vec5& q, const Vec5& dq, double te) {
   ds_q = q;
   ds_dq = dq;
   std::copy(st.controller_state().begin(), st.controller_state().end(), ds_x.begin());
-  if (o.reset_integral_at_impact) s.controller->reset_at_impact(ds_x);
+  std::fill(ds_x.begin() + static_cast<std::ptrdiff_t>(nc), ds_x.end(), 0.0);
+  if (o.reset_integral_at_impact) s.controller->reset_at_impact(std::span<double>(ds_x).first(nc));
   ds_t0 = te;
-  feet = Feet::Both;
-  bounces = 0;
+  modes[0] = modes[1] = FootMode::Stick;
+  mode_t0[0] = mode_t0[1] = 0.0;
+  front_ground_y = point(Point::SwingFoot, q)[1];
+  transitions = 0;
 }
 
 bool Walker::Impl::two_foot_touchdown_phase(const Model& mt, double te) {
   const Vec5 th = to_absolute(st.q()), dth = to_absolute(st.dq());
   const Vec2 pf = mt.position(Point::SwingFoot, th);
-  // Angular momentum about the rear foot (both cases' reference point: the front
-  // impulse's moment changes it, the rear's acts there), from link COMs and inertias.
+  // Angular momentum about the rear foot (the front impulse's moment changes it,
+  // the rear's acts there), from link COMs and inertias.
   const double L0 = angular_momentum_about(mt, th, dth, Vec2::Zero(), Vec2::Zero());
   auto impact_stats = [&](const Vec2& front, const Vec2& rear, const Vec5& dth_plus, const Vec2& v_rear, double ke0,
                           double ke1) {
@@ -167,6 +175,11 @@ bool Walker::Impl::two_foot_touchdown_phase(const Model& mt, double te) {
     cur.ke_after_J = ke1;
     cur.impact_valid = true;
   };
+  const auto reference = [&] {
+    if (dsref.start(*s.nominal, s.phase->params(), ds_q, ds_dq, why)) return true;
+    finish(WalkStatus::Fell, fmt::format("double support at t = {:.6f} s (step {}): {}", te, step, why), &ds_q, &ds_dq);
+    return false;
+  };
   // walk.double_support_pull_tol_Ns > 0: the named approximation (off by default):
   // a rear impulse up to that size is accepted whatever its direction.
   if (o.double_support_pull_tol_Ns > 0.0) {
@@ -174,130 +187,193 @@ bool Walker::Impl::two_foot_touchdown_phase(const Model& mt, double te) {
     if (di.valid()) {
       impact_stats(di.front_impulse, di.rear_impulse, di.dtheta_plus, Vec2::Zero(), di.ke_before_J, di.ke_after_J);
       start_phase(st.q(), to_relative(di.dtheta_plus), te);
-      if (!dsref.start(*s.nominal, s.phase->params(), ds_q, ds_dq, why))
-        return finish(WalkStatus::Fell, fmt::format("double support at t = {:.6f} s (step {}): {}", te, step, why),
-                      &ds_q, &ds_dq),
-               true;
-      run_double_support(0.0);
+      if (reference()) run_double_support(0.0);
       return true;
     }
   }
-  const TwoFootTouchdown td = two_foot_touchdown(mt, th, dth, o.mu);
-  if (td.outcome == TwoFootOutcome::Invalid) {
-    cur.touchdown_problem = td.problem();  // a foot would slip: the single-foot impact decides
+  const ContactLcp lcp = contact_impact_lcp(mt, FloatingState{th, dth, Vec2::Zero()}, o.mu, LcpFeet{});
+  if (lcp.consistent_modes == 0) {
+    cur.touchdown_problem = lcp.problems;  // the single-foot impact decides
     return false;
   }
-  const bool both = td.outcome == TwoFootOutcome::BothDown;
-  if (both)
-    impact_stats(td.both.front_impulse, td.both.rear_impulse, td.both.dtheta_plus, Vec2::Zero(), td.both.ke_before_J,
-                 td.both.ke_after_J);
-  else  // the rear foot leaves the ground with its post-impact velocity: no impulse there
-    impact_stats(td.lifts.impulse, Vec2::Zero(), td.lifts.dtheta_plus, td.lifts.base_velocity_plus,
-                 td.lifts.ke_before_J, td.lifts.ke_after_J);
-  start_phase(st.q(), to_relative(both ? td.both.dtheta_plus : td.lifts.dtheta_plus), te);
-  if (!dsref.start(*s.nominal, s.phase->params(), ds_q, ds_dq, why))
-    return finish(WalkStatus::Fell, fmt::format("double support at t = {:.6f} s (step {}): {}", te, step, why), &ds_q,
-                  &ds_dq),
-           true;
-  if (!both) {  // the rear foot's micro-flight, in front labels
-    x_pinned = xs + pf[0];
-    ds_q = relabel_relative(ds_q);
-    ds_dq = relabel_relative(ds_dq);
-    feet = Feet::RearInAir;
-    bounces = 1;
-    cur.micro_flights = 1;
-    flight_t0 = 0.0;
-  }
+  const ContactSolution& c = lcp.chosen;
+  impact_stats(c.front.force, c.rear.force, c.solution.head<5>(), c.solution.tail<2>(), c.ke_before_J, c.ke_after_J);
+  start_phase(st.q(), to_relative(c.solution.head<5>()), te);
+  ds_x[nc + 2] = c.solution[5];
+  ds_x[nc + 3] = c.solution[6];
+  if (!reference()) return true;
+  // The modes after the impact: a foot it left moving up is in the air.
+  modes[0] = c.rear.mode == FootMode::Air ? FootMode::Air : FootMode::Stick;
+  modes[1] = c.front.mode == FootMode::Air ? FootMode::Air : FootMode::Stick;
+  const FootMode before[2] = {FootMode::Stick, FootMode::Stick};
+  if (!resolve(0.0, -1, before)) return true;
   run_double_support(0.0);
   return true;
 }
 
-// The foot in the air meets the ground at phase time t_ds: the plastic impact with
-// the pinned foot unilateral (the same two cases as the touchdown's). Both down:
-// the double support goes on; the pinned foot lifts: a micro-flight of that foot.
-void Walker::Impl::land(double t_ds) {
-  const double t = ds_t0 + t_ds;
-  std::optional<Model> varying;
-  if (s.plant->law().time_varying()) varying.emplace(s.plant->model_at(t));
-  const Model& m = varying ? *varying : true0;
-  const Vec5 th = to_absolute(ds_q), dth = to_absolute(ds_dq);
-  const Vec2 p_landing = m.position(Point::SwingFoot, th);  // from the pinned foot
-  cur.micro_flight_s += t_ds - flight_t0;
-  const TwoFootTouchdown td = two_foot_touchdown(m, th, dth, o.mu);
-  const bool rear_lands = feet == Feet::RearInAir;
-  const char* which = rear_lands ? "rear" : "front";
-  if (td.outcome == TwoFootOutcome::Invalid)
-    return finish(WalkStatus::InvalidImpact,
-                  fmt::format("{} foot's re-landing at t = {:.6f} s (step {}): {}", which, t, step, td.problem()),
-                  &ds_q, &ds_dq);
-  // Each impulse of the sequence is added to its foot's (the touchdown's front impulse first).
-  const bool both = td.outcome == TwoFootOutcome::BothDown;
-  const Vec2 landing = both ? td.both.front_impulse : td.lifts.impulse;
-  const Vec2 pinned = both ? td.both.rear_impulse : Vec2::Zero();
-  cur.impulse += rear_lands ? pinned : landing;
-  cur.rear_impulse += rear_lands ? landing : pinned;
-  ds_dq = to_relative(both ? td.both.dtheta_plus : td.lifts.dtheta_plus);
-  // The landing foot's world x (it may have moved in the air), then the state in the next feet's labels.
-  const double x_landing = (rear_lands ? x_pinned : xs) + p_landing[0];
-  if (both) {
-    if (rear_lands) {
-      xs = x_landing;  // the rear foot, the step's stance foot, is down again where it landed
-      ds_q = relabel_relative(ds_q);
-      ds_dq = relabel_relative(ds_dq);
-    }
-    feet = Feet::Both;
-    return;
-  }
-  if (++bounces > kMaxMicroFlights)
-    return finish(WalkStatus::Zeno,
-                  fmt::format("more than {} micro-flights after the touchdown at t = {:.6f} s (step {}): the feet keep "
-                              "lifting each other (a Zeno sequence)",
-                              kMaxMicroFlights, ds_t0, step),
-                  &ds_q, &ds_dq);
-  ++cur.micro_flights;
-  flight_t0 = t_ds;
-  ds_q = relabel_relative(ds_q);
-  ds_dq = relabel_relative(ds_dq);
-  if (rear_lands) {  // the front foot lifts: the rear foot is pinned, the origin of rear labels
-    xs = x_landing;
-    feet = Feet::FrontInAir;
-  } else {
-    x_pinned = x_landing;
-    feet = Feet::RearInAir;
-  }
+void Walker::Impl::zeno() {
+  finish(WalkStatus::Zeno,
+         fmt::format("more than {} contact changes after the touchdown at t = {:.6f} s (step {}): the feet keep "
+                     "lifting, landing or slipping (a Zeno sequence)",
+                     kMaxTransitions, ds_t0, step),
+         &ds_q, &ds_dq);
 }
 
-// From the touchdown (or a re-landing at t_start) to the lift-off: at the
-// reference's end (scheduled) or when the rear foot's normal force reaches zero
+// The feet's modes decided again at phase time t_ds. landing >= 0: that foot meets
+// the ground (the plastic impact of the friction LCP first, the feet on the ground
+// then those it leaves at rest on it). The continuous LCP then picks each foot's
+// mode at the state; a foot that comes to stick is brought to rest by the plastic
+// projection (its speed is below the event's resolution). `was` holds the modes
+// the bookkeeping (flights, slides and their time) compares with.
+bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], bool forced) {
+  const double t = ds_t0 + t_ds;
+  std::optional<Model> varying;
+  if (s.plant->law().time_varying()) varying.emplace(true_model_at(t));
+  const Model& m = varying ? *varying : true0;
+  FloatingState fx{to_absolute(ds_q), to_absolute(ds_dq), Vec2(ds_x[nc + 2], ds_x[nc + 3])};
+  LcpFeet feet;
+  for (int k = 0; k < 2; ++k) feet.on_ground[k] = modes[k] != FootMode::Air || k == landing;
+  if (landing >= 0) {
+    if (forced) feet.may_lift[landing] = false;
+    const ContactLcp li = contact_impact_lcp(m, fx, o.mu, feet);
+    if (li.consistent_modes == 0)
+      return finish(WalkStatus::InvalidImpact,
+                    fmt::format("the {} foot's landing at t = {:.6f} s (step {}): no contact mode is consistent ({})",
+                                foot_name(landing), t, step, li.problems),
+                    &ds_q, &ds_dq),
+             false;
+    const ContactSolution& c = li.chosen;
+    cur.impulse += c.front.force;
+    cur.rear_impulse += c.rear.force;
+    fx.dtheta = c.solution.head<5>();
+    fx.rear_velocity = c.solution.tail<2>();
+    feet.on_ground[0] = c.rear.mode != FootMode::Air;
+    feet.on_ground[1] = c.front.mode != FootMode::Air;
+    feet.may_lift[0] = feet.may_lift[1] = true;
+  }
+  DsEval& e = ds_e2;
+  const Vec5 tau = ds_torque(t_ds, ds_q, to_relative(fx.dtheta), ds_x, ds_k2, e);
+  const ContactLcp lc = contact_dynamics_lcp(m, fx, tau, o.mu, feet, kRestTol_mps);
+  if (lc.consistent_modes == 0)
+    return finish(WalkStatus::InvalidImpact,
+                  fmt::format("contact at t = {:.6f} s (step {}): no mode of the feet is consistent ({})", t, step,
+                              lc.problems),
+                  &ds_q, &ds_dq),
+           false;
+  const FootMode next[2] = {lc.chosen.rear.mode, lc.chosen.front.mode};
+  bool project = false;
+  for (int k = 0; k < 2; ++k) project = project || (next[k] == FootMode::Stick && was[k] != FootMode::Stick);
+  if (project) {
+    const ContactSolution pj = contact_impact(m, fx, next[0], next[1], o.mu);
+    fx.dtheta = pj.solution.head<5>();
+    fx.rear_velocity = pj.solution.tail<2>();
+  }
+  if (next[0] == FootMode::Stick && next[1] == FootMode::Stick) fx.rear_velocity.setZero();
+  // Bookkeeping: the feet's positions (from the rear foot's touchdown place) now.
+  const Vec2 pb(ds_x[nc], ds_x[nc + 1]);
+  const double px[2] = {pb[0], pb[0] + m.position(Point::SwingFoot, fx.theta)[0]};
+  const double py[2] = {pb[1], pb[1] + m.position(Point::SwingFoot, fx.theta)[1] - front_ground_y};
+  int changes = 0;
+  for (int k = 0; k < 2; ++k) {
+    if (next[k] == was[k] && landing != k) continue;
+    ++changes;
+    if (was[k] == FootMode::Air) cur.micro_flight_s += t_ds - mode_t0[k];
+    if (is_slide(was[k])) {
+      cur.micro_slide_s += t_ds - mode_t0[k];
+      cur.micro_slide_dist_m += std::abs(px[k] - mode_ref[k]);
+    }
+    mode_t0[k] = t_ds;
+    if (next[k] == FootMode::Air) {
+      ++cur.micro_flights;
+      mode_ref[k] = py[k];
+    } else if (is_slide(next[k])) {
+      ++cur.micro_slides;
+      mode_ref[k] = px[k];
+      const Vec2 v =
+          k == 0 ? fx.rear_velocity : Vec2(fx.rear_velocity + m.jacobian(Point::SwingFoot, fx.theta) * fx.dtheta);
+      from_rest[k] = std::abs(v[0]) <= kRestTol_mps;
+    }
+  }
+  ds_dq = to_relative(fx.dtheta);
+  ds_x[nc + 2] = fx.rear_velocity[0];
+  ds_x[nc + 3] = fx.rear_velocity[1];
+  modes[0] = next[0];
+  modes[1] = next[1];
+  if (both_stuck()) {  // the rear foot stands where it is: its place becomes the step's (x)
+    xs += ds_x[nc];
+    ds_x[nc] = 0.0;
+  }
+  if ((transitions += changes) > kMaxTransitions) return zeno(), false;
+  return true;
+}
+
+// From the touchdown (at t_start) to the lift-off: at the reference's end
+// (scheduled) or, both feet stuck, when the rear foot's normal force reaches zero
 // (located by Illinois on the step size, like the touchdown), whichever comes
-// first. A foot in the air lands when it returns to its take-off height (Illinois
-// on the step size, to walk.event_tol_s).
+// first. With exact contact every foot's events are located the same way (to
+// walk.event_tol_s) and resolve() decides the modes after them: a foot in the air
+// meets its ground; a stuck foot's normal force or friction margin mu F_y - |F_x|
+// reaches zero; a sliding foot's normal force or speed along the ground does.
 void Walker::Impl::run_double_support(double t_start) {
   const double h = o.dt_s, T = dsref.duration_s();
+  const bool exact = o.double_support_pull_tol_Ns == 0.0;
   double t = t_start;
   bool force_zero = false;
-  double take_off_height = 0.0, flight_dt = h;
   for (;;) {
     ds_evaluate(t, ds_q, ds_dq, ds_x, ds_k1, ds_e);
-    if (!ds_e.ddq.allFinite() || !ds_q.allFinite() || !ds_dq.allFinite())
+    if (!ds_e.ddq.allFinite() || !ds_q.allFinite() || !ds_dq.allFinite() ||
+        !std::all_of(ds_x.begin(), ds_x.end(), [](double v) { return std::isfinite(v); }))
       return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", ds_t0 + t), &ds_q, &ds_dq);
-    const bool flying = feet != Feet::Both;
-    if (flying && t == flight_t0) {
-      take_off_height = ds_e.flying_height;
-      flight_dt = std::max(0.125 * flight_time_left(0.0, ds_e.flying_vy, ds_e.flying_ay), kInstantFlight_s);
-      if (ds_e.flying_ay < 0.0)  // the constant-acceleration apex, which the steps may not sample
-        cur.micro_flight_max_height_m = std::max(
-            cur.micro_flight_max_height_m, take_off_height + 0.5 * ds_e.flying_vy * ds_e.flying_vy / -ds_e.flying_ay);
-      if (ds_e.flying_ay < 0.0 && 2.0 * ds_e.flying_vy / -ds_e.flying_ay < kInstantFlight_s) {
-        land(t);
-        if (ended) return;
-        continue;
-      }
+    if (ds_e.painleve)
+      return finish(WalkStatus::InvalidImpact,
+                    fmt::format("contact at t = {:.6f} s (step {}): the feet's modes ({}, {}) have no regular solution",
+                                ds_t0 + t, step, to_string(modes[0]), to_string(modes[1])),
+                    &ds_q, &ds_dq);
+    // A flight or slide that begins here: steps of an eighth of its duration predicted
+    // at its start (constant acceleration), so that its end is resolved and bracketed;
+    // one predicted shorter than kInstant_s ends at once.
+    int instant = -1;
+    double instant_s = 0.0;
+    for (int k = 0; k < 2; ++k) {
+      if (mode_t0[k] != t || modes[k] == FootMode::Stick) continue;
+      const FootState& f = ds_e.foot[k];
+      const int sd = slide_dir(modes[k]);
+      const double v = modes[k] == FootMode::Air ? f.v[1] : sd * f.v[0];
+      const double a = modes[k] == FootMode::Air ? f.a[1] : sd * f.a[0];
+      const double d = a < 0.0 ? (modes[k] == FootMode::Air ? 2.0 : 1.0) * std::max(v, 0.0) / -a
+                               : std::numeric_limits<double>::infinity();
+      mode_dt[k] = std::isfinite(d) ? std::max(0.125 * d, kInstant_s) : h;
+      if (d < kInstant_s) instant = k, instant_s = d;
     }
-    const bool end = force_zero || t >= T - 1e-12 || (!flying && ds_e.rear_force[1] <= 0.0);
-    // In a flight, steps of an eighth of its duration predicted at the take-off
-    // (constant acceleration), so that the flight is resolved and its landing bracketed.
-    const double hs = std::min({h, T - t, flying ? flight_dt : h});
+    if (instant >= 0) {
+      const FootMode was[2] = {modes[0], modes[1]};
+      if (modes[instant] == FootMode::Air) {
+        // The flight in one explicit Euler step of its predicted length (its apex is
+        // below 1e-16 m), then its landing, the foot held: the Zeno sequences of
+        // micro-impacts end this way, their velocities shrinking to kRestTol_mps.
+        const double d = instant_s;
+        ds_q += d * ds_dq + 0.5 * d * d * ds_e.ddq;
+        ds_dq += d * ds_e.ddq;
+        ds_x[nc] += d * ds_x[nc + 2];
+        ds_x[nc + 1] += d * ds_x[nc + 3];
+        for (std::size_t i = 0; i < ds_x.size(); ++i)
+          if (i < nc || i >= nc + 2) ds_x[i] += d * ds_k1[i];
+        t += d;
+        if (!resolve(t, instant, was, true)) return;
+      } else {  // the slide stops here: the foot held, then the modes decided
+        ds_dq = to_relative(
+            contact_impact(true0,
+                           FloatingState{to_absolute(ds_q), to_absolute(ds_dq), Vec2(ds_x[nc + 2], ds_x[nc + 3])},
+                           instant == 0 ? FootMode::Stick : modes[0], instant == 1 ? FootMode::Stick : modes[1], o.mu)
+                .solution.head<5>());
+        if (!resolve(t, -1, was)) return;
+      }
+      continue;
+    }
+    const bool end = force_zero || t >= T - 1e-12 || (both_stuck() && ds_e.foot[0].force[1] <= 0.0);
+    double hs = std::min(h, T - t);
+    for (int k = 0; k < 2; ++k)
+      if (modes[k] != FootMode::Stick) hs = std::min(hs, mode_dt[k]);
     ds_sample(t, end ? 0.0 : hs);
     if (o.stop_on_contact_violation && !cur.contact_valid)
       return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, o.mu), &ds_q, &ds_dq);
@@ -312,43 +388,74 @@ void Walker::Impl::run_double_support(double t_start) {
                     fmt::format("walk.max_time_s = {} s reached after {} of {} steps", o.max_time_s, step, o.max_steps),
                     &ds_q, &ds_dq);
     if (end) {
-      if (feet == Feet::FrontInAir)
+      if (modes[1] != FootMode::Stick)
         return finish(WalkStatus::InvalidImpact,
-                      fmt::format("the front foot was in the air at the double support's end (t = {:.6f} s, step {})",
-                                  ds_t0 + t, step),
+                      fmt::format("the front foot was {} at the double support's end (t = {:.6f} s, step {})",
+                                  modes[1] == FootMode::Air ? "in the air" : "sliding", ds_t0 + t, step),
                       &ds_q, &ds_dq);
-      cur.liftoff_cause = feet == Feet::RearInAir ? "in_flight" : t >= T - 1e-12 ? "scheduled" : "rear_force_zero";
+      cur.liftoff_cause = modes[0] == FootMode::Air ? "in_flight" : t >= T - 1e-12 ? "scheduled" : "rear_force_zero";
       return lift_off(t);
     }
     ds_step(t, hs);
     ds_evaluate(t + hs, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
     double taken = hs;
-    bool landed = false;
-    if (flying && ds_e2.flying_height <= take_off_height) {
-      // Illinois on sigma -> the foot's height above its take-off (divided by sigma in the
-      // flight's first step, where it starts at zero rising): the last bracket end above.
-      const bool first = t == flight_t0;
-      const double f0 = first ? ds_e.flying_vy : ds_e.flying_height - take_off_height;
-      const auto height = [&](double c) {
-        ds_step(t, c);
-        ds_evaluate(t + c, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
-        const double d = ds_e2.flying_height - take_off_height;
-        return first ? d / c : d;
-      };
-      const double fh = first ? (ds_e2.flying_height - take_off_height) / hs : ds_e2.flying_height - take_off_height;
-      taken = illinois(0.0, f0, hs, fh, o.event_tol_s, height).b;
-      ds_step(t, taken);
-      landed = true;
-    } else if (!flying && ds_e2.rear_force[1] < 0.0) {
+    int event_foot = -1;  // the foot whose event ends the step (exact contact)
+    if (both_stuck() && ds_e2.foot[0].force[1] < 0.0) {
       // Illinois on sigma -> F_y,rear(RK4 step of size sigma): the last bracket end with F_y >= 0.
-      const double a = illinois(0.0, ds_e.rear_force[1], hs, ds_e2.rear_force[1], o.event_tol_s, [&](double c) {
+      const double a = illinois(0.0, ds_e.foot[0].force[1], hs, ds_e2.foot[0].force[1], o.event_tol_s, [&](double c) {
                          ds_step(t, c);
                          ds_evaluate(t + c, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
-                         return ds_e2.rear_force[1];
+                         return ds_e2.foot[0].force[1];
                        }).a;
       taken = a;
       force_zero = true;
       if (a > 0.0) ds_step(t, a);
+    } else if (exact) {
+      // Each foot's event function at phase time t + sigma (> 0 before the event). A
+      // flight, or a slide that began at rest, starts at zero: in its first step the
+      // function is divided by sigma (its start value the rate: v_y, or s a_x).
+      const auto divided = [&](int k, int kind) {
+        return mode_t0[k] == t && (modes[k] == FootMode::Air || (is_slide(modes[k]) && kind == 1 && from_rest[k]));
+      };
+      const auto g = [&](int k, int kind, const DsEval& e, double sigma) {
+        const FootState& f = e.foot[k];
+        double v = 0.0;
+        if (modes[k] == FootMode::Air)
+          v = f.p[1] - mode_ref[k];
+        else if (kind == 0)
+          v = f.force[1];
+        else if (modes[k] == FootMode::Stick)
+          v = o.mu * f.force[1] - std::abs(f.force[0]);
+        else
+          v = slide_dir(modes[k]) * f.v[0];
+        return divided(k, kind) ? v / sigma : v;
+      };
+      double best = hs;
+      for (int k = 0; k < 2; ++k)
+        for (int kind = 0; kind < 2; ++kind) {
+          if (modes[k] == FootMode::Air && kind == 1) continue;
+          if (both_stuck() && k == 0 && kind == 0) continue;  // the rear's lift-off, above
+          const double g1 = g(k, kind, ds_e2, hs);
+          const bool touch = modes[k] == FootMode::Air || (is_slide(modes[k]) && kind == 1);
+          if (!(touch ? g1 <= 0.0 : g1 < 0.0)) continue;
+          const FootState& f0 = ds_e.foot[k];
+          double g0 = divided(k, kind) ? (modes[k] == FootMode::Air ? f0.v[1] : slide_dir(modes[k]) * f0.a[0])
+                                       : g(k, kind, ds_e, 1.0);
+          if (divided(k, kind)) g0 = std::max(g0, 1e-300);
+          // Already at its bound at t (the modes hold there, not beyond): resolved a tolerance later.
+          double c = std::min(hs, o.event_tol_s);
+          if (g0 > 0.0)
+            c = illinois(0.0, g0, hs, g1, o.event_tol_s, [&](double sg) {
+                  ds_step(t, sg);
+                  ds_evaluate(t + sg, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
+                  return g(k, kind, ds_e2, sg);
+                }).b;
+          if (c <= best) best = c, event_foot = k;
+        }
+      if (event_foot >= 0) {
+        taken = best;
+        if (taken > 0.0) ds_step(t, taken);
+      }
     }
     if (taken > 0.0) {
       ds_q = ds_q1;
@@ -356,9 +463,9 @@ void Walker::Impl::run_double_support(double t_start) {
       ds_x.swap(ds_x1);
       t += taken;
     }
-    if (landed) {
-      land(t);
-      if (ended) return;
+    if (event_foot >= 0) {
+      const FootMode was[2] = {modes[0], modes[1]};
+      if (!resolve(t, modes[event_foot] == FootMode::Air ? event_foot : -1, was)) return;
     }
   }
 }
@@ -371,22 +478,30 @@ void Walker::Impl::run_double_support(double t_start) {
 // contact). A rear foot already in the air (a micro-flight at the phase's end) lifts as it is.
 void Walker::Impl::lift_off(double t_ds) {
   const double tl = ds_t0 + t_ds;
-  const bool in_air = feet == Feet::RearInAir;
+  const bool in_air = modes[0] == FootMode::Air;
   cur.ds_duration_s = t_ds;
-  cur.liftoff_rear_force_N = ds_e.rear_force[1];
-  const auto pushes = [&](const Vec2& p) { return p[1] >= 0.0 && std::abs(p[0]) <= o.mu * p[1]; };
+  cur.liftoff_rear_force_N = ds_e.foot[0].force[1];
+  // Every impulse of the sequence is the friction LCP's (consistent to kImpulseZero_Ns):
+  // their sums push inside the cone to that tolerance (the approximation's rear impulse may not).
+  const auto pushes = [&](const Vec2& p) {
+    return p[1] >= -kImpulseZero_Ns && std::abs(p[0]) <= o.mu * p[1] + kImpulseZero_Ns;
+  };
   cur.impulses_push = pushes(cur.impulse) && pushes(cur.rear_impulse);
-  if (in_air) cur.micro_flight_s += t_ds - flight_t0;
-  const double pf = in_air ? 0.0 : point(Point::SwingFoot, ds_q)[0];  // the front foot from the rear
-  const double x_front = in_air ? x_pinned : xs + pf;
-  const Vec5 qp = in_air ? ds_q : relabel_relative(ds_q), dqp = in_air ? ds_dq : relabel_relative(ds_dq);
-  std::copy(ds_x.begin(), ds_x.end(), st.controller_state_mut().begin());
+  if (in_air) cur.micro_flight_s += t_ds - mode_t0[0];
+  if (is_slide(modes[0])) {  // the rear foot leaves the ground from a slide
+    cur.micro_slide_s += t_ds - mode_t0[0];
+    cur.micro_slide_dist_m += std::abs(ds_x[nc] - mode_ref[0]);
+  }
+  const double pf = ds_x[nc] + point(Point::SwingFoot, ds_q)[0];  // the front foot from the rear's place
+  const double x_front = xs + pf;
+  const Vec5 qp = relabel_relative(ds_q), dqp = relabel_relative(ds_dq);
+  std::copy(ds_x.begin(), ds_x.begin() + static_cast<std::ptrdiff_t>(nc), st.controller_state_mut().begin());
   if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
   cur.index = step;
   cur.t_start_s = t_step;
   cur.duration_s = tl - t_step;
-  // (xs - x_stance) is 0 unless the rear foot re-landed elsewhere: then the length is pf to the bit.
-  cur.length_m = in_air ? x_pinned - cur.x_stance_world_m : (xs - cur.x_stance_world_m) + pf;
+  // (xs - x_stance) is 0 unless the rear foot stood again elsewhere: then the length is pf to the bit.
+  cur.length_m = (xs - cur.x_stance_world_m) + pf;
   cur.speed_mps = cur.length_m / cur.duration_s;
   cur.q_plus = qp;
   cur.dq_plus = dqp;
@@ -395,7 +510,7 @@ void Walker::Impl::lift_off(double t_ds) {
   xs = x_front;
   ++step;
   t_step = tl;
-  feet = Feet::Both;
+  modes[0] = modes[1] = FootMode::Stick;
   new_step();
   if (st.restart({qp, dqp}, tl, why) != RunStatus::Completed) return finish(WalkStatus::NonFinite, why, &qp, &dqp);
   ref.start_step(qp, dqp);

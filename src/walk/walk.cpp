@@ -195,6 +195,9 @@ WalkDoubleSupport WalkResult::double_support() const {
     d.micro_flights += s.micro_flights;
     d.micro_flight_s += s.micro_flight_s;
     d.micro_flight_max_height_m = std::max(d.micro_flight_max_height_m, s.micro_flight_max_height_m);
+    d.micro_slides += s.micro_slides;
+    d.micro_slide_s += s.micro_slide_s;
+    d.micro_slide_dist_m += s.micro_slide_dist_m;
   };
   for (const auto& s : steps) {
     add(s);

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "biped/model/double_support.hpp"
-#include "biped/model/two_foot_touchdown.hpp"
+#include "biped/model/contact_lcp.hpp"
 #include "biped/sim/contact.hpp"
 #include "biped/sim/stepper.hpp"
 #include "biped/walk/double_support.hpp"
@@ -135,9 +135,9 @@ struct Walker::Impl {
     why.reserve(512);
     res.steps.reserve(static_cast<std::size_t>(o.max_steps));
     if (ds_fraction > 0.0) {
-      const auto nx = static_cast<std::size_t>(s.controller->state_size());
-      for (auto* v : {&ds_x, &ds_x1, &ds_k1, &ds_k2}) v->assign(nx, 0.0);
-      ds_work.resize(nx);
+      nc = static_cast<std::size_t>(s.controller->state_size());
+      for (auto* v : {&ds_x, &ds_x1, &ds_k1, &ds_k2}) v->assign(nc + 4, 0.0);
+      ds_work.resize(nc + 4);
     }
     new_step();
     st.push_schedule().start_step(0, 0.0);
@@ -329,37 +329,48 @@ struct Walker::Impl {
     ref.start_step(tr.q_plus, tr.dq_plus);
   }
 
-  // ---- The touchdown's contact cases, double support, micro-flights and lift-off (two_foot_phase.cpp) ----
+  // ---- The touchdown, double support, micro-flights and slides, lift-off (two_foot_phase.cpp) ----
   //
   // The phase from a touchdown with gait.double_support_fraction > 0 to the rear
   // foot's lift-off runs in the walk's loop with the walk's integrator (rk4_step
   // of sim/integrator.hpp) on another right-hand side: the same controller on the
   // phase's reference, its command turned into torques by double_support_torque(),
-  // and the true robot with both feet pinned (model/double_support.hpp) or, in a
-  // micro-flight, with one pinned and the other in the air. The controller's
-  // adaptive state is integrated with it, as in single support.
-  enum class Feet { Both, RearInAir, FrontInAir };
+  // and the true robot free (model/contact_lcp.hpp): the angles in rear labels and
+  // the rear foot's position and velocity (from where it stood at the touchdown),
+  // each foot sticking, sliding or in the air. With both feet stuck the robot is
+  // the closed chain of model/double_support.hpp. The controller's adaptive state
+  // is integrated with it, as in single support.
+  struct FootState {
+    Vec2 p = Vec2::Zero(), v = Vec2::Zero(), a = Vec2::Zero();  // world axes, from the rear foot's touchdown place
+    Vec2 force = Vec2::Zero();                                  // N, the ground on the foot
+  };
   struct DsEval {
     GaitSample ref;
     ControlOutput control;
-    Vec5 tau_q = Vec5::Zero(), ddq = Vec5::Zero();                 // rear labels; ddq in the phase state's labels
-    Vec2 rear_force = Vec2::Zero(), front_force = Vec2::Zero();    // N, the ground on each foot
-    double flying_height = 0.0, flying_vy = 0.0, flying_ay = 0.0;  // the foot in the air (micro-flight)
+    Vec5 tau_q = Vec5::Zero(), ddq = Vec5::Zero();  // rear labels
+    FootState foot[2];                              // rear, front
+    bool painleve = false;                          // the feet's modes have no regular solution
   };
-  // The touchdown's two contact cases (model/two_foot_touchdown.hpp): false when
-  // neither holds (the caller's single-foot impact then decides), else the phase
-  // ran to its end (the next step started, or the walk ended).
+  bool both_stuck() const { return modes[0] == FootMode::Stick && modes[1] == FootMode::Stick; }
+  // The touchdown's contact LCP: false when no mode is consistent (the caller's
+  // single-foot impact then decides), else the phase ran to its end (the next step
+  // started, or the walk ended).
   bool two_foot_touchdown_phase(const Model& mt, double te);
   Model true_model_at(double t) const;
-  // The phase's state in rear labels (the controller's), from the state in the current feet's labels.
-  Vec5 to_rear_labels(const Vec5& q) const;
+  Vec5 ds_torque(double t_ds, const Vec5& q, const Vec5& dq, std::span<const double> x, std::span<double> dx,
+                 DsEval& e);
   void ds_evaluate(double t_ds, const Vec5& q, const Vec5& dq, std::span<const double> x, std::span<double> dx,
                    DsEval& e);
   void ds_step(double t_ds, double h);
   static void foot_sample(StepStats::Foot& f, const Vec2& force);
   void ds_sample(double t_ds, double weight);
   void start_phase(const Vec5& q, const Vec5& dq, double te);
-  void land(double t_ds);
+  // The feet's modes decided again at phase time t_ds (model/contact_lcp.hpp): after
+  // an impact of the feet that may not stay in the air (landing), or at the state as
+  // it is (a force or a slide's speed reached zero). False when the walk ended.
+  // forced: the landing foot may not stay in the air (a flight resolved at once).
+  bool resolve(double t_ds, int landing, const FootMode (&was)[2], bool forced = false);
+  void zeno();  // ends the walk: too many contact changes after one touchdown
   void run_double_support(double t_start);
   void lift_off(double t_ds);
 
@@ -474,15 +485,19 @@ struct Walker::Impl {
   int step = 0;
   long n = 0;  // samples so far (record_every)
   // Double support: the gait's fraction (0: none), the phase's reference, state and scratch.
-  // ds_q, ds_dq are in rear labels with both feet down or the front foot in the
-  // air, in front labels (the front foot the origin) with the rear foot in the air.
+  // ds_q, ds_dq in rear labels; ds_x the controller's state, then the rear foot's
+  // position and velocity (x, y, vx, vy) from its touchdown place.
   double ds_fraction = s.reference == ReferenceKind::Phase ? s.phase->params().double_support_fraction : 0.0;
   DoubleSupportReference dsref;
   double ds_t0 = 0.0;  // plant time of the touchdown
-  Feet feet = Feet::Both;
-  int bounces = 0;         // micro-flights since the touchdown
-  double x_pinned = 0.0;   // world x of the pinned foot in a micro-flight
-  double flight_t0 = 0.0;  // phase time at the current micro-flight's start
+  std::size_t nc = 0;  // the controller's states in ds_x
+  FootMode modes[2] = {FootMode::Stick, FootMode::Stick};
+  double mode_t0[2] = {};       // phase time at which each foot's mode began
+  double mode_ref[2] = {};      // a foot in the air: its height at the take-off; sliding: its x at the slide's start
+  double mode_dt[2] = {};       // the step bound of a foot in the air or sliding (an eighth of its predicted duration)
+  bool from_rest[2] = {};       // a slide that began at rest (slip): its speed starts at zero
+  double front_ground_y = 0.0;  // the front foot's ground height, from the rear foot's touchdown place
+  int transitions = 0;          // contact changes since the touchdown
   Vec5 ds_q = Vec5::Zero(), ds_dq = Vec5::Zero(), ds_q1 = Vec5::Zero(), ds_dq1 = Vec5::Zero();
   std::vector<double> ds_x, ds_x1, ds_k1, ds_k2;
   Rk4Work ds_work;

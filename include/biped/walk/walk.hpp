@@ -197,6 +197,11 @@ struct StepStats {
   int micro_flights = 0;                   // flights of either foot after this touchdown
   double micro_flight_s = 0.0;             // their total duration
   double micro_flight_max_height_m = 0.0;  // the highest a flying foot rose (sampled, or the take-off's v^2 / 2|a|)
+  // A foot that re-lands (or touches down) with no sticking impact slides on the ground
+  // with Coulomb friction (model/sliding_foot.hpp) until it stops or lifts.
+  int micro_slides = 0;
+  double micro_slide_s = 0.0;       // their total duration
+  double micro_slide_dist_m = 0.0;  // the total distance slid (sum of |dx| per slide)
   // Both feet's impulses of the touchdown's sequence push (F_y >= 0 each) inside the
   // friction cone (|F_x| <= mu F_y); a foot that carried none counts as pushing.
   bool impulses_push = true;
@@ -249,6 +254,8 @@ struct WalkDoubleSupport {
   bool impulses_push = true;  // every two-foot touchdown's impulses pushed, inside the cone (StepStats::impulses_push)
   int micro_flights = 0;
   double micro_flight_s = 0.0, micro_flight_max_height_m = 0.0;
+  int micro_slides = 0;
+  double micro_slide_s = 0.0, micro_slide_dist_m = 0.0;
 };
 
 struct WalkResult {
