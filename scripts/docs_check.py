@@ -105,6 +105,21 @@ def walk_mc(biped, tmp, readme):
     return [f"CTC {pct('ctc')}", f"SMC {pct('smc')}, hybrid {pct('hybrid_smc')}"]
 
 
+@check
+def walk_double_support(biped, tmp, readme):
+    """The exact-contact double-support walk: micro-impacts per step (hops, apex; slides, distance)."""
+    import csv
+    d = os.path.join(tmp, "walk_ds")
+    run(biped, "walk", "scenarios/walk_double_support.yaml", "--quiet", "--no-plots", "--out", d)
+    assert summary(d)["status"] == "completed"
+    with open(os.path.join(d, "steps.csv")) as f:
+        rows = list(csv.DictReader(f))
+    col = lambda k: [float(r[k]) for r in rows]
+    hops, slides = col("micro_flights"), col("micro_slides")
+    return [f"{min(hops):.0f}–{max(hops):.0f} hops per step (apex ≤ {1e9 * max(col('micro_flight_max_height')):.1f} nm) "
+            f"and {min(slides):.0f}–{max(slides):.0f} slides (≤ {1e9 * max(col('micro_slide_distance')):.0f} nm)"]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--biped", default=os.path.join(ROOT, "build/release/apps/biped/biped"))
