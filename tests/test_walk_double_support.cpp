@@ -332,6 +332,25 @@ TEST(DoubleSupportWalk, ExactContactLiftsTheRearFootWhichReLands) {
   report("exact_contact_micro_flights", r.steps[0].micro_flights);
 }
 
+// The Zeno guard: under the paper's uncertainty every touchdown starts a sequence of
+// 10-30 contact changes; allowed fewer, the walk ends at the first touchdown with
+// status zeno and a reason naming the limit, the unfinished step reporting the
+// sequence so far.
+TEST(DoubleSupportWalk, TooManyContactChangesEndTheWalkAsZeno) {
+  WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk_double_support.yaml");
+  sc.walk.max_steps = 2;
+  sc.walk.max_contact_changes = 3;
+  const WalkRun run = run_walk(sc);
+  const WalkResult& r = run.result;
+  ASSERT_EQ(r.status, WalkStatus::Zeno) << r.reason;
+  EXPECT_NE(r.reason.find("more than 3 contact changes after the touchdown at t = "), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.steps.empty());
+  ASSERT_TRUE(r.unfinished.has_value());
+  EXPECT_GE(r.unfinished->micro_flights + r.unfinished->micro_slides, 1);
+  sc.walk.max_contact_changes = 100;
+  EXPECT_EQ(run_walk(sc).result.status, WalkStatus::Completed);
+}
+
 // Without a fraction nothing changes: the walk and its tables are today's.
 // walk.torque_limit saturates the applied torque in single and double support
 // (every recorded row's u within its limit, in both phases), and the default

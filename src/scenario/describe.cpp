@@ -355,8 +355,13 @@ void describe(Visitor& v, WalkOptions& o) {
             "much phase (0 = off)"},
            o.post_impact_blend_tau, blend);
   v.number({"double_support_pull_tol_Ns", "N s",
-            "double support: the largest rear-foot touchdown impulse accepted outside the friction cone (0 = strict)"},
+            "double support: the named approximation, a rear-foot touchdown impulse up to this accepted "
+            "whatever its sign, no micro-impacts (0 = exact contact)"},
            o.double_support_pull_tol_Ns, at_least(0.0));
+  v.integer({"max_contact_changes", "",
+             "double support, exact contact: more changes of the feet's contact modes after one touchdown "
+             "end the walk (status zeno)"},
+            o.max_contact_changes, 1, 1000000);
   const Range torque = positive_or_none();
   v.numbers({"torque_limit", "N m",
              "actuator limits |u_l|, q1..q4, in single and double support; the applied torque "

@@ -13,8 +13,6 @@ namespace {
 // last less than this ends at once: a flight's apex, v^2 / 2|a|, is then below
 // 1e-16 m at the robot's accelerations, under the rounding of a foot's position.
 constexpr double kInstant_s = 1e-9;
-// A touchdown followed by more contact changes than this ends the walk (status zeno).
-constexpr int kMaxTransitions = 100;
 // A foot slower than this along the ground may stick: the speed left after the
 // event that finds a slide's stop (walk.event_tol_s times the foot's acceleration).
 constexpr double kRestTol_mps = 1e-8;
@@ -215,7 +213,7 @@ void Walker::Impl::zeno() {
   finish(WalkStatus::Zeno,
          fmt::format("more than {} contact changes after the touchdown at t = {:.6f} s (step {}): the feet keep "
                      "lifting, landing or slipping (a Zeno sequence)",
-                     kMaxTransitions, ds_t0, step),
+                     o.max_contact_changes, ds_t0, step),
          &ds_q, &ds_dq);
 }
 
@@ -303,7 +301,7 @@ bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], b
     xs += ds_x[nc];
     ds_x[nc] = 0.0;
   }
-  if ((transitions += changes) > kMaxTransitions) return zeno(), false;
+  if ((transitions += changes) > o.max_contact_changes) return zeno(), false;
   return true;
 }
 

@@ -44,6 +44,8 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (!std::isfinite(double_support_pull_tol_Ns) || double_support_pull_tol_Ns < 0.0)
     out.push_back(
         fmt::format("{}double_support_pull_tol_Ns: must be >= 0, got {}", prefix, double_support_pull_tol_Ns));
+  if (max_contact_changes < 1)
+    out.push_back(fmt::format("{}max_contact_changes: must be >= 1, got {}", prefix, max_contact_changes));
   for (int l = 0; l < 4; ++l)
     if (!(torque_limit[l] > 0.0))
       out.push_back(

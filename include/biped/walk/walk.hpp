@@ -68,10 +68,14 @@ struct WalkOptions {
   // after each impact; 0 = off (the paper's approach: the controller sees the
   // full output jump at once).
   double post_impact_blend_tau = 0.0;
-  // Double support (gait.double_support_fraction > 0): the largest rear-foot impulse
-  // (N s) a two-foot touchdown may carry outside the friction cone or pulling and
-  // still keep the rear foot down (model/double_support.hpp); 0 = strict.
+  // Double support (gait.double_support_fraction > 0), the named approximation: the
+  // largest rear-foot impulse (N s) a two-foot touchdown may carry outside the friction
+  // cone or pulling and still keep the rear foot down (model/double_support.hpp), no
+  // micro-impacts; 0 = exact contact (model/contact_lcp.hpp).
   double double_support_pull_tol_Ns = 0.0;
+  // Exact contact in double support: more changes of the feet's contact modes than
+  // this after one touchdown end the walk with status Zeno (docs/WALKING.md, "Exact contact").
+  int max_contact_changes = 100;
   // Actuator limits |u_l| <= torque_limit_l (N m, q1..q4), in single and double
   // support: the applied torque is saturated, as SimOptions::torque_limit; infinite by default.
   Vec4 torque_limit = Vec4::Constant(std::numeric_limits<double>::infinity());
