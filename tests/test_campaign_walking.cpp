@@ -164,3 +164,56 @@ TEST(CampaignWalking, ShippedWalkMcLoads) {
   EXPECT_EQ(s0.walk.max_steps, 20);
   EXPECT_EQ(s0.walk.post_impact_blend_tau, 0.4);
 }
+
+// A walking campaign's sweep (campaign.hpp, Sweep): sample i is robot i / V at value
+// i % V, so each value walks the same robots (their draws and their terrain) as the
+// campaign without the sweep whose file holds that value; the rows are identical on
+// any thread count, and summary.json's sweep has every value's success rate.
+TEST(CampaignWalking, ASweepWalksTheSameRobotsAtEveryValue) {
+  const char* kTerrain = R"(
+name: walk_sweep_test
+campaign: {runs: 3, seed: 5, sweep: {key: environment.terrain.height_std_m, values: [0.002, 0.02]}}
+uncertainty:
+  base: none
+  mass_factor: [{uniform: [0.9, 1.1]}, 1, 1, 1, 1]
+gait: {kind: phase, hip_height_m: 0.58, clearance_m: 0.08}
+controllers: [{kind: hybrid_smc}]
+walk: {steps: 3, max_time_s: 5, post_impact_blend_tau: 0.4}
+environment: {terrain: {height_std_m: 0.01, seed: 2}}
+)";
+  const Campaign c = campaign_from_yaml(YAML::Load(kTerrain), "s.yaml");
+  ASSERT_TRUE(c.walking);
+  ASSERT_EQ(sample_count(c, c.runs), 6u);
+  ASSERT_EQ(value_paths(c).front(), "environment.terrain.height_std_m");
+  const auto r1 = rows_of(c, 1), r2 = rows_of(c, 2);
+  ASSERT_EQ(r1.size(), 6u);
+  const auto& set = c.metrics();
+  EXPECT_EQ(samples_csv(value_paths(c), c.controllers, r1, set), samples_csv(value_paths(c), c.controllers, r2, set));
+  for (std::size_t v = 0; v < 2; ++v) {
+    // The campaign without the sweep, its file holding value v.
+    YAML::Node plain = YAML::Load(kTerrain);
+    plain["campaign"].remove("sweep");
+    plain["environment"]["terrain"]["height_std_m"] = c.sweep.values[v];
+    const Campaign cp = campaign_from_yaml(plain, "p.yaml");
+    for (std::uint64_t k = 0; k < c.runs; ++k) {
+      const WalkScenario a = sample_walk_scenario(c, k * 2 + v), b = sample_walk_scenario(cp, k);
+      EXPECT_EQ(a.walk.environment.terrain_seed, b.walk.environment.terrain_seed) << k;
+      EXPECT_EQ(a.walk.environment.terrain_height_std_m, c.sweep.values[v]);
+      EXPECT_TRUE(same_bits(a.uncertainty.mass_factor[0], b.uncertainty.mass_factor[0])) << k;
+      const WalkResult wa = run_walk(a, 0).result, wb = run_walk(b, 0).result;
+      EXPECT_EQ(wa.steps.size(), wb.steps.size());
+      EXPECT_TRUE(same_bits(wa.end_time_s, wb.end_time_s)) << k << " " << v;
+    }
+  }
+  // The rougher ground: the robots' terrains differ from each other, each the same at both values.
+  EXPECT_NE(sample_walk_scenario(c, 0).walk.environment.terrain_seed,
+            sample_walk_scenario(c, 2).walk.environment.terrain_seed);
+  EXPECT_EQ(sample_walk_scenario(c, 0).walk.environment.terrain_seed,
+            sample_walk_scenario(c, 1).walk.environment.terrain_seed);
+  const fs::path d = fresh_test_dir("walk-sweep-stats");
+  std::ofstream(d / "samples.csv") << samples_csv(value_paths(c), c.controllers, r1, set);
+  const auto sw = sweep_statistics_csv(d / "samples.csv", c.sweep);
+  ASSERT_EQ(sw["controllers"]["hybrid_smc"]["per_value"].size(), 2u);
+  EXPECT_EQ(sw["controllers"]["hybrid_smc"]["per_value"][0]["runs"].get<int>(), 3);
+  fs::remove_all(d);
+}

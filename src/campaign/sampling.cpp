@@ -78,17 +78,28 @@ std::vector<SampledValue> draws(const Campaign& c, std::uint64_t index, std::vec
 
 WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::vector<SampledValue>* values) {
   if (!c.walking) throw std::logic_error("sample_walk_scenario: not a walking campaign");
+  // A sweep's sample: robot index / V at value index % V (campaign.hpp, Sweep), as for a single step.
+  const std::uint64_t nv = c.sweep.values.size();
+  const std::uint64_t robot = c.sweep.active() ? index / nv : index;
   WalkScenario sc = c.walk_base;
   const auto body = [&](schema::Visitor& v) { describe(v, sc); };
   std::vector<std::string> problems;
-  for (const auto& [path, value] : draws(c, index, values))
+  const std::vector<SampledValue> drawn = draws(c, robot, values);
+  if (c.sweep.active()) {
+    const double value = c.sweep.values[index % nv];
+    if (values) values->insert(values->begin(), SampledValue{c.sweep.key, value});
+    if (const std::string problem = set_sweep_value(body, c.sweep.key, value); !problem.empty())
+      problems.push_back(fmt::format("campaign.sweep ({} = {}): {}", c.sweep.key, value, problem));
+  }
+  for (const auto& [path, value] : drawn)
     if (const std::string problem = schema::set_number(body, path, value); !problem.empty())
       problems.push_back(problem);
-  // Sample k's terrain (sim/environment.hpp): its own seed, from the campaign's, k and the file's terrain.seed
-  // (set only where the terrain is random, so a sample of a campaign without it is what it always was).
+  // Robot k's terrain (sim/environment.hpp): its own seed, from the campaign's, k and the file's terrain.seed
+  // (set only where the terrain is random, so a sample of a campaign without it is what it always was);
+  // a sweep's values share their robot's terrain, as its draws.
   EnvironmentOptions& env = sc.walk.environment;
   if (env.terrain_height_std_m != 0.0)
-    env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, index),
+    env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot),
                                                   c.walk_base.walk.environment.terrain_seed);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
@@ -190,8 +201,8 @@ SampleRow run_sample(const Campaign& c, std::uint64_t index, ReferenceCache* cac
   try {
     if (c.walking) {
       run_walk_sample(c, index, values, row);
-      if (row.values.size() != c.dists.size()) row.values.resize(c.dists.size(), std::nan(""));
-      return row;  // (walking campaigns have no sweep)
+      if (row.values.size() != value_paths(c).size()) row.values.resize(value_paths(c).size(), std::nan(""));
+      return row;
     }
     Scenario sc = sample_scenario(c, index, &values);
     sc.sim.record = false;  // a sample keeps its metrics (streamed), not its trajectory

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "biped/campaign/campaign.hpp"
 #include "biped/scenario/describe.hpp"
@@ -31,16 +33,15 @@ std::string set_sweep_value(const schema::Body& body, const std::string& key, do
 namespace detail {
 // Every value of the sweep on robot 0 is a valid scenario; the key is not also drawn.
 void check_sweep(const Campaign& c, std::vector<std::string>& pr) {
-  if (c.walking) {
-    pr.push_back("campaign.sweep: single-step campaigns only (a walking campaign has no sweep yet)");
-    return;
-  }
   for (const auto& d : c.dists)
     if (d.path == c.sweep.key || d.path.rfind(c.sweep.key + "[", 0) == 0)
       pr.push_back(fmt::format("campaign.sweep.key: {} is also a distribution of the file ({})", c.sweep.key, d.path));
   for (std::size_t i = 0; i < c.sweep.values.size(); ++i) {
     try {
-      (void)sample_scenario(c, i);
+      if (c.walking)
+        (void)sample_walk_scenario(c, i);
+      else
+        (void)sample_scenario(c, i);
     } catch (const io::ScenarioError& e) {
       for (const auto& p : e.problems()) pr.push_back(fmt::format("campaign.sweep.values[{}]: {}", i, p));
     } catch (const std::invalid_argument& e) {
@@ -153,8 +154,14 @@ std::string sweep_table_text(const nlohmann::ordered_json& sweep) {
                      "wilson95", "p50 max|e|", "p95 max|e|");
     for (const auto& e : c["per_value"]) {
       double p50 = std::nan(""), p95 = std::nan("");
-      for (int j = 0; j < 4; ++j) {
-        const auto& m = e["metrics"][fmt::format("max_abs_error[{}]", j)];
+      // A single step's max |e| per joint, or a walk's max over the joints (its metric set's).
+      const auto& metrics = e["metrics"];
+      std::vector<std::string> names;
+      for (int j = 0; j < 4; ++j) names.push_back(fmt::format("max_abs_error[{}]", j));
+      if (!metrics.contains(names[0])) names = {"max_abs_error_rad"};
+      for (const std::string& n : names) {
+        if (!metrics.contains(n)) continue;
+        const auto& m = metrics[n];
         if (m["p50"].is_number())
           p50 = std::isnan(p50) ? m["p50"].get<double>() : std::max(p50, m["p50"].get<double>());
         if (m["p95"].is_number())
