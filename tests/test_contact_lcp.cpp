@@ -75,6 +75,29 @@ TEST(ContactLcp, BothStuckIsDoubleSupport) {
   EXPECT_LT(worst, 1e-10);
 }
 
+// A force on the torso's centre of mass (a push): J^T F on the angles and F on the rear
+// foot's rows; both feet stuck, that is the closed chain with J^T F added to its
+// torques, the rear foot carrying F less (the robot's momentum balance).
+TEST(ContactLcp, APushIsTheClosedChainWithItsGeneralisedForce) {
+  const Model m(ModelParams::paper());
+  std::mt19937 rng(6);
+  double worst = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    FloatingState x;
+    x.theta = posture(rng);
+    x.dtheta = double_support_velocity(m, x.theta, normals(rng, 1.0));
+    const Vec5 tau = normals(rng, 20.0);
+    const Vec2 F(300.0 * std::cos(i), 300.0 * std::sin(i));
+    const Vec5 tau_push = tau + m.link_com_jacobian(2, x.theta).transpose() * F;
+    const ContactSolution c = contact_dynamics(m, x, tau_push, FootMode::Stick, FootMode::Stick, 0.7, F);
+    const DoubleSupportDynamics d = double_support_dynamics(m, x.theta, x.dtheta, tau_push);
+    worst = std::max({worst, rel(c.solution.head<5>(), d.ddtheta), c.solution.tail<2>().norm(),
+                      rel(c.front.force, d.front_force), rel(c.rear.force, d.rear_force - F)});
+  }
+  report("push_worst", worst);
+  EXPECT_LT(worst, 1e-10);
+}
+
 TEST(ContactLcp, FrontSlidingIsTheSlidingFootModel) {
   const Model m(ModelParams::paper());
   std::mt19937 rng(3);

@@ -72,7 +72,9 @@ TEST(EnvironmentCli, EveryBadWalkingValueIsNamedWithExit2) {
       {"environment: {pushes: [{magnitude_N: 10, phase: 0.5}]}", "environment.pushes[0].phase: needs step"},
       {"environment: {pushes: [{magnitude_N: 10, step: -2}]}", "environment.pushes[0].step"},
       {"environment: {slope_rad: 0.05}\ngait: {kind: phase, double_support_fraction: 0.1}",
-       "environment: needs gait.double_support_fraction = 0"},
+       "environment: slope_rad, step and terrain need gait.double_support_fraction = 0"},
+      {"environment: {pushes: [{impulse_Ns: 2}]}\ngait: {kind: phase, double_support_fraction: 0.1}",
+       "environment.pushes[0].impulse_Ns: needs gait.double_support_fraction = 0"},
   };
   for (const auto& [yaml, want] : cases) {
     const fs::path f = d / "bad.yaml";

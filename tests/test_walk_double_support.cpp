@@ -351,6 +351,53 @@ TEST(DoubleSupportWalk, TooManyContactChangesEndTheWalkAsZeno) {
   EXPECT_EQ(run_walk(sc).result.status, WalkStatus::Completed);
 }
 
+// A force pulse in double support (environment.pushes with a fraction): it acts on the
+// free robot of the phase as in single support; a pulse of zero magnitude is the walk
+// without it bit for bit, a real one changes the walk from its start on and not before.
+// Impulses and the ground's shape stay single-support only, refused with their key.
+TEST(DoubleSupportWalk, AForcePulseActsInDoubleSupport) {
+  WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk_double_support.yaml");
+  sc.walk.max_steps = 3;
+  sc.walk.record_every = 1;
+  const WalkRun plain = run_walk(sc);
+  ASSERT_EQ(plain.result.status, WalkStatus::Completed) << plain.result.reason;
+  // Step 1's double support, from its touchdown: step 1 starts at step 0's lift-off.
+  const StepStats& s1 = plain.result.steps[1];
+  const double t_ds = s1.t_start_s + s1.duration_s - s1.ds_duration_s;
+  Push p;
+  p.magnitude_N = 0.0;
+  p.angle_rad = 0.0;
+  p.start_s = t_ds + 0.02;
+  p.duration_s = 0.02;
+  sc.walk.environment.pushes = {p};
+  const WalkRun zero = run_walk(sc);
+  ASSERT_EQ(zero.result.rows.size(), plain.result.rows.size());
+  for (std::size_t i = 0; i < zero.result.rows.size(); ++i)
+    ASSERT_EQ(zero.result.rows[i].q, plain.result.rows[i].q) << i;
+  sc.walk.environment.pushes[0].magnitude_N = 150.0;
+  const WalkRun pushed = run_walk(sc);
+  ASSERT_EQ(pushed.result.status, WalkStatus::Completed) << pushed.result.reason;
+  bool differs_after = false;
+  for (std::size_t i = 0; i < pushed.result.rows.size() && i < plain.result.rows.size(); ++i) {
+    const WalkRow &a = pushed.result.rows[i], &b = plain.result.rows[i];
+    if (a.t <= p.start_s) {
+      ASSERT_EQ(a.q, b.q) << "before the push, at t = " << a.t;
+    } else if (a.t <= p.start_s + p.duration_s && a.double_support) {
+      // The rear foot carries less of the forward push's x: the push helps it forward.
+      differs_after = differs_after || a.q != b.q;
+    }
+  }
+  EXPECT_TRUE(differs_after);
+  sc.walk.environment.pushes[0].impulse_Ns = 1.0;
+  sc.walk.environment.pushes[0].magnitude_N = 0.0;
+  try {
+    check_walk_scenario(sc, "push.yaml");
+    ADD_FAILURE() << "an impulse with double support was accepted";
+  } catch (const io::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("environment.pushes[0].impulse_Ns"), std::string::npos) << e.what();
+  }
+}
+
 // Without a fraction nothing changes: the walk and its tables are today's.
 // walk.torque_limit saturates the applied torque in single and double support
 // (every recorded row's u within its limit, in both phases), and the default

@@ -196,10 +196,11 @@ ContactLcp enumerate(const LcpFeet& feet, Solve&& solve) {
 }  // namespace
 
 ContactSolution contact_dynamics(const Model& m, const FloatingState& x, const Vec5& tau_theta, FootMode rear,
-                                 FootMode front, double mu) {
+                                 FootMode front, double mu, const Vec2& base_force) {
   const Frame f = frame(m, x, true);
   Vec7 r = -f.h;
   r.head<5>() += tau_theta;
+  r.tail<2>() += base_force;
   const FootMode modes[2] = {rear, front};
   const bool ground[2] = {rear != FootMode::Air, front != FootMode::Air};
   return check(solve_modes(f, modes, r, false, mu), ground, false, mu, 1e-8);
@@ -229,11 +230,12 @@ ContactLcp contact_impact_lcp(const Model& m, const FloatingState& x, double mu,
 }
 
 ContactLcp contact_dynamics_lcp(const Model& m, const FloatingState& x, const Vec5& tau_theta, double mu,
-                                const LcpFeet& feet, double rest_tol_mps) {
+                                const LcpFeet& feet, double rest_tol_mps, const Vec2& base_force) {
   const bool ground[2] = {feet.on_ground[0], feet.on_ground[1]};
   const Frame f = frame(m, x, true);
   Vec7 r = -f.h;
   r.head<5>() += tau_theta;
+  r.tail<2>() += base_force;
   return enumerate(feet, [&](FootMode a, FootMode b) {
     const FootMode modes[2] = {a, b};
     return check(solve_modes(f, modes, r, false, mu), ground, false, mu, rest_tol_mps);

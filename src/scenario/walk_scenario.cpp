@@ -81,10 +81,19 @@ std::vector<std::string> WalkScenario::problems() const {
     for (const auto& s :
          controllers[i].problems(fmt::format("controllers[{}].{}.", i, controllers[i].type().params_key)))
       out.push_back(s);
-  if (walk.environment.active() && reference == ReferenceKind::Phase && phase_gait.double_support_fraction > 0.0)
-    out.push_back(
-        "environment: needs gait.double_support_fraction = 0 (the pushes and the ground act in single "
-        "support)");
+  if (reference == ReferenceKind::Phase && phase_gait.double_support_fraction > 0.0) {
+    // Force pulses act in double support too; the ground's shape and impulses in single support only.
+    if (walk.environment.ground_active())
+      out.push_back(
+          "environment: slope_rad, step and terrain need gait.double_support_fraction = 0 (the ground's shape "
+          "acts in single support only)");
+    for (std::size_t i = 0; i < walk.environment.pushes.size(); ++i)
+      if (walk.environment.pushes[i].impulse_Ns > 0.0)
+        out.push_back(fmt::format(
+            "environment.pushes[{}].impulse_Ns: needs gait.double_support_fraction = 0 (an impulse acts in single "
+            "support only; a force pulse, magnitude_N, acts in double support too)",
+            i));
+  }
   if (!std::isfinite(initial_phase_rate_per_s) || !(initial_phase_rate_per_s > 0.0))
     out.push_back(fmt::format("initial.phase_rate_per_s: must be > 0, got {}", initial_phase_rate_per_s));
   return out;

@@ -34,6 +34,13 @@ Vec5 Walker::Impl::ds_torque(double t_ds, const Vec5& q, const Vec5& dq, std::sp
   return torque_to_absolute(e.tau_q - s.plant->disturbance(ds_t0 + t_ds));
 }
 
+// A push (sim/environment.hpp) on the true torso's centre of mass: J^T F on the angles
+// (the rear foot the origin), and F itself on the rear foot's rows (model/contact_lcp.hpp).
+Vec5 Walker::Impl::push_torque(const Model& m, const Vec5& th) const {
+  if (ds_push == Vec2::Zero()) return Vec5::Zero();
+  return m.link_com_jacobian(2, th).transpose() * ds_push;
+}
+
 Model Walker::Impl::true_model_at(double t) const { return s.plant->model_at(t); }
 
 // The closed loop at t_ds into the phase (plant time ds_t0 + t_ds), writing dx
@@ -45,17 +52,19 @@ void Walker::Impl::ds_evaluate(double t_ds, const Vec5& q, const Vec5& dq, std::
   if (s.plant->law().time_varying()) varying.emplace(true_model_at(ds_t0 + t_ds));
   const Model& m = varying ? *varying : true0;
   const Vec5 th = to_absolute(q), dth = to_absolute(dq);
+  const Vec5 tau = ds_push == Vec2::Zero() ? tau_theta : Vec5(tau_theta + push_torque(m, th));
   e.painleve = false;
   if (both_stuck()) {  // the closed chain, the rear foot at rest where it stands
-    const DoubleSupportDynamics d = double_support_dynamics(m, th, dth, tau_theta);
+    const DoubleSupportDynamics d = double_support_dynamics(m, th, dth, tau);
     e.ddq = to_relative(d.ddtheta);
-    e.foot[0].force = d.rear_force;
+    // The robot's momentum balance carries the push: the rear foot's share is less by it.
+    e.foot[0].force = ds_push == Vec2::Zero() ? d.rear_force : Vec2(d.rear_force - ds_push);
     e.foot[1].force = d.front_force;
     for (std::size_t i = nc; i < nc + 4; ++i) dx[i] = 0.0;
     return;
   }
   const Vec2 pb(x[nc], x[nc + 1]), vb(x[nc + 2], x[nc + 3]);
-  const ContactSolution c = contact_dynamics(m, FloatingState{th, dth, vb}, tau_theta, modes[0], modes[1], o.mu);
+  const ContactSolution c = contact_dynamics(m, FloatingState{th, dth, vb}, tau, modes[0], modes[1], o.mu, ds_push);
   e.painleve = !c.solvable;
   const Vec5 ddth = c.solution.head<5>();
   const Vec2 ab = c.solution.tail<2>();
@@ -98,6 +107,7 @@ void Walker::Impl::ds_sample(double t_ds, double weight) {
   // Both feet stuck: the closed chain's forces as they are; otherwise the LCP's,
   // within its sign tolerance (kForceZero_N) of the cone.
   const bool lcp = !both_stuck();
+  if (phase_pushes) st.push_schedule().at_phase(step, tau, t + weight);
   const Vec2 rear = lcp ? onto_cone(ds_e.foot[0].force, o.mu) : ds_e.foot[0].force;
   const Vec2 front = lcp ? onto_cone(ds_e.foot[1].force, o.mu) : ds_e.foot[1].force;
   if (modes[0] != FootMode::Air) {
@@ -250,8 +260,8 @@ bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], b
     feet.may_lift[0] = feet.may_lift[1] = true;
   }
   DsEval& e = ds_e2;
-  const Vec5 tau = ds_torque(t_ds, ds_q, to_relative(fx.dtheta), ds_x, ds_k2, e);
-  const ContactLcp lc = contact_dynamics_lcp(m, fx, tau, o.mu, feet, kRestTol_mps);
+  const Vec5 tau = ds_torque(t_ds, ds_q, to_relative(fx.dtheta), ds_x, ds_k2, e) + push_torque(m, fx.theta);
+  const ContactLcp lc = contact_dynamics_lcp(m, fx, tau, o.mu, feet, kRestTol_mps, ds_push);
   if (lc.consistent_modes == 0)
     return finish(WalkStatus::InvalidImpact,
                   fmt::format("contact at t = {:.6f} s (step {}): no mode of the feet is consistent ({})", t, step,
@@ -314,10 +324,13 @@ bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], b
 // reaches zero; a sliding foot's normal force or speed along the ground does.
 void Walker::Impl::run_double_support(double t_start) {
   const double h = o.dt_s, T = dsref.duration_s();
-  const bool exact = o.double_support_pull_tol_Ns == 0.0;
+  const bool exact = o.double_support_pull_tol_Ns == 0.0, pushes = !o.environment.pushes.empty();
   double t = t_start;
   bool force_zero = false;
   for (;;) {
+    // The pushes' force over the phase's step from t (its midpoint's pulses, as in single
+    // support), held through the events and micro-impacts within it.
+    if (pushes) ds_push = st.push_schedule().force_over(ds_t0 + t, std::min(h, std::max(T - t, 0.0)));
     ds_evaluate(t, ds_q, ds_dq, ds_x, ds_k1, ds_e);
     if (!ds_e.ddq.allFinite() || !ds_q.allFinite() || !ds_dq.allFinite() ||
         !std::all_of(ds_x.begin(), ds_x.end(), [](double v) { return std::isfinite(v); }))
@@ -509,6 +522,8 @@ void Walker::Impl::lift_off(double t_ds) {
   ++step;
   t_step = tl;
   modes[0] = modes[1] = FootMode::Stick;
+  ds_push.setZero();
+  st.push_schedule().start_step(step, tl);
   new_step();
   if (st.restart({qp, dqp}, tl, why) != RunStatus::Completed) return finish(WalkStatus::NonFinite, why, &qp, &dqp);
   ref.start_step(qp, dqp);

@@ -361,6 +361,7 @@ struct Walker::Impl {
                  DsEval& e);
   void ds_evaluate(double t_ds, const Vec5& q, const Vec5& dq, std::span<const double> x, std::span<double> dx,
                    DsEval& e);
+  Vec5 push_torque(const Model& m, const Vec5& th) const;
   void ds_step(double t_ds, double h);
   static void foot_sample(StepStats::Foot& f, const Vec2& force);
   void ds_sample(double t_ds, double weight);
@@ -498,6 +499,7 @@ struct Walker::Impl {
   bool from_rest[2] = {};       // a slide that began at rest (slip): its speed starts at zero
   double front_ground_y = 0.0;  // the front foot's ground height, from the rear foot's touchdown place
   int transitions = 0;          // contact changes since the touchdown
+  Vec2 ds_push = Vec2::Zero();  // the pushes' force on the true torso, held over the phase's current step
   Vec5 ds_q = Vec5::Zero(), ds_dq = Vec5::Zero(), ds_q1 = Vec5::Zero(), ds_dq1 = Vec5::Zero();
   std::vector<double> ds_x, ds_x1, ds_k1, ds_k2;
   Rk4Work ds_work;

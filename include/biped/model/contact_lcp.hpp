@@ -70,9 +70,11 @@ struct ContactSolution {
   std::string problem;  // why the mode is not consistent; empty when it is
 };
 
-// The continuous dynamics with the feet in the given modes; tau_theta in absolute angles.
+// The continuous dynamics with the feet in the given modes; tau_theta in absolute
+// angles. base_force: an external force's share in the rear foot's rows (a force F
+// at a point p adds J_p^T F to tau_theta and F here).
 ContactSolution contact_dynamics(const Model& m, const FloatingState& x, const Vec5& tau_theta, FootMode rear,
-                                 FootMode front, double mu);
+                                 FootMode front, double mu, const Vec2& base_force = Vec2::Zero());
 // The plastic impact with the feet in the given modes (the feet constrained after it).
 ContactSolution contact_impact(const Model& m, const FloatingState& x, FootMode rear, FootMode front, double mu);
 
@@ -95,6 +97,6 @@ ContactLcp contact_impact_lcp(const Model& m, const FloatingState& x, double mu,
 // rest_tol_mps: a foot slower than this along the ground may stick (the resolution
 // of the event that found a slide's stop).
 ContactLcp contact_dynamics_lcp(const Model& m, const FloatingState& x, const Vec5& tau_theta, double mu,
-                                const LcpFeet& feet, double rest_tol_mps = 1e-8);
+                                const LcpFeet& feet, double rest_tol_mps = 1e-8, const Vec2& base_force = Vec2::Zero());
 
 }  // namespace biped

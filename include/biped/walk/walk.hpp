@@ -80,7 +80,8 @@ struct WalkOptions {
   // support: the applied torque is saturated, as SimOptions::torque_limit; infinite by default.
   Vec4 torque_limit = Vec4::Constant(std::numeric_limits<double>::infinity());
   // Pushes, slope, a step and random terrain (sim/environment.hpp; the scenario's
-  // `environment:` section), in single support only: none, flat by default.
+  // `environment:` section): none, flat by default. Force pulses act in double
+  // support too; impulses and the ground's shape in single support only.
   EnvironmentOptions environment{};
   // Stop token, read once per integration step: once true, the walk throws StopRequested (sim/closed_loop.hpp).
   const std::atomic<bool>* stop = nullptr;
