@@ -3,6 +3,8 @@
 // touchdown's contact LCP, the double support, the feet's micro-flights and
 // slides with their events, and the lift-off.
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "walker_impl.hpp"
 
@@ -382,9 +384,26 @@ void Walker::Impl::run_double_support(double t_start) {
       continue;
     }
     const bool end = force_zero || t >= T - 1e-12 || (both_stuck() && ds_e.foot[0].force[1] <= 0.0);
+    // A foot in the air or sliding bounds the step by an eighth of the time its flight
+    // or slide is predicted to last from here (constant acceleration), never below the
+    // eighth predicted at its start: a flight or slide that turns out long is taken in
+    // longer steps, and its end is still bracketed.
     double hs = std::min(h, T - t);
-    for (int k = 0; k < 2; ++k)
-      if (modes[k] != FootMode::Stick) hs = std::min(hs, mode_dt[k]);
+    for (int k = 0; k < 2; ++k) {
+      if (modes[k] == FootMode::Stick) continue;
+      const FootState& f = ds_e.foot[k];
+      double left = std::numeric_limits<double>::infinity();
+      if (modes[k] == FootMode::Air) {
+        if (f.a[1] < 0.0) {
+          const double d = f.p[1] - mode_ref[k], v = f.v[1];
+          left = (v + std::sqrt(std::max(0.0, v * v - 2.0 * f.a[1] * std::max(d, 0.0)))) / -f.a[1];
+        }
+      } else {
+        const int sd = slide_dir(modes[k]);
+        if (sd * f.a[0] < 0.0) left = std::max(sd * f.v[0], 0.0) / -(sd * f.a[0]);
+      }
+      hs = std::min(hs, std::isfinite(left) ? std::max(mode_dt[k], 0.125 * left) : h);
+    }
     ds_sample(t, end ? 0.0 : hs);
     if (o.stop_on_contact_violation && !cur.contact_valid)
       return finish(WalkStatus::ContactLost, contact_lost_reason(cur.first_violation, o.mu), &ds_q, &ds_dq);
