@@ -159,8 +159,14 @@ std::string foot_problem(const char* name, const FootResult& fr, bool on_ground,
 constexpr FootMode kOrder[4] = {FootMode::Stick, FootMode::SlideForward, FootMode::SlideBack, FootMode::Air};
 
 ContactSolution check(ContactSolution sol, const bool ground[2], bool impact, double mu, double rest_tol) {
+  // A force beyond any the robot can bear (1e6 N, an impulse of 1e4 N s) is the
+  // near-singular system of Painleve's case, not a contact force.
+  const double huge = impact ? 1e4 : 1e6;
+  if (sol.solvable && (!sol.solution.allFinite() || sol.rear.force.cwiseAbs().maxCoeff() > huge ||
+                       sol.front.force.cwiseAbs().maxCoeff() > huge))
+    sol.solvable = false;
   if (!sol.solvable) {
-    sol.problem = "singular (Painleve's case)";
+    sol.problem = "singular or nearly (Painleve's case)";
     return sol;
   }
   std::string p = foot_problem("rear", sol.rear, ground[0], impact, mu, rest_tol);
@@ -174,6 +180,7 @@ template <class Solve>
 ContactLcp enumerate(const LcpFeet& feet, Solve&& solve) {
   ContactLcp lcp;
   const auto allowed = [&](int k, FootMode m) {
+    if (feet.exclude[k] && m == feet.excluded[k] && m != FootMode::Air) return false;
     return feet.on_ground[k] ? (m != FootMode::Air || feet.may_lift[k]) : m == FootMode::Air;
   };
   for (FootMode a : kOrder) {

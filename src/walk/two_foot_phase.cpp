@@ -235,7 +235,7 @@ void Walker::Impl::zeno() {
 // mode at the state; a foot that comes to stick is brought to rest by the plastic
 // projection (its speed is below the event's resolution). `was` holds the modes
 // the bookkeeping (flights, slides and their time) compares with.
-bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], bool forced) {
+bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], bool forced, int event_foot) {
   const double t = ds_t0 + t_ds;
   std::optional<Model> varying;
   if (s.plant->law().time_varying()) varying.emplace(true_model_at(t));
@@ -243,13 +243,25 @@ bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], b
   FloatingState fx{to_absolute(ds_q), to_absolute(ds_dq), Vec2(ds_x[nc + 2], ds_x[nc + 3])};
   LcpFeet feet;
   for (int k = 0; k < 2; ++k) feet.on_ground[k] = modes[k] != FootMode::Air || k == landing;
-  if (landing >= 0) {
+  if (event_foot >= 0 && modes[event_foot] != FootMode::Air) {  // its mode broke its bound there
+    feet.exclude[event_foot] = true;
+    feet.excluded[event_foot] = modes[event_foot];
+  }
+  // A foot on the ground moving into it (a slide's or a stuck foot's residual, or the
+  // other foot's impulse) collides: the impact comes first, as at a landing.
+  const Mat25 Jf = m.jacobian(Point::SwingFoot, fx.theta);
+  const double vy[2] = {fx.rear_velocity[1], fx.rear_velocity[1] + (Jf * fx.dtheta)[1]};
+  const bool collides =
+      landing < 0 && ((feet.on_ground[0] && vy[0] < -kRestTol_mps) || (feet.on_ground[1] && vy[1] < -kRestTol_mps));
+  if (landing >= 0 || collides) {
     if (forced) feet.may_lift[landing] = false;
     const ContactLcp li = contact_impact_lcp(m, fx, o.mu, feet);
     if (li.consistent_modes == 0)
       return finish(WalkStatus::InvalidImpact,
-                    fmt::format("the {} foot's landing at t = {:.6f} s (step {}): no contact mode is consistent ({})",
-                                foot_name(landing), t, step, li.problems),
+                    fmt::format("{} at t = {:.6f} s (step {}): no contact mode is consistent ({})",
+                                landing >= 0 ? fmt::format("the {} foot's landing", foot_name(landing))
+                                             : std::string("a foot moving into the ground"),
+                                t, step, li.problems),
                     &ds_q, &ds_dq),
              false;
     const ContactSolution& c = li.chosen;
@@ -263,7 +275,14 @@ bool Walker::Impl::resolve(double t_ds, int landing, const FootMode (&was)[2], b
   }
   DsEval& e = ds_e2;
   const Vec5 tau = ds_torque(t_ds, ds_q, to_relative(fx.dtheta), ds_x, ds_k2, e) + push_torque(m, fx.theta);
-  const ContactLcp lc = contact_dynamics_lcp(m, fx, tau, o.mu, feet, kRestTol_mps, ds_push);
+  ContactLcp lc = contact_dynamics_lcp(m, fx, tau, o.mu, feet, kRestTol_mps, ds_push);
+  if (lc.consistent_modes == 0 && (feet.exclude[0] || feet.exclude[1])) {
+    // No other mode holds (Coulomb friction's Painleve cases): the event's own mode, to
+    // the checks' tolerance, carries on; the iteration guard of run_double_support ends
+    // a phase that no longer advances.
+    feet.exclude[0] = feet.exclude[1] = false;
+    lc = contact_dynamics_lcp(m, fx, tau, o.mu, feet, kRestTol_mps, ds_push);
+  }
   if (lc.consistent_modes == 0)
     return finish(WalkStatus::InvalidImpact,
                   fmt::format("contact at t = {:.6f} s (step {}): no mode of the feet is consistent ({})", t, step,
@@ -329,7 +348,17 @@ void Walker::Impl::run_double_support(double t_start) {
   const bool exact = o.double_support_pull_tol_Ns == 0.0, pushes = !o.environment.pushes.empty();
   double t = t_start;
   bool force_zero = false;
+  // A guard against a phase that stops advancing (events at the tolerance's spacing):
+  // far more steps than its grid and its micro-impacts can need.
+  const long max_iterations = 100 * static_cast<long>(std::ceil(T / h)) + 1000000;
+  long iterations = 0;
   for (;;) {
+    if (++iterations > max_iterations)
+      return finish(WalkStatus::Stalled,
+                    fmt::format("double support at t = {:.9f} s (step {}): more than {} integration steps (the "
+                                "feet's events no longer advance the phase; modes {}, {})",
+                                ds_t0 + t, step, max_iterations, to_string(modes[0]), to_string(modes[1])),
+                    &ds_q, &ds_dq);
     // The pushes' force over the phase's step from t (its midpoint's pulses, as in single
     // support), held through the events and micro-impacts within it.
     if (pushes) ds_push = st.push_schedule().force_over(ds_t0 + t, std::min(h, std::max(T - t, 0.0)));
@@ -429,21 +458,22 @@ void Walker::Impl::run_double_support(double t_start) {
     ds_step(t, hs);
     ds_evaluate(t + hs, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
     double taken = hs;
-    int event_foot = -1;  // the foot whose event ends the step (exact contact)
-    if (both_stuck() && ds_e2.foot[0].force[1] < 0.0) {
-      // Illinois on sigma -> F_y,rear(RK4 step of size sigma): the last bracket end with F_y >= 0.
-      const double a = illinois(0.0, ds_e.foot[0].force[1], hs, ds_e2.foot[0].force[1], o.event_tol_s, [&](double c) {
-                         ds_step(t, c);
-                         ds_evaluate(t + c, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
-                         return ds_e2.foot[0].force[1];
-                       }).a;
-      taken = a;
-      force_zero = true;
-      if (a > 0.0) ds_step(t, a);
-    } else if (exact) {
+    int event_foot = -1;                // the foot whose event ends the step (exact contact)
+    const auto rear_force_zero = [&] {  // Illinois on sigma -> F_y,rear: the last bracket end with F_y >= 0
+      return illinois(0.0, ds_e.foot[0].force[1], hs, ds_e2.foot[0].force[1], o.event_tol_s,
+                      [&](double c) {
+                        ds_step(t, c);
+                        ds_evaluate(t + c, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
+                        return ds_e2.foot[0].force[1];
+                      })
+          .a;
+    };
+    if (exact) {
       // Each foot's event function at phase time t + sigma (> 0 before the event). A
       // flight, or a slide that began at rest, starts at zero: in its first step the
-      // function is divided by sigma (its start value the rate: v_y, or s a_x).
+      // function is divided by sigma (its start value the rate: v_y, or s a_x). The
+      // earliest event ends the step; both feet stuck, the rear foot's force reaching
+      // zero is the lift-off (unless its friction margin reaches zero first: it slips).
       const auto divided = [&](int k, int kind) {
         return mode_t0[k] == t && (modes[k] == FootMode::Air || (is_slide(modes[k]) && kind == 1 && from_rest[k]));
       };
@@ -460,32 +490,46 @@ void Walker::Impl::run_double_support(double t_start) {
           v = slide_dir(modes[k]) * f.v[0];
         return divided(k, kind) ? v / sigma : v;
       };
+      const DsEval end_eval = ds_e2;  // the trial step's end (the searches below overwrite ds_e2)
       double best = hs;
+      bool liftoff = false;
       for (int k = 0; k < 2; ++k)
         for (int kind = 0; kind < 2; ++kind) {
           if (modes[k] == FootMode::Air && kind == 1) continue;
-          if (both_stuck() && k == 0 && kind == 0) continue;  // the rear's lift-off, above
-          const double g1 = g(k, kind, ds_e2, hs);
+          const bool rear_liftoff = both_stuck() && k == 0 && kind == 0;
+          const double g1 = g(k, kind, end_eval, hs);
           const bool touch = modes[k] == FootMode::Air || (is_slide(modes[k]) && kind == 1);
           if (!(touch ? g1 <= 0.0 : g1 < 0.0)) continue;
-          const FootState& f0 = ds_e.foot[k];
-          double g0 = divided(k, kind) ? (modes[k] == FootMode::Air ? f0.v[1] : slide_dir(modes[k]) * f0.a[0])
-                                       : g(k, kind, ds_e, 1.0);
-          if (divided(k, kind)) g0 = std::max(g0, 1e-300);
-          // Already at its bound at t (the modes hold there, not beyond): resolved a tolerance later.
-          double c = std::min(hs, o.event_tol_s);
-          if (g0 > 0.0)
-            c = illinois(0.0, g0, hs, g1, o.event_tol_s, [&](double sg) {
-                  ds_step(t, sg);
-                  ds_evaluate(t + sg, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
-                  return g(k, kind, ds_e2, sg);
-                }).b;
-          if (c <= best) best = c, event_foot = k;
+          double c = 0.0;
+          if (rear_liftoff) {
+            ds_e2 = end_eval;
+            c = rear_force_zero();
+          } else {
+            const FootState& f0 = ds_e.foot[k];
+            double g0 = divided(k, kind) ? (modes[k] == FootMode::Air ? f0.v[1] : slide_dir(modes[k]) * f0.a[0])
+                                         : g(k, kind, ds_e, 1.0);
+            if (divided(k, kind)) g0 = std::max(g0, 1e-300);
+            // Already at its bound at t (the modes hold there, not beyond): resolved a tolerance later.
+            c = std::min(hs, o.event_tol_s);
+            if (g0 > 0.0)
+              c = illinois(0.0, g0, hs, g1, o.event_tol_s, [&](double sg) {
+                    ds_step(t, sg);
+                    ds_evaluate(t + sg, ds_q1, ds_dq1, ds_x1, ds_k2, ds_e2);
+                    return g(k, kind, ds_e2, sg);
+                  }).b;
+          }
+          if (c <= best) best = c, event_foot = rear_liftoff ? -1 : k, liftoff = rear_liftoff;
         }
-      if (event_foot >= 0) {
+      if (event_foot >= 0 || liftoff) {
         taken = best;
+        force_zero = liftoff;
         if (taken > 0.0) ds_step(t, taken);
       }
+    } else if (both_stuck() && ds_e2.foot[0].force[1] < 0.0) {
+      const double a = rear_force_zero();
+      taken = a;
+      force_zero = true;
+      if (a > 0.0) ds_step(t, a);
     }
     if (taken > 0.0) {
       ds_q = ds_q1;
@@ -495,7 +539,8 @@ void Walker::Impl::run_double_support(double t_start) {
     }
     if (event_foot >= 0) {
       const FootMode was[2] = {modes[0], modes[1]};
-      if (!resolve(t, modes[event_foot] == FootMode::Air ? event_foot : -1, was)) return;
+      const bool lands = modes[event_foot] == FootMode::Air;
+      if (!resolve(t, lands ? event_foot : -1, was, false, lands ? -1 : event_foot)) return;
     }
   }
 }

@@ -370,7 +370,8 @@ struct Walker::Impl {
   // an impact of the feet that may not stay in the air (landing), or at the state as
   // it is (a force or a slide's speed reached zero). False when the walk ended.
   // forced: the landing foot may not stay in the air (a flight resolved at once).
-  bool resolve(double t_ds, int landing, const FootMode (&was)[2], bool forced = false);
+  // event_foot: the foot whose force or slide speed reached its bound (its mode is not tried again).
+  bool resolve(double t_ds, int landing, const FootMode (&was)[2], bool forced = false, int event_foot = -1);
   void zeno();  // ends the walk: too many contact changes after one touchdown
   void run_double_support(double t_start);
   void lift_off(double t_ds);

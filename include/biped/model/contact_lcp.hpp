@@ -87,6 +87,10 @@ ContactSolution contact_impact(const Model& m, const FloatingState& x, FootMode 
 struct LcpFeet {
   bool on_ground[2] = {true, true};  // rear, front
   bool may_lift[2] = {true, true};
+  // A mode an event has just found inconsistent (a force or a slide's speed past its
+  // bound): not tried for that foot; FootMode::Air is never excluded this way.
+  bool exclude[2] = {false, false};
+  FootMode excluded[2] = {FootMode::Air, FootMode::Air};
 };
 struct ContactLcp {
   ContactSolution chosen;
