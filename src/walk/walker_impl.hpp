@@ -113,6 +113,19 @@ class WalkReference final : public ReferenceSource {
 // The closed loop's options for walking: its step, friction and integrator;
 // the falls are walking's own (hip height, knees, scuffing), so the stepper's
 // joint-range and hip checks are open and only its finiteness check remains.
+// Exact contact in double support (two_foot_phase.cpp, contact_modes.cpp).
+// A micro-flight or slide predicted (from its start's speed and acceleration) to
+// last less than this ends at once: a flight's apex, v^2 / 2|a|, is then below
+// 1e-16 m at the robot's accelerations, under the rounding of a foot's position.
+inline constexpr double kInstant_s = 1e-9;
+// A foot slower than this along the ground may stick: the speed left after the
+// event that finds a slide's stop (walk.event_tol_s times the foot's acceleration).
+inline constexpr double kRestTol_mps = 1e-8;
+
+inline bool is_slide(FootMode m) { return m == FootMode::SlideForward || m == FootMode::SlideBack; }
+inline int slide_dir(FootMode m) { return m == FootMode::SlideForward ? 1 : m == FootMode::SlideBack ? -1 : 0; }
+inline const char* foot_name(int k) { return k == 0 ? "rear" : "front"; }
+
 SimOptions stepper_options(const WalkOptions& o);
 
 void check_setup(const WalkSetup& setup, const WalkOptions& opt);
