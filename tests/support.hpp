@@ -44,6 +44,24 @@ Eigen::Matrix<double, N, 1> uniform_vec(std::mt19937& rng, double lo, double hi)
 
 inline double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
+// A double-support posture near the paper's step: the rear (stance) leg leaning
+// forward from the origin, the front (swing) leg reaching forward from the hip,
+// both feet near the ground (absolute angles).
+inline Vec5 ds_posture(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.08, 0.08);
+  Vec5 th;
+  th << 0.25 + u(rng), 0.15 + u(rng), 0.05 + u(rng), 0.35 + u(rng), 0.25 + u(rng);
+  return th;
+}
+
+// Five independent normals of standard deviation sigma (rates in rad/s, torques in N m).
+inline Vec5 random_normals(std::mt19937& rng, double sigma) {
+  std::normal_distribution<double> n(0.0, sigma);
+  Vec5 v;
+  for (int i = 0; i < 5; ++i) v[i] = n(rng);
+  return v;
+}
+
 inline const Model& paper_model() {
   static const Model m(ModelParams::paper());
   return m;

@@ -21,18 +21,8 @@ namespace {
 
 using test_support::report;
 
-Vec5 posture(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-0.08, 0.08);
-  Vec5 th;
-  th << 0.25 + u(rng), 0.15 + u(rng), 0.05 + u(rng), 0.35 + u(rng), 0.25 + u(rng);
-  return th;
-}
-Vec5 normals(std::mt19937& rng, double sigma) {
-  std::normal_distribution<double> n(0.0, sigma);
-  Vec5 v;
-  for (int i = 0; i < 5; ++i) v[i] = n(rng);
-  return v;
-}
+const auto posture = test_support::ds_posture;
+const auto normals = test_support::random_normals;
 double rel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / (1.0 + b.norm()); }
 
 TEST(ContactLcp, StanceStuckFrontInTheAirIsSingleSupport) {

@@ -15,16 +15,8 @@ namespace biped {
 namespace {
 
 using test_support::report;
-
-// A double-support posture near the paper's step: the rear (stance) leg leaning
-// forward from the origin, the front (swing) leg reaching forward from the hip,
-// both feet near the ground (its height does not matter to the constraint).
-Vec5 posture(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-0.08, 0.08);
-  Vec5 th;
-  th << 0.25 + u(rng), 0.15 + u(rng), 0.05 + u(rng), 0.35 + u(rng), 0.25 + u(rng);
-  return th;
-}
+const auto posture = test_support::ds_posture;
+const auto random_rates = test_support::random_normals;
 
 // The same robot with its legs swapped, in absolute angles: the front foot becomes
 // the origin. theta' = P theta with P = the signed reversal (-th5, -th4, th3, -th2, -th1)
@@ -34,14 +26,6 @@ Vec5 swap_legs(const Vec5& v) {
   Vec5 w;
   w << -v[4], -v[3], v[2], -v[1], -v[0];
   return w;
-}
-
-// Pre-touchdown rates: independent normals of standard deviation sigma (rad/s).
-Vec5 random_rates(std::mt19937& rng, double sigma) {
-  std::normal_distribution<double> n(0.0, sigma);
-  Vec5 v;
-  for (int i = 0; i < 5; ++i) v[i] = n(rng);
-  return v;
 }
 
 // A random closed-chain state: a posture, a velocity with the front foot at rest, torques.

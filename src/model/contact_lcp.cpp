@@ -30,6 +30,11 @@ const char* to_string(FootMode m) {
 namespace {
 
 using Mat7 = Eigen::Matrix<double, 7, 7>;
+// The system of a mode pair: 7 + at most 2 + 2 unknowns, sized on the stack (no heap
+// in the phase's evaluation).
+constexpr int kMaxUnknowns = 11;
+using MatK = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+using VecK = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
 using Mat27 = Eigen::Matrix<double, 2, 7>;
 
 int slide_dir(FootMode m) { return m == FootMode::SlideForward ? 1 : m == FootMode::SlideBack ? -1 : 0; }
@@ -74,8 +79,8 @@ Frame frame(const Model& m, const FloatingState& x, bool with_bias) {
 // continuous: z = q_e_dd, r = [tau; 0] - h_e, c = -Adot q_e_d on the constrained rows.
 ContactSolution solve_modes(const Frame& f, const FootMode modes[2], const Vec7& r, bool impact, double mu) {
   const int n = 7 + unknowns(modes[0]) + unknowns(modes[1]);
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  MatK K = MatK::Zero(n, n);
+  VecK rhs = VecK::Zero(n);
   K.topLeftCorner<7, 7>() = f.De;
   rhs.head<7>() = r;
   int row = 7;
@@ -95,9 +100,9 @@ ContactSolution solve_modes(const Frame& f, const FootMode modes[2], const Vec7&
     }
   }
   ContactSolution out;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+  const Eigen::FullPivLU<MatK> lu(K);
   if (!lu.isInvertible()) return out;
-  const Eigen::VectorXd z = lu.solve(rhs);
+  const VecK z = lu.solve(rhs);
   out.solvable = true;
   out.solution = z.head<7>();
   row = 7;
