@@ -101,6 +101,10 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
   if (env.terrain_height_std_m != 0.0)
     env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot),
                                                   c.walk_base.walk.environment.terrain_seed);
+  // Its noise streams likewise (sim/sensing.hpp), set only where sensors or motors run.
+  if (sc.walk.sensing.active() || sc.walk.actuation.active())
+    sc.walk.noise_seed =
+        numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot), c.walk_base.walk.noise_seed);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
   check_walk_scenario(sc, source);

@@ -235,8 +235,8 @@ void describe(Visitor& v, SensingOptions& s, std::uint64_t& seed) {
   v.number({"dq_cutoff_hz", "Hz", "difference: cut-off f_c of y_k = y_k-1 + (1 - exp(-2 pi f_c h)) (dq_raw - y_k-1)"},
            s.dq_cutoff_hz, cutoff);
   v.number({"delay_s", "s",
-            "pure delay of every measured signal, a whole multiple of sim.dt_s (the sensors report "
-            "the initial state before it)"},
+            "pure delay of every measured signal, a whole multiple of the sample time (sim.dt_s, walk.dt_s; "
+            "the sensors report the initial state before it)"},
            s.delay_s, at_least(0.0, 1.0));
   v.u64({"seed", "",
          "seed of every noise stream (sensing and actuation; a campaign sample derives its own from it, "
@@ -326,9 +326,18 @@ void describe(Visitor& v, EnvironmentOptions& e) {
 
 void describe(Visitor& v, WalkOptions& o) {
   v.integer({"steps", "", "number of steps"}, o.max_steps, 1, kMaxWalkStepCount);
+  // Written out only when sampled, so the resolved dump of a continuous walk is what it always was.
+  const bool sampled = o.mode == SimMode::Sampled;
+  enumeration(v,
+              {"mode", "",
+               "continuous: the controller inside every RK4 stage; sampled: once per dt_s, held, on one clock "
+               "across the touchdowns",
+               sampled},
+              o.mode, {"continuous", "sampled"});
+  v.integer({"substeps", "", "plant RK4 steps per sample (sampled mode)", sampled}, o.substeps, 1, kMaxSubsteps);
   v.number({"max_time_s", "s", "the walk ends (status time_limit) at this time"}, o.max_time_s, above(0.0));
   enumeration(v, {"integrator", "", "the fixed-step scheme of the walk"}, o.integrator, {to_string(Integrator::Rk4)});
-  v.number({"dt_s", "s", "RK4 step"}, o.dt_s, at_least(kMinWalkDt, kMaxWalkDt));
+  v.number({"dt_s", "s", "RK4 step (continuous) or sample time (sampled)"}, o.dt_s, at_least(kMinWalkDt, kMaxWalkDt));
   v.number({"mu", "", "friction coefficient of the impacts and of the stance contact"}, o.mu, above(0.0));
   v.number({"min_hip_height_m", "m", "fall below this"}, o.min_hip_height_m, finite());
   v.number({"knee_min_rad", "rad", "q1, q4 below this: knee hyperextended (fall)"}, o.knee_min_rad, finite());

@@ -32,12 +32,13 @@ std::vector<std::string> walk_bound_problems(const WalkOptions& o) {
       o.max_steps < 1 || o.record_every < 1)
     return out;  // reported by the range checks
   const double t = std::min(o.max_time_s, o.max_steps * o.max_step_time_s);
+  const int sub = o.mode == SimMode::Sampled ? std::max(o.substeps, 1) : 1;
   const double steps = t / o.dt_s;
-  if (steps > kMaxWalkSteps)
+  if (steps * sub > kMaxWalkSteps)
     out.push_back(
         fmt::format("walk.dt_s: at most {:g} integration steps per walk (min(max_time_s, steps * "
-                    "max_step_time_s) / dt_s); raise dt_s or lower max_time_s, got dt_s = {} for {} s",
-                    kMaxWalkSteps, o.dt_s, t));
+                    "max_step_time_s) / dt_s{}); raise dt_s or lower max_time_s, got dt_s = {} for {} s",
+                    kMaxWalkSteps, sub > 1 ? " * substeps" : "", o.dt_s, t));
   else if (steps / o.record_every > kMaxWalkRows)
     out.push_back(
         fmt::format("walk.record_every: at most {:g} recorded rows per walk (min(max_time_s, steps * "
@@ -82,6 +83,10 @@ std::vector<std::string> WalkScenario::problems() const {
          controllers[i].problems(fmt::format("controllers[{}].{}.", i, controllers[i].type().params_key)))
       out.push_back(s);
   if (reference == ReferenceKind::Phase && phase_gait.double_support_fraction > 0.0) {
+    if (walk.mode == SimMode::Sampled)
+      out.push_back(
+          "walk.mode: sampled needs gait.double_support_fraction = 0 (double support runs the controller "
+          "continuously)");
     // Force pulses act in double support too; the ground's shape and impulses in single support only.
     if (walk.environment.ground_active())
       out.push_back(
@@ -197,6 +202,16 @@ void describe(schema::Visitor& v, WalkScenario& sc) {
                 sc.controllers);
   v.section({"walk", "", "steps, integration, falls, impacts"},
             [&](schema::Visitor& w) { schema::describe(w, sc.walk); });
+  // Written out only when set, so the resolved dump of an exact-sensing walk is what it always was.
+  v.section({"sensing", "",
+             "what the controller sees, in the step's coordinates: encoders, noise, velocity estimate, delay "
+             "(walk.mode sampled; docs/MODEL.md §7)",
+             sc.walk.sensing.active() || sc.walk.noise_seed != WalkOptions{}.noise_seed},
+            [&](schema::Visitor& s) { schema::describe(s, sc.walk.sensing, sc.walk.noise_seed); });
+  v.section({"actuation", "",
+             "what the motors deliver: rate limit, bandwidth, joint friction, torque noise (docs/MODEL.md §7)",
+             sc.walk.actuation.active()},
+            [&](schema::Visitor& a) { schema::describe(a, sc.walk.actuation); });
   // Written out only when set, so the resolved dump of a walk on flat, quiet ground is what it always was.
   v.section({"environment", "", "pushes on the torso, slope, a step, random terrain (docs/MODEL.md §7, Environment)",
              sc.walk.environment.active() || sc.walk.environment.terrain_seed != EnvironmentOptions{}.terrain_seed},

@@ -11,8 +11,11 @@
 #include "biped/numerics/spd_solve.hpp"
 #include "biped/sim/contact.hpp"
 #include "biped/sim/stepper.hpp"
+#include "stepper_detail.hpp"
 
 namespace biped {
+
+using stepper_detail::absolute_of;
 
 const char* to_string(SimMode m) { return m == SimMode::Continuous ? "continuous" : "sampled"; }
 bool sim_mode_from_string(const std::string& s, SimMode& out) {
@@ -85,18 +88,6 @@ InitialState initial_state_on_reference(const ClockGait& ref) {
 }
 
 namespace {
-
-// theta = S q with S's structure (docs/MODEL.md §3): theta1 = q0, theta2 = theta1 - q1,
-// theta3 = theta2 - q2, theta4 = q3 - theta3, theta5 = theta4 - q4.
-inline Vec5 absolute_of(const Vec5& q) {
-  Vec5 th;
-  th[0] = q[0];
-  th[1] = q[0] - q[1];
-  th[2] = th[1] - q[2];
-  th[3] = q[3] - th[2];
-  th[4] = th[3] - q[4];
-  return th;
-}
 
 // The true acceleration in q from H theta_dd + B + G = T^T (tau_q - d), q_dd = T theta_dd:
 // the same solution as H_q q_dd + B_q + G_q = tau_q - d (H_q = S^T H S), without forming H_q.
@@ -196,6 +187,7 @@ RunStatus ClosedLoopStepper::restart(const InitialState& x0, double plant_time, 
   dq_ = x0.dq;
   if (sensors_) sensors_->reset(x0.q, x0.dq);
   if (actuators_) actuators_->reset();
+  lagging_ = false;
   return check(plant_time, q_, dq_, x_, trig_, why);
 }
 
@@ -252,31 +244,6 @@ Vec5 ClosedLoopStepper::joint_torque(const Vec5& tau, const Vec5& dq) const {
   return tau + friction_torque(opt_.actuation, dq);
 }
 
-// The controller at the sensors' (q, dq) with its nominal model there; the
-// motors' torque at the sample's start and the true robot's acceleration under
-// it at the true state (sim/sensing.hpp).
-void ClosedLoopStepper::evaluate_sensed(double t_ref, const GaitSample& ref) {
-  const double t = t0_ + t_ref;
-  ev_.t = t;
-  ev_.ref = &ref;
-  const PlantTerms& pt = plant_at(t);
-  q_m_ = q_;
-  dq_m_ = dq_;
-  if (sensors_) sensors_->measure(q_, dq_, q_m_, dq_m_);
-  dynamics(pt, Trig::of(absolute_of(q_m_)), dq_m_, ev2_, true);  // the nominal model where the controller thinks it is
-  ev_.nominal = ev2_.nominal;
-  dynamics(pt, ev_.trig, dq_, ev_, false);  // the true robot where it is
-  const ControlContext ctx{t_ref, &q_m_, &dq_m_, &ref, &ev_.nominal};
-  s_.controller->compute(ctx, x_, ev_.control, k1_);
-  saturate(ev_);
-  if (actuators_) {
-    actuators_->command(ev_.control.tau_q);
-    ev_.control.tau_q = actuators_->torque_at(0.0);  // what the motors deliver at t_k (the recorded torque)
-  }
-  ev_.ddq = plant_acceleration(SpdFactor(ev_.truth.H), ev_.truth, ev_.trig, joint_torque(ev_.control.tau_q, dq_),
-                               pt.disturbance);
-}
-
 Vec5 ClosedLoopStepper::held_acceleration(double t, const Trig& trig, const Vec5& dq, const Vec5& tau) {
   const PlantTerms& pt = plant_at(t);
   dynamics(pt, trig, dq, ev2_, false);  // the held torque needs no nominal model
@@ -294,19 +261,25 @@ Vec5 ClosedLoopStepper::held_derivative(double t_ref, const Vec5& q, const Vec5&
   return held_acceleration(t0_ + t_ref, Trig::of(absolute_of(q)), dq, ev_.control.tau_q);
 }
 
+void ClosedLoopStepper::hold_pushes(double h) {
+  if (pushes_.empty()) return;  // held over the step from here (its midpoint's pulses)
+  if (pushes_.has_impulses()) apply_impulse(pushes_.take_impulses(time(), h));
+  push_f_ = pushes_.force_over(time(), h);
+  pushing_ = push_f_[0] != 0.0 || push_f_[1] != 0.0;
+}
+
 void ClosedLoopStepper::evaluate() {
   ev_.trig = trig_;
-  if (!pushes_.empty()) {  // held over the step from here (its midpoint's pulses)
-    if (pushes_.has_impulses()) apply_impulse(pushes_.take_impulses(time(), opt_.dt_s));
-    push_f_ = pushes_.force_over(time(), opt_.dt_s);
-    pushing_ = push_f_[0] != 0.0 || push_f_[1] != 0.0;
-  }
+  hold_pushes(opt_.dt_s);
+  held_ = false;
+  sample_start_ = time();
   const double t = t_ref_;
-  const GaitSample& ref = table_ && on_grid_ ? table_->start(n_) : source_at(t, q_, dq_, ref1_);
-  if (sensors_ || actuators_)
-    evaluate_sensed(t, ref);
-  else
+  if (sensors_ || actuators_) {
+    evaluate_sensed(t);
+  } else {
+    const GaitSample& ref = table_ && on_grid_ ? table_->start(n_) : source_at(t, q_, dq_, ref1_);
     evaluate_at(t, ref, ev_.trig, q_, dq_, x_, ev_, k1_);
+  }
   ev_.inertial = plant_at(t0_ + t).inertial;  // for ground_reaction()
 }
 
@@ -329,47 +302,6 @@ void ClosedLoopStepper::continuous_step(double h, double t_end, const RefAt& ref
     }
   } rhs(*this, ref, t_ref_ + 0.5 * h, t_end);
   rk4_step(rhs, h, q_, dq_, ev_.ddq, x_, k1_, work_, q_try_, dq_try_, x_try_);
-}
-
-// Zero-order hold of tau over the sample; plant RK4 with substeps; the
-// adaptation by one forward-Euler step of the sample.
-void ClosedLoopStepper::sampled_step(double h) {
-  if (actuators_) {  // the motors' torque at each stage's time since the sample's start
-    const Actuators& m = *actuators_;
-    const double t_k = t0_ + t_ref_;
-    return sampled_step_with(h, [&m, t_k](double t) { return m.torque_at(t - t_k); });
-  }
-  const Vec5 tau = ev_.control.tau_q;
-  sampled_step_with(h, [&tau](double) -> const Vec5& { return tau; });
-}
-
-// tau_at(t): the plant's torque at plant time t inside the sample.
-template <typename TauAt>
-void ClosedLoopStepper::sampled_step_with(double h, const TauAt& tau_at) {
-  const double hs = h / opt_.substeps;
-  const double t = t0_ + t_ref_;
-  struct Rhs {
-    Rhs(ClosedLoopStepper& s, const TauAt& u, double tm, double te) : st(s), tau_at(u), t_mid(tm), t_end(te) {}
-    ClosedLoopStepper& st;
-    const TauAt& tau_at;
-    double t_mid, t_end;
-    Trig trig[3];
-    void position(int k, const Vec5& q) { trig[k - 2] = Trig::of(absolute_of(q)); }
-    Vec5 stage(int k, const Vec5&, const Vec5& v, std::span<const double>, std::span<double>) {
-      const double ts = k == 4 ? t_end : t_mid;
-      return st.held_acceleration(ts, trig[k - 2], v, tau_at(ts));
-    }
-  };
-  q_try_ = q_;
-  dq_try_ = dq_;
-  for (int k = 0; k < opt_.substeps; ++k) {
-    const double ts = t + k * hs;
-    // The first substep starts at the sample, whose acceleration under its torque the evaluation has.
-    const Vec5 a1 = k == 0 ? ev_.ddq : held_acceleration(ts, Trig::of(absolute_of(q_try_)), dq_try_, tau_at(ts));
-    Rhs rhs(*this, tau_at, ts + 0.5 * hs, ts + hs);
-    rk4_step(rhs, hs, q_try_, dq_try_, a1, {}, {}, work_, q_try_, dq_try_, {});
-  }
-  for (int i = 0; i < nx_; ++i) x_try_[i] = x_[i] + h * k1_[i];  // adaptation: forward Euler per sample
 }
 
 void ClosedLoopStepper::integrate(double h) {
@@ -446,14 +378,15 @@ Sample ClosedLoopStepper::sample() const {
   const StepEvaluation& ev = ev_;
   Sample sm;
   sm.t = ev.t;
-  sm.q = q_;
-  sm.dq = dq_;
+  sm.q = in_controller_labels(q_);
+  sm.dq = in_controller_labels(dq_);
   sm.qd = ev.ref->q;
   sm.dqd = ev.ref->dq;
-  sm.tau_q = ev.control.tau_q;
+  sm.tau_q = lagging_ ? Vec5(torque_labels_ * ev.control.tau_q) : ev.control.tau_q;
   sm.s = ev.control.s;
   sm.upsilon_hat = ev.control.upsilon_hat;
-  sm.upsilon = ev.ddq - ev.control.U;  // q_dd = H^-1(tau - B - G) + Upsilon and H^-1(tau - B - G) = U
+  sm.upsilon =
+      in_controller_labels(ev.ddq) - ev.control.U;  // q_dd = H^-1(tau - B - G) + Upsilon and H^-1(tau - B - G) = U
   sm.e_hat = ev.control.e_hat;
   sm.wnn_weight_norm = ev.control.wnn_weight_norm;
   sm.grf = ground_reaction();

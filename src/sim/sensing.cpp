@@ -29,11 +29,11 @@ bool ActuationOptions::friction() const {
 }
 
 std::vector<std::string> sensing_problems(const SensingOptions& s, const ActuationOptions& a, double h, bool sampled,
-                                          bool rk4) {
+                                          bool rk4, const char* section) {
   std::vector<std::string> out;
   if (std::isfinite(s.delay_s) && s.delay_s >= 0.0 && std::isfinite(h) && h > 0.0 && whole_steps(s.delay_s, h) < 0)
-    out.push_back(fmt::format("sensing.delay_s: must be a whole multiple of the sample time sim.dt_s = {} s, got {}", h,
-                              s.delay_s));
+    out.push_back(fmt::format("sensing.delay_s: must be a whole multiple of the sample time {}.dt_s = {} s, got {}",
+                              section, h, s.delay_s));
   ActuationOptions no_friction = a;
   no_friction.coulomb_Nm.setZero();
   no_friction.viscous_Nms.setZero();
@@ -41,9 +41,9 @@ std::vector<std::string> sensing_problems(const SensingOptions& s, const Actuati
   if (needs_sampled && !(sampled && rk4)) {
     const char* what = s.active() ? "sensing" : "actuation";
     out.push_back(
-        fmt::format("{}: needs sim.mode: sampled with sim.integrator: rk4 (the controller reads its sensors "
+        fmt::format("{}: needs {}.mode: sampled with {}.integrator: rk4 (the controller reads its sensors "
                     "and commands its motors once per sample; friction alone works in any mode)",
-                    what));
+                    what, section, section));
   }
   return out;
 }
@@ -111,6 +111,13 @@ void Sensors::measure(const Vec5& q, const Vec5& dq, Vec5& q_m, Vec5& dq_m) {
   ++seen_;
 }
 
+void Sensors::relabel(const Mat5& R) {
+  for (auto& v : q_hist_) v = R * v;
+  for (auto& v : dq_hist_) v = R * v;
+  q_prev_ = R * q_prev_;
+  y_ = R * y_;
+}
+
 Actuators::Actuators(const ActuationOptions& opt, double h, std::uint64_t seed)
     : o_(opt), h_(h), seed_(seed), rng_(seed, kStreamTau) {}
 
@@ -134,6 +141,12 @@ void Actuators::command(const Vec5& u) {
   }
   if (!started_) tau_ = target_;  // the motor starts at its first command
   started_ = true;
+}
+
+void Actuators::relabel(const Mat5& P) {
+  rate_prev_ = P * rate_prev_;
+  target_ = P * target_;
+  tau_ = P * tau_;
 }
 
 Vec5 Actuators::torque_at(double s) const {

@@ -35,6 +35,10 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (integrator != Integrator::Rk4)
     out.push_back(fmt::format("{}integrator: walking integrates with rk4 (cvode_bdf is for single support), got {}",
                               prefix, to_string(integrator)));
+  if (substeps < 1) out.push_back(fmt::format("{}substeps: must be >= 1, got {}", prefix, substeps));
+  if (mode != SimMode::Sampled && substeps != 1)
+    out.push_back(fmt::format("{}substeps: needs mode sampled (continuous mode has one RK4 step per dt_s), got {}",
+                              prefix, substeps));
   if (record_every < 1) out.push_back(fmt::format("{}record_every: must be >= 1, got {}", prefix, record_every));
   if (!std::isfinite(min_hip_height_m)) out.push_back(fmt::format("{}min_hip_height_m: must be finite", prefix));
   if (!(scuff_report_m >= 0.0))
@@ -53,8 +57,12 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
     out.push_back(
         fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix, post_impact_blend_tau));
-  const auto env = environment_problems(environment, true);  // the scenario's environment section, not walk.
+  // The scenario's environment, sensing and actuation sections, not walk.
+  const auto env = environment_problems(environment, true);
   out.insert(out.end(), env.begin(), env.end());
+  const auto sa =
+      sensing_problems(sensing, actuation, dt_s, mode == SimMode::Sampled, integrator == Integrator::Rk4, "walk");
+  out.insert(out.end(), sa.begin(), sa.end());
   return out;
 }
 
@@ -235,7 +243,11 @@ std::string contact_lost_reason(const ContactViolation& v, double mu) {
 
 SimOptions stepper_options(const WalkOptions& o) {
   SimOptions so;
-  so.mode = SimMode::Continuous;
+  so.mode = o.mode;
+  so.substeps = o.substeps;
+  so.sensing = o.sensing;
+  so.actuation = o.actuation;
+  so.noise_seed = o.noise_seed;
   so.dt_s = o.dt_s;
   so.duration_s = std::max(o.max_time_s, o.dt_s);  // no reference table: the walk ends by its own rules
   so.integrator = o.integrator;
@@ -255,6 +267,11 @@ void check_setup(const WalkSetup& setup, const WalkOptions& opt) {
        : setup.reference == ReferenceKind::Clock ? !setup.clock
                                                  : !setup.bezier))
     throw std::invalid_argument("simulate_walk: incomplete setup");
+  if (opt.mode == SimMode::Sampled && setup.reference == ReferenceKind::Phase &&
+      setup.phase->params().double_support_fraction > 0.0)
+    throw std::invalid_argument(
+        "invalid walk options: walk.mode: sampled needs gait.double_support_fraction = 0 (double support runs the "
+        "controller continuously)");
   const auto pr = opt.problems("walk.");
   if (!pr.empty()) throw std::invalid_argument("invalid walk options: " + pr.front());
 }

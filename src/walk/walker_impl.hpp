@@ -55,12 +55,18 @@ class WalkReference final : public ReferenceSource {
   WalkReference(const WalkSetup& s, double blend_width) : s_(s), width_(blend_width) {}
 
   // Starts (or, with width 0, clears) the post-impact blend from the state the step starts at.
-  void start_step(const Vec5& q, const Vec5& dq) {
+  void start_step(const Vec5& q, const Vec5& dq, double t_step = 0.0) {
     blend_ = PostImpactBlend{};
-    if (width_ > 0.0) blend_ = PostImpactBlend::start(gait_reference(0.0, q, dq), q, dq, width_);
+    if (width_ > 0.0) blend_ = PostImpactBlend::start(gait_reference(t_step, q, dq), q, dq, width_);
   }
+  // Sampled mode: the step starts at the next at(), from the state the controller reads there.
+  void start_step_at_next_sample() { pending_start_ = true; }
 
   void at(double t_step, const Vec5& q, const Vec5& dq, GaitSample& out) override {
+    if (pending_start_) {
+      pending_start_ = false;
+      start_step(q, dq, t_step);
+    }
     last_ = gait_reference(t_step, q, dq);
     blend_.apply(last_);
     out = controller_reference(t_step, last_);
@@ -108,6 +114,7 @@ class WalkReference final : public ReferenceSource {
   double width_;
   PostImpactBlend blend_;
   OutputReference last_;
+  bool pending_start_ = false;
 };
 
 // The closed loop's options for walking: its step, friction and integrator;
@@ -261,8 +268,7 @@ struct Walker::Impl {
 
   // The swing foot's crossing of the ground inside the step just integrated
   // (trial state), as the bracket [0, b] of the step size: b < 0 when none.
-  double touchdown_bracket(double g0) const {
-    const double h = o.dt_s;
+  double touchdown_bracket(double g0, double h) const {
     const double g1 = foot_height(st.trial_q());
     const bool past_mid = point(Point::Hip, st.trial_q())[0] > 0.0;
     if (past_mid && g1 <= 0.0) return g0 <= 0.0 ? 0.0 : h;  // already below ground when passing mid-step: now
@@ -329,7 +335,14 @@ struct Walker::Impl {
       new_step();  // the step is complete (in res.steps): nothing is in progress
       return finish(WalkStatus::InvalidImpact, reason, &tr.q_plus, &tr.dq_plus);
     }
-    if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
+    // Sampled, the controller learns of the touchdown from its (delayed) sensors: switch_to_step() does this then.
+    if (!sampled && o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
+    const double left = held_after_impact;  // sampled mode: the rest of the sample the touchdown fell in
+    held_after_impact = 0.0;
+    if (sampled && lag >= 0) {  // a touchdown before the controller saw the last one: its sensors catch up
+      st.relabel_controller();
+      lag = -1;
+    }
     x_left = xs;
     xs += pfoot[0];
     if (ground) ys = ground_world_y(o.environment, step + 1, xs);  // the foothold it landed on
@@ -337,9 +350,25 @@ struct Walker::Impl {
     t_step = te;
     st.push_schedule().start_step(step, te);
     new_step();
-    if (st.restart({tr.q_plus, tr.dq_plus}, te, why) != RunStatus::Completed)
-      return finish(WalkStatus::NonFinite, why, &tr.q_plus, &tr.dq_plus);
-    ref.start_step(tr.q_plus, tr.dq_plus);
+    const RunStatus rs = sampled ? st.continue_after_impact({tr.q_plus, tr.dq_plus}, te, relabel_matrix_relative(), why)
+                                 : st.restart({tr.q_plus, tr.dq_plus}, te, why);
+    if (rs != RunStatus::Completed) return finish(WalkStatus::NonFinite, why, &tr.q_plus, &tr.dq_plus);
+    if (sampled) {
+      held = left;
+      lag = static_cast<long>(st.sensor_delay_samples());
+    } else {
+      ref.start_step(tr.q_plus, tr.dq_plus);
+    }
+  }
+
+  // Sampled mode: the controller's own touchdown, at the first sample whose
+  // (delayed) measurement is after the impact: its labels, its integral and its
+  // step's reference (the blend from the state it reads) switch to the new step.
+  void switch_to_step() {
+    st.relabel_controller();
+    if (o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
+    ref.start_step_at_next_sample();
+    lag = -1;
   }
 
   // ---- The touchdown, double support, micro-flights and slides, lift-off (two_foot_phase.cpp) ----
@@ -391,21 +420,31 @@ struct Walker::Impl {
 
   // One sample of the walk (the accepted state: checks, statistics, record)
   // and the step from it, up to and including an impact. False at the end.
+  // Sampled mode: a control sample every dt_s on one clock; after an impact the
+  // rest of the sample it fell in runs first, under the held (relabelled) torque.
   bool sample_and_step(bool& impacted) {
-    const double h = o.dt_s;
+    const bool holding = held > 0.0;
+    const double h = holding ? held : o.dt_s;
+    held = 0.0;
     const double t = st.time();
     if (initial_bad) return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
-    st.evaluate();
+    if (holding) {
+      st.evaluate_held(h);
+    } else {
+      if (lag == 0) switch_to_step();
+      if (lag > 0) --lag;
+      st.evaluate();
+    }
     const StepEvaluation& ev = st.evaluation();
     const Vec5& q = st.q();
     if (!ev.ddq.allFinite())
       return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
     const double tau = ref.last().tau;
-    if (phase_pushes) st.push_schedule().at_phase(step, tau, t + h);
+    if (phase_pushes && lag < 0) st.push_schedule().at_phase(step, tau, t + h);  // (a lagging phase is the last step's)
     const Vec2 hip = point(Point::Hip, q);
     const Vec2 foot = point(Point::SwingFoot, q);
     contact_and_metrics_sample(t, tau, h);
-    const Vec4 y = q.tail<4>() - ev.ref->q.tail<4>();
+    const Vec4 y = st.in_controller_labels(q).tail<4>() - ev.ref->q.tail<4>();  // the controller's error
     const double ymax = y.cwiseAbs().maxCoeff();
     cur.max_abs_y = std::max(cur.max_abs_y, ymax);
     if (tau > 0.25) cur.max_abs_y_late = std::max(cur.max_abs_y_late, ymax);
@@ -453,7 +492,7 @@ struct Walker::Impl {
     // --- integrate, then look for touchdown inside the step ---
     st.integrate(h);
     const double g0 = ground ? foot[1] - ground_y(foot[0], step + 1) : foot[1];
-    const double b = touchdown_bracket(g0);
+    const double b = touchdown_bracket(g0, h);
     const double sig = b < 0.0 ? -1.0 : locate_touchdown(b, g0);
     if (sig < 0.0) {
       if (b >= 0.0) st.integrate(h);  // the search replaced the full step's trial
@@ -464,11 +503,18 @@ struct Walker::Impl {
       st.integrate(sig);
       if (st.accept(why) != RunStatus::Completed) return finish(WalkStatus::NonFinite, why), false;
     }
-    st.evaluate();  // at the touchdown (again at the same state when sig = 0: the reference's stage 1)
+    // At the touchdown (again at the same state when sig = 0: the reference's stage 1); sampled, under the held torque.
+    if (sampled) {
+      // The rest of the sample, under 1e-12 s: none (the next sample is due).
+      held_after_impact = h - sig > 1e-12 ? h - sig : 0.0;
+      st.evaluate_held(held_after_impact > 0.0 ? held_after_impact : o.dt_s);
+    } else {
+      st.evaluate();
+    }
     // The touchdown instant: its sample, then the impact.
     const double te = st.time();
     const StepEvaluation& eve = st.evaluation();
-    const Vec4 ye = st.q().tail<4>() - eve.ref->q.tail<4>();
+    const Vec4 ye = st.in_controller_labels(st.q()).tail<4>() - eve.ref->q.tail<4>();
     if (o.record) res.rows.push_back(row(eve, ye));
     contact_and_metrics_sample(te, ref.last().tau, 0.0);
     // Lost at the touchdown instant: the run ends there, before the impact (the step stays unfinished).
@@ -519,6 +565,10 @@ struct Walker::Impl {
   Rk4Work ds_work;
   DsEval ds_e, ds_e2;
   bool ended = false, initial_bad = false;
+  // Sampled mode (walk.mode): the rest of the sample after an impact, held (0: a sample is due).
+  bool sampled = o.mode == SimMode::Sampled;
+  double held = 0.0, held_after_impact = 0.0;
+  long lag = -1;  // samples until the controller sees the last touchdown (-1: it has)
 };
 
 }  // namespace biped

@@ -63,9 +63,9 @@ struct ActuationOptions {
 
 // The problems of sensing and actuation for sample time h in mode `sampled`
 // (every key but friction needs sampled mode and RK4), "sensing.KEY: ..." /
-// "actuation.KEY: ...".
+// "actuation.KEY: ..."; `section` names where the mode and the sample time are set.
 std::vector<std::string> sensing_problems(const SensingOptions& s, const ActuationOptions& a, double h, bool sampled,
-                                          bool rk4);
+                                          bool rk4, const char* section = "sim");
 
 // The joint friction torque on rows q1..q4 at the true velocity dq (row 0: 0).
 Vec5 friction_torque(const ActuationOptions& a, const Vec5& dq);
@@ -78,6 +78,11 @@ class Sensors {
   void reset(const Vec5& q0, const Vec5& dq0);
   // The measured (q, dq) at sample k from the truth (q, dq) at sample k.
   void measure(const Vec5& q, const Vec5& dq, Vec5& q_m, Vec5& dq_m);
+  // A walk's leg exchange between two samples (q+ = R q): the truth in the delay
+  // line, the last measured q and the velocity filter move to the new labels; the
+  // noise streams run on. Quantisation applies to the coordinates the controller reads.
+  void relabel(const Mat5& R);
+  std::size_t delay_samples() const { return delay_; }
 
  private:
   SensingOptions o_;
@@ -100,6 +105,9 @@ class Actuators {
   void command(const Vec5& u);
   // The motor torque at time s in [0, h] after the sample's start (rows q1..q4, row 0: 0).
   Vec5 torque_at(double s) const;
+  // A walk's leg exchange (tau+ = P tau, P the joints' signed permutation, row 0 zero):
+  // the motors' state moves to the new labels; the noise stream runs on.
+  void relabel(const Mat5& P);
 
  private:
   ActuationOptions o_;

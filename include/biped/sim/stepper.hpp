@@ -81,6 +81,28 @@ class ClosedLoopStepper {
   // stays (change it through controller_state_mut() before).
   RunStatus restart(const InitialState& x0, double plant_time, std::string& why);
 
+  // Sampled mode through a walking impact (walk/walk.hpp, docs/WALKING.md
+  // "Sampled control and sensing"): the zero-order hold runs on across a
+  // touchdown, so the control samples stay on one clock. continue_after_impact()
+  // starts the reference's clock again at x0 (the robot relabelled by the leg
+  // exchange R) as restart() does, but the sample in progress goes on: the held
+  // torque and the motors' state move to the new labels (R's joint rows), the
+  // noise streams run on, and the controller keeps the last step's labels: it
+  // reads the sensors in them (R q), its torque goes to the motors through R,
+  // until relabel_controller() (the walker calls it when the delayed sensors
+  // report the touchdown) relabels the sensors' history too. evaluate_held(h)
+  // evaluates the plant at the current state under the held torque, with no
+  // control sample, for the h seconds left of the sample; the following
+  // integrate(h) holds the controller state.
+  RunStatus continue_after_impact(const InitialState& x0, double plant_time, const Mat5& R, std::string& why);
+  void evaluate_held(double h);
+  void relabel_controller();
+  bool controller_lagging() const { return lagging_; }
+  // v (the robot's labels) in the controller's: R v while it lags, else v.
+  Vec5 in_controller_labels(const Vec5& v) const { return lagging_ ? Vec5(labels_ * v) : v; }
+  // The sensors' delay in samples (0 without sensors).
+  std::size_t sensor_delay_samples() const;
+
   // Closed loop at the current state (RK4 stage 1); read by sample(),
   // ground_reaction(), integrate() and advance().
   void evaluate();
@@ -178,6 +200,8 @@ class ClosedLoopStepper {
   // The true acceleration under joint torque tau and disturbance d at trig, with the held push.
   Vec5 plant_acceleration(const SpdFactor& H, const Dynamics& d, const Trig& trig, const Vec5& tau,
                           const Vec5& disturbance) const;
+  // The pushes' impulses and force over the next h seconds.
+  void hold_pushes(double h);
   // The velocity jump of an impulse P at the torso's COM at the current state (sim/environment.hpp).
   void apply_impulse(const Vec2& P);
   // The torque limits on ev.control.tau_q (ev.saturated says which were clipped).
@@ -185,7 +209,7 @@ class ClosedLoopStepper {
   // The torque on the joints: tau plus the joint friction at dq (sim/sensing.hpp), when there is one.
   Vec5 joint_torque(const Vec5& tau, const Vec5& dq) const;
   // evaluate() with sensors or motors: the controller at the measured state (sim/sensing.hpp).
-  void evaluate_sensed(double t_ref, const GaitSample& ref);
+  void evaluate_sensed(double t_ref);
   const GaitSample& source_at(double t_ref, const Vec5& q, const Vec5& dq, GaitSample& buffer) {
     source_->at(t_ref, q, dq, buffer);
     return buffer;
@@ -244,6 +268,12 @@ class ClosedLoopStepper {
   std::optional<Actuators> actuators_;
   bool friction_ = false;
   Vec5 q_m_ = Vec5::Zero(), dq_m_ = Vec5::Zero();
+  // Sampled mode: the plant time of the last control sample; whether the evaluation holds its torque (no sample).
+  double sample_start_ = 0.0;
+  bool held_ = false;
+  // Walking, sampled: the controller still in the last step's labels (labels_ = R; torques through torque_labels_).
+  bool lagging_ = false;
+  Mat5 labels_ = Mat5::Identity(), torque_labels_ = Mat5::Identity();
   // Pushes: the schedule, the true torso COM's coefficients, the force held over the step from the last evaluate().
   PushSchedule pushes_;
   Vec5 push_coef_ = Vec5::Zero();

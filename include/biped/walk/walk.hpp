@@ -35,7 +35,9 @@
 #include "biped/model/defaults.hpp"
 #include "biped/model/impact.hpp"
 #include "biped/plant/true_plant.hpp"
+#include "biped/sim/closed_loop.hpp"
 #include "biped/sim/environment.hpp"
+#include "biped/sim/sensing.hpp"
 #include "biped/sim/integrator.hpp"
 #include "biped/sim/metrics.hpp"
 
@@ -46,6 +48,11 @@ enum class ReferenceKind { Phase, Clock, Bezier };
 const char* to_string(ReferenceKind k);
 
 struct WalkOptions {
+  // continuous: the controller inside every RK4 stage; sampled: once per dt_s,
+  // held (substeps plant RK4 steps per sample), its samples on one clock across
+  // the touchdowns (docs/WALKING.md, "Sampled control and sensing").
+  SimMode mode = SimMode::Continuous;
+  int substeps = 1;
   double dt_s = 1e-3;
   int max_steps = 50;
   double max_time_s = 60.0;
@@ -83,6 +90,11 @@ struct WalkOptions {
   // `environment:` section): none, flat by default. Force pulses act in double
   // support too; impulses and the ground's shape in single support only.
   EnvironmentOptions environment{};
+  // Sensors and motors (sim/sensing.hpp; the scenario's `sensing:` and `actuation:`
+  // sections), in the step's coordinates, sampled mode; off by default.
+  SensingOptions sensing{};
+  ActuationOptions actuation{};
+  std::uint64_t noise_seed = 1;
   // Stop token, read once per integration step: once true, the walk throws StopRequested (sim/closed_loop.hpp).
   const std::atomic<bool>* stop = nullptr;
   std::vector<std::string> problems(const std::string& prefix = "") const;
