@@ -69,7 +69,7 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
     meta.shard = "merged";
     meta.value_paths = s.value_paths;
     meta.value_distributions = s.value_distributions;
-    meta.sweep = {s.sweep_key, s.sweep_values};
+    meta.sweep = {s.sweep_key, s.sweep_values, s.sweep_grid_key, s.sweep_grid_values};
   } else {
     auto differ = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b)
@@ -81,6 +81,8 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
     differ("campaign.runs", std::to_string(runs), std::to_string(meta.runs));
     differ("sweep.values", fmt::format("{}", fmt::join(s.sweep_values, ",")),
            fmt::format("{}", fmt::join(meta.sweep.values, ",")));
+    differ("sweep.grid.values", fmt::format("{}", fmt::join(s.sweep_grid_values, ",")),
+           fmt::format("{}", fmt::join(meta.sweep.grid_values, ",")));
   }
   meta.wall_time_s += wall;  // total over shards
   return shard;
@@ -129,9 +131,9 @@ std::vector<ShardInput> open_shards(const MergeOpts& o, campaign::CampaignMeta& 
   return in;
 }
 
-// The campaign's samples: its runs, times a sweep's values (campaign.hpp, Sweep).
+// The campaign's samples: its runs, times a sweep's cells (campaign.hpp, Sweep).
 std::uint64_t sample_total(const campaign::CampaignMeta& meta) {
-  return meta.sweep.active() ? meta.runs * meta.sweep.values.size() : meta.runs;
+  return meta.sweep.active() ? meta.runs * meta.sweep.cells() : meta.runs;
 }
 
 // The rows of all shards in index order into out; each shard must hold exactly

@@ -56,6 +56,7 @@ std::vector<CampaignBenchmarkRow> campaign_benchmark_rows(const nlohmann::ordere
     r.metrics = c.at("metrics");
     if (summary.contains("sweep") && summary["sweep"]["controllers"].contains(name)) {
       r.sweep_key = summary["sweep"]["key"];
+      if (summary["sweep"].contains("grid")) r.sweep_grid_key = summary["sweep"]["grid"]["key"];
       r.sweep = summary["sweep"]["controllers"][name];
     }
     rows.push_back(std::move(r));
@@ -89,9 +90,16 @@ std::string campaign_benchmark_markdown(const std::vector<CampaignBenchmarkRow>&
     if (!body.empty()) s += (s.empty() ? "" : "\n") + head + "\n" + rule + "\n" + body;
   }
   std::string margins;
-  for (const auto& r : rows)
-    if (!r.sweep_key.empty())
+  for (const auto& r : rows) {
+    if (r.sweep_key.empty()) continue;
+    if (!r.sweep.contains("per_grid_value")) {
       margins += fmt::format("| {} | {} | `{}` | {} |\n", r.scenario, r.controller, r.sweep_key, margin_text(r.sweep));
+      continue;
+    }
+    for (const auto& m : r.sweep["per_grid_value"])  // a grid: the margin at each value of its second key
+      margins += fmt::format("| {} | {} | `{}` at `{}` = {:g} | {} |\n", r.scenario, r.controller, r.sweep_key,
+                             r.sweep_grid_key, m["grid_value"].get<double>(), margin_text(m));
+  }
   if (!margins.empty())
     s += (s.empty() ? "" : "\n") +
          std::string(
@@ -122,7 +130,10 @@ nlohmann::ordered_json campaign_benchmark_json(const std::vector<CampaignBenchma
         {"success",
          {{"count", r.successes}, {"fraction", r.success_fraction}, {"wilson95", {r.wilson_lo, r.wilson_hi}}}},
         {"metrics", r.metrics}};
-    if (!r.sweep_key.empty())
+    if (!r.sweep_key.empty() && r.sweep.contains("per_grid_value"))
+      e["sweep"] = {
+          {"key", r.sweep_key}, {"grid_key", r.sweep_grid_key}, {"per_grid_value", r.sweep["per_grid_value"]}};
+    else if (!r.sweep_key.empty())
       e["sweep"] = {{"key", r.sweep_key},
                     {"margin", r.sweep["margin"]},
                     {"first_failing", r.sweep["first_failing"]},

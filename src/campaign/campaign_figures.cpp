@@ -95,7 +95,11 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
   for (const auto& [name, e] : ctrls.items()) dat += fmt::format(" {0}_rate {0}_lo {0}_hi", name);
   dat += "\n";
   const std::size_t nv = sweep["values"].size();
-  for (std::size_t i = 0; i < nv; ++i) {
+  // A grid: a block per grid value (gnuplot's `index`), two blank lines apart.
+  const bool grid = sweep.contains("grid");
+  const std::size_t ng = grid ? sweep["grid"]["values"].size() : 1;
+  for (std::size_t i = 0; i < nv * ng; ++i) {
+    if (grid && i > 0 && i % nv == 0) dat += "\n\n";
     bool first = true;
     for (const auto& [name, e] : ctrls.items()) {
       const auto& pv = e["per_value"][i];
@@ -112,17 +116,30 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
   const std::string key = sweep["key"].get<std::string>();
   std::string gp = fmt::format(
       "# Fragility curve: success rate (completed, contact valid) against {} per controller, Wilson 95% intervals.\n"
-      "set terminal pngcairo size 1000,600 noenhanced\nset output 'fragility.png'\nset grid\nset key outside right\n"
+      "set terminal pngcairo size 1000,{} noenhanced\nset output 'fragility.png'\nset grid\nset key {}\n"
       "set title {}\nset xlabel {}\nset ylabel 'success rate'\nset yrange [-0.02:1.02]\n"
       "set arrow from graph 0, first {} to graph 1, first {} nohead dashtype 2\n{}plot ",
-      key, io::gnuplot::quote(fmt::format("Fragility: success against {}", key)), io::gnuplot::quote(key),
-      kMarginSuccess, kMarginSuccess, log_x(sweep["values"]) ? "set logscale x\n" : "");
+      key, grid ? 760 : 600, grid ? "below" : "outside right",  // a grid's legend is long: below the plot
+      io::gnuplot::quote(
+          grid ? fmt::format("Fragility: success against {} at each {}", key, sweep["grid"]["key"].get<std::string>())
+               : fmt::format("Fragility: success against {}", key)),
+      io::gnuplot::quote(key), kMarginSuccess, kMarginSuccess, log_x(sweep["values"]) ? "set logscale x\n" : "");
   std::size_t k = 0;
   for (const auto& [name, e] : ctrls.items()) {
     const std::size_t col = 2 + 3 * k;
-    // A dash pattern and a point type per controller: lines that coincide stay visible.
-    gp += fmt::format("{}'fragility.dat' using 1:{}:{}:{} with yerrorlines lw 2 dt {} pt {} title {}", k ? ", " : "",
-                      col, col + 1, col + 2, k % 5 + 1, k % 13 + 1, io::gnuplot::quote(name));
+    if (!grid) {
+      // A dash pattern and a point type per controller: lines that coincide stay visible.
+      gp += fmt::format("{}'fragility.dat' using 1:{}:{}:{} with yerrorlines lw 2 dt {} pt {} title {}", k ? ", " : "",
+                        col, col + 1, col + 2, k % 5 + 1, k % 13 + 1, io::gnuplot::quote(name));
+    } else {
+      // A colour and a point type per controller, a dash pattern per grid value.
+      const std::string gkey = sweep["grid"]["key"].get<std::string>();
+      for (std::size_t g = 0; g < ng; ++g)
+        gp += fmt::format(
+            "{}'fragility.dat' index {} using 1:{}:{}:{} with yerrorlines lw 2 lc {} dt {} pt {} title {}",
+            k || g ? ", " : "", g, col, col + 1, col + 2, k + 1, g % 5 + 1, k % 13 + 1,
+            io::gnuplot::quote(fmt::format("{}, {} = {:g}", name, gkey, sweep["grid"]["values"][g].get<double>())));
+    }
     ++k;
   }
   gp += "\n";

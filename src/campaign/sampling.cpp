@@ -78,19 +78,13 @@ std::vector<SampledValue> draws(const Campaign& c, std::uint64_t index, std::vec
 
 WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::vector<SampledValue>* values) {
   if (!c.walking) throw std::logic_error("sample_walk_scenario: not a walking campaign");
-  // A sweep's sample: robot index / V at value index % V (campaign.hpp, Sweep), as for a single step.
-  const std::uint64_t nv = c.sweep.values.size();
-  const std::uint64_t robot = c.sweep.active() ? index / nv : index;
+  // A sweep's sample: its robot at its cell's values (campaign.hpp, Sweep), as for a single step.
+  const std::uint64_t robot = sweep_robot(c.sweep, index);
   WalkScenario sc = c.walk_base;
   const auto body = [&](schema::Visitor& v) { describe(v, sc); };
   std::vector<std::string> problems;
   const std::vector<SampledValue> drawn = draws(c, robot, values);
-  if (c.sweep.active()) {
-    const double value = c.sweep.values[index % nv];
-    if (values) values->insert(values->begin(), SampledValue{c.sweep.key, value});
-    if (const std::string problem = set_sweep_value(body, c.sweep.key, value); !problem.empty())
-      problems.push_back(fmt::format("campaign.sweep ({} = {}): {}", c.sweep.key, value, problem));
-  }
+  set_sweep_cell(c.sweep, index, body, values, problems);
   for (const auto& [path, value] : drawn)
     if (const std::string problem = schema::set_number(body, path, value); !problem.empty())
       problems.push_back(problem);
@@ -113,20 +107,14 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
 
 Scenario sample_scenario(const Campaign& c, std::uint64_t index, std::vector<SampledValue>* values) {
   if (c.walking) throw std::logic_error("sample_scenario: a walking campaign (sample_walk_scenario)");
-  // A sweep's sample: robot index / V at value index % V (campaign.hpp, Sweep).
-  const std::uint64_t nv = c.sweep.values.size();
-  const std::uint64_t robot = c.sweep.active() ? index / nv : index;
+  // A sweep's sample: its robot at its cell's values (campaign.hpp, Sweep).
+  const std::uint64_t robot = sweep_robot(c.sweep, index);
   // The draws in document order, then each set by its path on a copy of the parsed base.
   const std::vector<SampledValue> drawn = draws(c, robot, values);
   Scenario sc = c.base;
   const auto body = [&](schema::Visitor& v) { schema::describe(v, sc); };
   std::vector<std::string> problems;
-  if (c.sweep.active()) {
-    const double value = c.sweep.values[index % nv];
-    if (values) values->insert(values->begin(), SampledValue{c.sweep.key, value});
-    if (const std::string problem = set_sweep_value(body, c.sweep.key, value); !problem.empty())
-      problems.push_back(fmt::format("campaign.sweep ({} = {}): {}", c.sweep.key, value, problem));
-  }
+  set_sweep_cell(c.sweep, index, body, values, problems);
   for (const auto& [path, value] : drawn) {
     const std::string problem = schema::set_number(body, path, value);
     if (!problem.empty()) {
@@ -153,6 +141,7 @@ Scenario sample_scenario(const Campaign& c, std::uint64_t index, std::vector<Sam
 std::vector<std::string> value_paths(const Campaign& c) {
   std::vector<std::string> p;
   if (c.sweep.active()) p.push_back(c.sweep.key);
+  if (c.sweep.grid()) p.push_back(c.sweep.grid_key);
   for (const auto& d : c.dists) p.push_back(d.path);
   return p;
 }

@@ -206,6 +206,7 @@ CampaignMeta campaign_meta(const Campaign& c, const std::string& file, const std
   meta.samples_total = shard.size(sample_count(c, runs));
   meta.value_paths = value_paths(c);
   if (c.sweep.active()) meta.value_distributions.push_back(fmt::format("sweep of {} values", c.sweep.values.size()));
+  if (c.sweep.grid()) meta.value_distributions.push_back(fmt::format("grid of {} values", c.sweep.grid_values.size()));
   for (const auto& d : c.dists) meta.value_distributions.push_back(d.describe());
   meta.sweep = c.sweep;
   return meta;

@@ -52,6 +52,19 @@ ShardSummary shard_summary_from_json(const std::string& text, const std::string&
                                                 io::json_text(v[i], -1).substr(0, 60)));
       s.sweep_values.push_back(v[i].get<double>());
     }
+    if (j["sweep"].contains("grid")) {
+      s.sweep_grid_key = json_string(j, "sweep.grid.key", source);
+      const auto& g = j["sweep"]["grid"].contains("values") ? j["sweep"]["grid"]["values"] : nlohmann::ordered_json();
+      if (!g.is_array() || g.empty())
+        throw std::invalid_argument(fmt::format("{}: sweep.grid.values: must be a non-empty list of numbers, got {}",
+                                                source, io::json_text(g, -1).substr(0, 60)));
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        if (!g[i].is_number())
+          throw std::invalid_argument(fmt::format("{}: sweep.grid.values[{}]: must be a number, got {}", source, i,
+                                                  io::json_text(g[i], -1).substr(0, 60)));
+        s.sweep_grid_values.push_back(g[i].get<double>());
+      }
+    }
   }
   return s;
 }

@@ -78,28 +78,32 @@ std::string campaign_key_hint(const std::string& key) {
   return "";
 }
 
-// campaign.sweep: {key: PATH, values: [v0, v1, ...]}: the key a path, the values
-// 1..kMaxSweepValues distinct finite numbers (each checked by the scenario's schema later).
-void parse_sweep(const YAML::Node& n, Sweep& out, std::vector<std::string>& pr) {
+// campaign.sweep: {key: PATH, values: [v0, v1, ...], grid: {key: PATH, values: [...]}}:
+// each key a path, the values 1..kMaxSweepValues distinct finite numbers (each
+// checked by the scenario's schema later); the grid optional.
+void parse_sweep_axis(const YAML::Node& n, const std::string& where, bool top, std::string& key_out,
+                      std::vector<double>& values_out, std::vector<std::string>& pr) {
+  const char* form =
+      top ? "{key: PATH, values: [...]} (and grid: {key: PATH, values: [...]})" : "{key: PATH, values: [...]}";
   if (!n.IsMap()) {
-    pr.push_back("campaign.sweep: must be a map {key: PATH, values: [...]}, got " + node_text(n));
+    pr.push_back(fmt::format("{}: must be a map {}, got {}", where, form, node_text(n)));
     return;
   }
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string k = it->first.IsScalar() ? it->first.Scalar() : node_text(it->first);
-    if (k != "key" && k != "values")
-      pr.push_back(
-          fmt::format("campaign.sweep.{}: unknown key (expected key, values), got {}", k, node_text(it->second)));
+    if (k != "key" && k != "values" && !(top && k == "grid"))
+      pr.push_back(fmt::format("{}.{}: unknown key (expected key, values{}), got {}", where, k, top ? ", grid" : "",
+                               node_text(it->second)));
   }
   const YAML::Node key = n["key"], values = n["values"];
   if (!key || !key.IsScalar() || key.Scalar().empty())
-    pr.push_back("campaign.sweep.key: required, the path of a number of the scenario (e.g. sensing.delay_s), got " +
+    pr.push_back(where + ".key: required, the path of a number of the scenario (e.g. sensing.delay_s), got " +
                  node_text(key));
   else
-    out.key = key.Scalar();
+    key_out = key.Scalar();
   if (!values || !values.IsSequence() || values.size() < 1 || values.size() > kMaxSweepValues) {
-    pr.push_back(fmt::format("campaign.sweep.values: required, a list of 1..{} numbers, got {}", kMaxSweepValues,
-                             node_text(values)));
+    pr.push_back(
+        fmt::format("{}.values: required, a list of 1..{} numbers, got {}", where, kMaxSweepValues, node_text(values)));
     return;
   }
   std::vector<double> v;
@@ -107,14 +111,25 @@ void parse_sweep(const YAML::Node& n, Sweep& out, std::vector<std::string>& pr) 
     double x = 0.0;
     if (!values[i].IsScalar() || !io::yaml::is_plain_scalar(values[i]) ||
         !io::yaml::parse_number(values[i].Scalar(), x) || !std::isfinite(x)) {
-      pr.push_back(fmt::format("campaign.sweep.values[{}]: must be a finite number, got {}", i, node_text(values[i])));
+      pr.push_back(fmt::format("{}.values[{}]: must be a finite number, got {}", where, i, node_text(values[i])));
       continue;
     }
     if (std::find(v.begin(), v.end(), x) != v.end())
-      pr.push_back(fmt::format("campaign.sweep.values[{}]: duplicate value {}", i, node_text(values[i])));
+      pr.push_back(fmt::format("{}.values[{}]: duplicate value {}", where, i, node_text(values[i])));
     v.push_back(x);
   }
-  out.values = v;
+  values_out = v;
+}
+
+void parse_sweep(const YAML::Node& n, Sweep& out, std::vector<std::string>& pr) {
+  parse_sweep_axis(n, "campaign.sweep", true, out.key, out.values, pr);
+  if (!n.IsMap() || !n["grid"]) return;
+  parse_sweep_axis(n["grid"], "campaign.sweep.grid", false, out.grid_key, out.grid_values, pr);
+  if (!out.grid_key.empty() && out.grid_key == out.key)
+    pr.push_back(fmt::format("campaign.sweep.grid.key: must differ from campaign.sweep.key, got {}", out.grid_key));
+  if (out.cells() > kMaxSweepValues * 10)
+    pr.push_back(fmt::format("campaign.sweep.grid: at most {} cells (values x grid values), got {}",
+                             kMaxSweepValues * 10, out.cells()));
 }
 
 }  // namespace
@@ -131,6 +146,10 @@ std::string campaign_schema_markdown() {
        fmt::format("a number's path (a list's: every element) and 1..{} distinct finite values", kMaxSweepValues),
        "the campaign's robots at each value (common random numbers): runs x values samples, per-value success, "
        "margins and the fragility curve (docs/MONTE_CARLO.md, Sweeps)"},
+      {"sweep.grid", "{key: PATH, values: [...]}", "", "none",
+       fmt::format("another path and 1..{} values; at most {} cells", kMaxSweepValues, kMaxSweepValues * 10),
+       "a grid: every value of sweep.key at every value of this key (runs x values x grid values samples), the "
+       "margin along sweep.key at each grid value"},
   };
   const std::vector<schema::KeyDoc> dists = {
       {"uniform", "[a, b]", "the key's", "", "two finite numbers, a <= b (a == b: the constant a)",

@@ -20,6 +20,7 @@ struct CampaignBenchmarkRow {
   nlohmann::ordered_json metrics;  // summary.json's statistics.controllers.<c>.metrics
   // A sweep's (summary.json's sweep): the key, and this controller's margin, first failing value and per-value rows.
   std::string sweep_key;
+  std::string sweep_grid_key;    // a grid's second key (empty: a sweep of one key)
   nlohmann::ordered_json sweep;  // sweep.controllers.<c>; null without a sweep
 };
 

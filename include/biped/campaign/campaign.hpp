@@ -32,11 +32,18 @@ namespace biped::campaign {
 // campaign's robots at each value of one number of the scenario. Sample i is
 // robot k = i / V (its draws and noise streams those of sample k of the campaign
 // without the sweep: common random numbers across the values) at value
-// values[i % V]; a sweep of `runs` robots has runs * V samples.
+// values[i % V]; a sweep of `runs` robots has runs * V samples. A grid
+// (`grid: {key, values}` in the sweep) crosses it with a second key's G values:
+// sample i is robot i / (V G) at cell c = i % (V G), values[c % V] and
+// grid_values[c / V]; runs * V * G samples.
 struct Sweep {
   std::string key;  // a number's path (sensing.delay_s), or a list's: every element set (sensing.counts_per_rev)
   std::vector<double> values;  // in the order of the file: the mildest first (the margin walks them in order)
+  std::string grid_key;        // a grid's second key, and its values (empty: a sweep of one key)
+  std::vector<double> grid_values;
   bool active() const { return !values.empty(); }
+  bool grid() const { return !grid_values.empty(); }
+  std::size_t cells() const { return values.size() * (grid() ? grid_values.size() : 1); }
 };
 inline constexpr std::size_t kMaxSweepValues = 100;
 
@@ -266,10 +273,16 @@ struct SamplesTable {
 // The whole file in memory (tests and small files; campaigns stream).
 SamplesTable read_samples_csv(const std::filesystem::path& path);
 
-// samples.csv's value columns: the sweep's key (when there is one), then each distribution's path.
+// samples.csv's value columns: the sweep's key and its grid's (when there are), then each distribution's path.
 std::vector<std::string> value_paths(const Campaign& c);
-// The samples of a campaign of `runs` robots: runs, times the sweep's values.
+// The samples of a campaign of `runs` robots: runs, times the sweep's cells.
 std::uint64_t sample_count(const Campaign& c, std::uint64_t runs);
+// A sweep's sample `index`: its robot (index itself without a sweep), and its
+// cell's values set in the scenario described by body (the problems appended; the
+// values, the sweep's first, inserted at the front of *values when given).
+std::uint64_t sweep_robot(const Sweep& s, std::uint64_t index);
+void set_sweep_cell(const Sweep& s, std::uint64_t index, const schema::Body& body, std::vector<SampledValue>* values,
+                    std::vector<std::string>& problems);
 // Sets the sweep's key to value in the scenario described by body ("" when set,
 // else the problem): a number, or every element of a list of numbers.
 std::string set_sweep_value(const schema::Body& body, const std::string& key, double value);
@@ -279,7 +292,9 @@ std::string set_sweep_value(const schema::Body& body, const std::string& key, do
 // (the mildest first); per controller the robustness margin (the last value v
 // of that order such that the success rate is >= 95% at v and at every value
 // before it; null when the first value fails), with its interval, the first
-// failing value, and the same margin on the Wilson lower bound.
+// failing value, and the same margin on the Wilson lower bound. A grid: a row
+// per cell (with its grid_value), and per controller the margin along the
+// sweep's key at each grid value (`per_grid_value`).
 nlohmann::ordered_json sweep_statistics_csv(const std::filesystem::path& samples_csv, const Sweep& sweep);
 inline constexpr double kMarginSuccess = 0.95;
 // The sweep's text table (biped mc): per controller and value the success rate,

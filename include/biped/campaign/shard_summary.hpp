@@ -18,6 +18,8 @@ struct ShardSummary {
   std::vector<std::string> value_paths, value_distributions;  // campaign.distributions[i].path / .distribution
   std::string sweep_key;  // sweep.key and sweep.values (campaign.hpp, Sweep) when the campaign swept
   std::vector<double> sweep_values;
+  std::string sweep_grid_key;  // sweep.grid.key and .values when the sweep was a grid
+  std::vector<double> sweep_grid_values;
 };
 
 // Throws std::invalid_argument: "SOURCE: campaign.runs: must be an unsigned integer, got \"x\"".
