@@ -101,6 +101,26 @@ TEST(Sensing, DifferencedVelocityIsTheBackwardDifferenceThroughTheLowPass) {
   }
 }
 
+// With a delay of D samples the differenced velocity reports dq(0) until two of
+// the robot's own samples have arrived (k = D + 1), not the zero rate of the
+// initial state held in the delay line.
+TEST(Sensing, ADelayedDifferencedVelocityStartsAtTheInitialRate) {
+  SensingOptions o;
+  o.dq_source = VelocitySource::Difference;
+  o.delay_s = 2 * kH;
+  Sensors s(o, kH, 1);
+  const Vec5 dq0 = Vec5::Constant(0.5);
+  s.reset(Vec5::Zero(), dq0);
+  const double qs[] = {0.0, 0.001, 0.0015, 0.003};
+  // Samples 0, 1, 2 report q(0) (the fill, then sample 0): dq(0); sample 3 differences q(1) - q(0).
+  const double want[] = {0.5, 0.5, 0.5, 1.0};
+  for (int k = 0; k < 4; ++k) {
+    Vec5 q_m, dq_m;
+    s.measure(Vec5::Constant(qs[k]), Vec5::Constant(99.0), q_m, dq_m);
+    EXPECT_NEAR(dq_m[2], want[k], 1e-12) << "sample " << k;
+  }
+}
+
 TEST(Sensing, NoiseIsAFunctionOfTheSeedAloneOneStreamPerSignal) {
   SensingOptions o;
   o.q_noise_std_rad = Vec5::Constant(1e-3);

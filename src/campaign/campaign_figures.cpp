@@ -119,7 +119,10 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
       "set terminal pngcairo size 1000,{} noenhanced\nset output 'fragility.png'\nset grid\nset key {}\n"
       "set title {}\nset xlabel {}\nset ylabel 'success rate'\nset yrange [-0.02:1.02]\n"
       "set arrow from graph 0, first {} to graph 1, first {} nohead dashtype 2\n{}plot ",
-      key, grid ? 760 : 600, grid ? "below" : "outside right",  // a grid's legend is long: below the plot
+      key, grid ? 600 + 22 * ((ctrls.size() * ng + 2) / 3) : 600,  // a grid's legend: below, 3 columns
+      grid ? fmt::format("below maxcols 3 title {}",
+                         io::gnuplot::quote("controller, " + sweep["grid"]["key"].get<std::string>()))
+           : std::string("outside right"),
       io::gnuplot::quote(
           grid ? fmt::format("Fragility: success against {} at each {}", key, sweep["grid"]["key"].get<std::string>())
                : fmt::format("Fragility: success against {}", key)),
@@ -133,12 +136,11 @@ std::vector<std::filesystem::path> render_fragility_figure(const std::filesystem
                         col, col + 1, col + 2, k % 5 + 1, k % 13 + 1, io::gnuplot::quote(name));
     } else {
       // A colour and a point type per controller, a dash pattern per grid value.
-      const std::string gkey = sweep["grid"]["key"].get<std::string>();
       for (std::size_t g = 0; g < ng; ++g)
-        gp += fmt::format(
-            "{}'fragility.dat' index {} using 1:{}:{}:{} with yerrorlines lw 2 lc {} dt {} pt {} title {}",
-            k || g ? ", " : "", g, col, col + 1, col + 2, k + 1, g % 5 + 1, k % 13 + 1,
-            io::gnuplot::quote(fmt::format("{}, {} = {:g}", name, gkey, sweep["grid"]["values"][g].get<double>())));
+        gp +=
+            fmt::format("{}'fragility.dat' index {} using 1:{}:{}:{} with yerrorlines lw 2 lc {} dt {} pt {} title {}",
+                        k || g ? ", " : "", g, col, col + 1, col + 2, k + 1, g % 5 + 1, k % 13 + 1,
+                        io::gnuplot::quote(fmt::format("{}, {:.10g}", name, sweep["grid"]["values"][g].get<double>())));
     }
     ++k;
   }

@@ -102,7 +102,8 @@ void Sensors::measure(const Vec5& q, const Vec5& dq, Vec5& q_m, Vec5& dq_m) {
   if (o_.dq_source == VelocitySource::Measured) {
     dq_m = dqd;
   } else {
-    if (seen_ > 0) y_ += a_ * ((q_m - q_prev_) / h_ - y_);
+    // Differenced once two measured samples are the robot's: before, the initial state (dq0) stands.
+    if (seen_ > delay_) y_ += a_ * ((q_m - q_prev_) / h_ - y_);
     dq_m = y_;
     q_prev_ = q_m;
   }

@@ -12,7 +12,8 @@
 //   dq_m,k = y_k + n_dq,k,  y_k = y_{k-1} + a ((q_m,k - q_m,k-1) / h - y_{k-1}),
 //            a = 1 - exp(-2 pi f_c h), y_0 = dq(0)                 (dq_source difference)
 // with d = delay_s (a multiple of h; before t = d the sensors report the initial
-// state), n_q and n_dq white Gaussian (std per joint, drawn once per sample) and
+// state, a differenced dq its dq(0) until the first difference of two of the
+// robot's samples, at t = d + h), n_q and n_dq white Gaussian (std per joint, drawn once per sample) and
 // f_c = dq_cutoff_hz (.inf: a = 1, the raw backward difference).
 //
 // Actuation: the command u_k (the controller's torque, saturated to
