@@ -71,6 +71,16 @@ inline std::filesystem::path fresh_test_dir(const std::string& prefix) {
   return d;
 }
 
+// Writes text to p, bytes as given (a test's input file).
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// Turns the complete campaign in dir into one stopped hard after `rows` rows: its
+// samples.partial.csv (the header, the rows and 5 bytes of the next), no samples.csv
+// or summary.json.
+inline void simulate_hard_stop(const std::filesystem::path& dir, std::size_t rows);
+
 // The lines of s (without the newlines); a last line without '\n' counts.
 inline std::vector<std::string> lines_of(const std::string& s) {
   std::vector<std::string> v;
@@ -82,6 +92,16 @@ inline std::vector<std::string> lines_of(const std::string& s) {
 // `biped mc FILE` at 1 and 2 threads and as two shards merged by mc-merge, into d/t1, d/t2,
 // d/s0, d/s1 and d/m: every samples.csv the same (a campaign's random streams are per sample).
 // `one` gets the 1-thread samples.csv. Fatal failures: call under ASSERT_NO_FATAL_FAILURE.
+inline void simulate_hard_stop(const std::filesystem::path& dir, std::size_t rows) {
+  const auto lines = lines_of(slurp(dir / "samples.csv"));
+  std::string partial;
+  for (std::size_t i = 0; i <= rows; ++i) partial += lines.at(i) + "\n";
+  partial += lines.at(rows + 1).substr(0, 5);
+  std::filesystem::remove(dir / "samples.csv");
+  std::filesystem::remove(dir / "summary.json");
+  write_text(dir / "samples.partial.csv", partial);
+}
+
 inline void expect_samples_identical_across_threads_and_shards(const std::filesystem::path& d, const std::string& f,
                                                                std::string& one) {
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--threads", "1", "--out", (d / "t1").string()}).code, 0);

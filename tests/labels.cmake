@@ -14,7 +14,7 @@ set(BIPED_TESTS_CLI
   FairTuningScript.* Figures.* FiguresCli.* FiguresFromReproduce.* Firsts/FolderOwners.* FolderOwnersResume.*
   GnuplotEscaping.* RunProcess.* Names/HostilePath.* LoaderDocs.* LoaderDocsYaml.* LoaderLimits.*
   OutputFailure.* OutputOwnership.* PaperFigures.* PaperFiguresFromReproduce.* SchemaDoc.* SensingCli.*
-  TuneCli.* TuneHostile.* VectorPath.* EnvironmentCli.* SweepGrid.*)
+  TuneCli.* TuneHostile.* VectorPath.* EnvironmentCli.* SweepGrid.* CliSet.*)
 
 set(BIPED_TESTS_SLOW_ENGINE
   Walking.ShippedNominalHybridSmcWalks50StepsOntoAStableLimitCycle

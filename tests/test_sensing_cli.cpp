@@ -186,14 +186,7 @@ TEST(SensingCli, AResumedSweepEqualsAnUninterruptedOne) {
   const std::string f = (d / "sweep.yaml").string();
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--out", (d / "full").string()}).code, 0);
   ASSERT_EQ(run_cli({"mc", f, "--no-plots", "--out", (d / "cut").string()}).code, 0);
-  // A hard stop after 7 rows: samples.partial.csv with a cut eighth line, no summary.
-  const auto lines = biped::test_support::lines_of(slurp(d / "cut" / "samples.csv"));
-  std::string partial;
-  for (std::size_t i = 0; i < 8; ++i) partial += lines[i] + "\n";
-  partial += lines[8].substr(0, 5);
-  fs::remove(d / "cut" / "samples.csv");
-  fs::remove(d / "cut" / "summary.json");
-  write(d / "cut" / "samples.partial.csv", partial);
+  biped::test_support::simulate_hard_stop(d / "cut", 7);  // 7 rows and a cut eighth
   const auto r = run_cli({"mc", "--resume", (d / "cut").string(), "--no-plots"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(d / "full" / "samples.csv"), slurp(d / "cut" / "samples.csv"));

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "biped/io/gnuplot.hpp"
@@ -18,10 +17,9 @@ using biped::test_support::fresh_test_dir;
 using biped::test_support::lines_of;
 using biped::test_support::run_cli;
 using biped::test_support::slurp;
+using biped::test_support::write_text;
 
 namespace {
-
-void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // 4 robots x 2 delays x 2 encoders = 16 samples, 50 ms each at 1 kHz sampled.
 const std::string kBody = R"(
@@ -48,8 +46,8 @@ std::string field(const std::string& l, int k) {
 
 TEST(SweepGrid, CellsStatisticsAndMarginsPerGridValue) {
   const fs::path d = fresh_test_dir("sweep-grid");
-  write(d / "grid.yaml", kGrid);
-  write(d / "one.yaml", kAt4096);
+  write_text(d / "grid.yaml", kGrid);
+  write_text(d / "one.yaml", kAt4096);
   const auto r = run_cli({"mc", (d / "grid.yaml").string(), "--threads", "2", "--out", (d / "g").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("Sweep of sensing.delay_s at each sensing.counts_per_rev"), std::string::npos) << r.out;
@@ -122,8 +120,9 @@ TEST(SweepGrid, BadGridsAreNamedWithExit2) {
       {"grid: {key: sim.dt_s, values: [0.001, -1]}", "campaign.sweep.values[0], grid.values[1]: "},
   };
   for (const auto& [grid, want] : cases) {
-    write(d / "bad.yaml", "name: bad\ncampaign:\n  runs: 2\n  seed: 1\n  sweep: {key: sensing.delay_s, values: [0], " +
-                              grid + "}\n" + kBody);
+    write_text(d / "bad.yaml",
+               "name: bad\ncampaign:\n  runs: 2\n  seed: 1\n  sweep: {key: sensing.delay_s, values: [0], " + grid +
+                   "}\n" + kBody);
     const auto r = run_cli({"mc", (d / "bad.yaml").string(), "--out", (d / "out").string()});
     EXPECT_EQ(r.code, 2) << grid << "\n" << r.err;
     EXPECT_NE(r.err.find(want), std::string::npos) << grid << "\n" << r.err;

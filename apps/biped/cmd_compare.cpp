@@ -32,6 +32,7 @@ struct CompareOpts {
   std::string out;
   std::string runs, seed, threads;  // checked by parse_count, as biped mc's
   bool plots = true;
+  std::vector<std::string> overrides;  // --set path=value, applied to every file
 };
 
 struct Input {
@@ -51,16 +52,16 @@ std::vector<Input> load_inputs(const CompareOpts& o, std::uint64_t& runs_of_camp
                       io::display_path(f), io::display_path(f)));
     Input i{f, "", Scenario{}};
     if (root.IsMap() && root["campaign"]) {
-      campaign::Campaign c = campaign::load_campaign_file(f);
+      campaign::Campaign c = campaign::load_campaign_file(f, o.overrides);
       if (!o.seed.empty()) c.seed = parse_count("--seed", o.seed, 0, UINT64_MAX);
       i.name = campaign::campaign_name(c);
       i.what = std::move(c);
     } else if (is_walking_scenario(root)) {
-      WalkScenario w = load_walk_scenario(f);
+      WalkScenario w = load_walk_scenario(f, o.overrides);
       i.name = w.name;
       i.what = std::move(w);
     } else {
-      Scenario s = io::load_scenario_file(f);
+      Scenario s = io::load_scenario_file(f, o.overrides);
       s.sim.record = false;  // metrics stream; nothing else is kept
       i.name = s.name;
       i.what = std::move(s);
@@ -95,6 +96,7 @@ std::vector<campaign::CampaignBenchmarkRow> run_campaign_rows(const Input& i, co
   campaign::CampaignMeta meta = campaign::campaign_meta(c, i.file, i.name, ro.runs, ro.shard);
   meta.file_path = fs::canonical(i.file).string();
   meta.file_sha256 = campaign::file_sha256(i.file);
+  meta.overrides = o.overrides;
   std::cerr << fmt::format("biped compare: {}: {} samples x {} controllers (seed {}, {} threads)\n",
                            io::display_path(i.file), ro.runs, c.controllers.size(), c.seed, ro.threads);
   const auto session = campaign::run_campaign_into_dir(c, meta, ro, sub, 0);
@@ -160,6 +162,7 @@ int run_compare(const CompareOpts& o) {
   j.erase("build");
   j["walking_rows"] = walk_benchmark_json(walks);
   j["campaign_rows"] = campaign::campaign_benchmark_json(campaigns);
+  if (!o.overrides.empty()) j["overrides"] = o.overrides;  // --set, applied to every file
   j["build"] = io::build_info();
   io::write_file_atomic(dir / "benchmark.json", io::json_text(j) + "\n");
   std::cout << md << "\nwrote " << io::display_path(dir / "benchmark.md") << ", "
@@ -201,6 +204,8 @@ Command register_compare(CLI::App& root) {
   app->add_option("--runs", o->runs, "samples of every campaign (default: each file's campaign.runs)");
   app->add_option("--seed", o->seed, "seed of every campaign (default: each file's campaign.seed)");
   app->add_option("--threads", o->threads, "worker threads of the campaigns (default: all hardware threads)");
+  app->add_option("--set", o->overrides,
+                  "override path=value in every file, as for `biped run` (repeatable; recorded in benchmark.json)");
   app->add_flag("!--no-plots", o->plots, "skip the figures");
   return {app, [o]() { return run_compare(*o); }};
 }

@@ -1,4 +1,4 @@
-// `biped mc FILE [--runs N] [--threads K] [--seed S] [--out DIR] [--shard i/N] [--sample K]`
+// `biped mc FILE [--runs N] [--threads K] [--seed S] [--out DIR] [--shard i/N] [--sample K] [--set p=v]...`
 // and `biped mc --resume DIR`: a Monte Carlo campaign (docs/MONTE_CARLO.md).
 // Every distribution is checked, sample 0 loaded and the output folder prepared
 // before anything runs (exit 2 / 3 with the path). Rows are streamed into
@@ -43,6 +43,7 @@ struct McOpts {
   std::string resume;
   bool plots = true;
   bool fail_on_failed_sample = false;  // exit 1 when some sample's run did not complete (scripts that want it)
+  std::vector<std::string> overrides;  // --set path=value, applied to the file before the campaign is parsed
 };
 
 void progress_line(std::uint64_t done, std::uint64_t total, double t, bool tty, int& last_decile, std::uint64_t skip) {
@@ -184,7 +185,7 @@ int run_session(const campaign::Campaign& c, campaign::CampaignMeta meta, campai
 int run_mc(const McOpts& o) {
   if (o.file.empty()) throw std::invalid_argument("mc: a campaign FILE is required (or --resume DIR)");
   const std::string sha = campaign::file_sha256(o.file);
-  campaign::Campaign c = campaign::load_campaign_file(o.file);  // CampaignError: exit 2
+  campaign::Campaign c = campaign::load_campaign_file(o.file, o.overrides);  // CampaignError, ScenarioError: exit 2
   if (!o.seed.empty()) c.seed = parse_count("--seed", o.seed, 0, UINT64_MAX);
   const std::uint64_t runs = o.runs.empty() ? c.runs : parse_count("--runs", o.runs, 1, campaign::kMaxRuns);
   if (!o.sample.empty())
@@ -211,6 +212,7 @@ int run_mc(const McOpts& o) {
   campaign::CampaignMeta meta = campaign::campaign_meta(c, o.file, name, runs, ro.shard);
   meta.file_path = fs::canonical(o.file).string();
   meta.file_sha256 = sha;
+  meta.overrides = o.overrides;
   nlohmann::ordered_json resume;
   resume["format"] = "biped mc resume 1";
   resume["file"] = meta.file;
@@ -220,6 +222,7 @@ int run_mc(const McOpts& o) {
   resume["runs"] = runs;
   resume["seed"] = c.seed;
   resume["shard"] = meta.shard;
+  if (!o.overrides.empty()) resume["overrides"] = o.overrides;  // a resume applies them again
   io::write_file_atomic(dir / campaign::kResumeFile, io::json_text(resume) + "\n");
   return run_session(c, meta, ro, dir, 0, o.plots, o.fail_on_failed_sample);
 }
@@ -228,8 +231,11 @@ int run_mc(const McOpts& o) {
 // from DIR/resume.json; the rows done are those of samples.partial.csv (a hard
 // stop; a cut last line is dropped) or of samples.csv (a graceful stop).
 int resume_mc(const McOpts& o) {
-  for (const auto& [opt, v] :
-       {std::pair{"--runs", o.runs}, {"--seed", o.seed}, {"--sample", o.sample}, {"--out", o.out}})
+  for (const auto& [opt, v] : {std::pair{"--runs", o.runs},
+                               {"--seed", o.seed},
+                               {"--sample", o.sample},
+                               {"--out", o.out},
+                               {"--set", o.overrides.empty() ? std::string() : o.overrides.front()}})
     if (!v.empty())
       throw std::invalid_argument(fmt::format("--resume: {} cannot be given: the campaign's settings come from {}", opt,
                                               io::display_path(fs::path(o.resume) / campaign::kResumeFile)));
@@ -251,7 +257,16 @@ int resume_mc(const McOpts& o) {
         "{}: changed since the campaign in {} started (sha256 {} then, {} now): restore it, or start a new campaign in "
         "another folder",
         io::display_path(path), io::display_path(dir), want_sha, sha));
-  campaign::Campaign c = campaign::load_campaign_file(path);
+  std::vector<std::string> overrides;
+  if (rec.contains("overrides")) {
+    const auto& a = rec["overrides"];
+    if (!a.is_array()) throw std::invalid_argument(rfile + ": overrides: must be a list of path=value strings");
+    for (const auto& s : a) {
+      if (!s.is_string()) throw std::invalid_argument(rfile + ": overrides: must be a list of path=value strings");
+      overrides.push_back(s.get<std::string>());
+    }
+  }
+  campaign::Campaign c = campaign::load_campaign_file(path, overrides);
   c.seed = campaign::json_u64(rec, "seed", rfile);
   campaign::RunOptions ro;
   ro.runs = campaign::json_u64(rec, "runs", rfile);
@@ -263,6 +278,7 @@ int resume_mc(const McOpts& o) {
                                                         campaign::json_string(rec, "name", rfile), ro.runs, ro.shard);
   meta.file_path = fs::canonical(path).string();
   meta.file_sha256 = sha;
+  meta.overrides = overrides;
 
   const fs::path partial = dir / campaign::kPartialSamplesFile, samples = dir / campaign::kSamplesFile;
   for (const fs::path& f : {partial, samples}) {  // a device or pipe under their names is no campaign's rows
@@ -324,6 +340,9 @@ Command register_mc(CLI::App& root) {
   app->add_option("--sample", o->sample, "rerun only sample K as a normal run (CSVs + summary.json)");
   app->add_option("--resume", o->resume, "continue the interrupted campaign in DIR (its file, seed, runs and shard)");
   app->add_flag("!--no-plots", o->plots, "skip the figures");
+  app->add_option("--set", o->overrides,
+                  "override path=value in the campaign file, as for `biped run` (repeatable; recorded in "
+                  "summary.json and resume.json, compared by mc-merge)");
   app->add_flag("--fail-on-failed-sample", o->fail_on_failed_sample,
                 "exit 1 when some sample's run did not complete (default: 0 once the campaign ran to its end)");
   return {app, [o]() { return o->resume.empty() ? run_mc(*o) : resume_mc(*o); }};

@@ -70,6 +70,7 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
     meta.value_paths = s.value_paths;
     meta.value_distributions = s.value_distributions;
     meta.sweep = {s.sweep_key, s.sweep_values, s.sweep_grid_key, s.sweep_grid_values};
+    meta.overrides = s.overrides;
   } else {
     auto differ = [&](const char* what, const std::string& a, const std::string& b) {
       if (a != b)
@@ -81,6 +82,8 @@ campaign::Shard check_summary(const std::string& dir, campaign::CampaignMeta& me
     differ("campaign.runs", std::to_string(runs), std::to_string(meta.runs));
     differ("sweep.values", fmt::format("{}", fmt::join(s.sweep_values, ",")),
            fmt::format("{}", fmt::join(meta.sweep.values, ",")));
+    differ("campaign.overrides (--set)", fmt::format("[{}]", fmt::join(s.overrides, ", ")),
+           fmt::format("[{}]", fmt::join(meta.overrides, ", ")));
     differ("sweep.grid.values", fmt::format("{}", fmt::join(s.sweep_grid_values, ",")),
            fmt::format("{}", fmt::join(meta.sweep.grid_values, ",")));
   }

@@ -40,6 +40,18 @@ ShardSummary shard_summary_from_json(const std::string& text, const std::string&
       s.value_distributions.push_back(text_of("distribution"));
     }
   }
+  if (j.contains("campaign") && j["campaign"].is_object() && j["campaign"].contains("overrides")) {
+    const auto& a = j["campaign"]["overrides"];
+    if (!a.is_array())
+      throw std::invalid_argument(fmt::format("{}: campaign.overrides: must be a list of strings, got {}", source,
+                                              io::json_text(a, -1).substr(0, 60)));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!a[i].is_string())
+        throw std::invalid_argument(fmt::format("{}: campaign.overrides[{}]: must be a string, got {}", source, i,
+                                                io::json_text(a[i], -1).substr(0, 60)));
+      s.overrides.push_back(a[i].get<std::string>());
+    }
+  }
   if (j.contains("sweep")) {
     s.sweep_key = json_string(j, "sweep.key", source);
     const auto& v = j["sweep"].contains("values") ? j["sweep"]["values"] : nlohmann::ordered_json();

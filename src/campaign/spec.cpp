@@ -230,8 +230,25 @@ Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source) {
   return c;
 }
 
-Campaign load_campaign_file(const std::filesystem::path& path) {
+Campaign load_campaign_file(const std::filesystem::path& path) { return load_campaign_file(path, {}); }
+
+Campaign load_campaign_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   YAML::Node root = io::load_yaml_file(path);
+  if (!overrides.empty()) {
+    io::yaml::Problems p;
+    const bool walking = is_walking_scenario(root);
+    for (const auto& o : overrides) {
+      try {
+        if (walking)
+          apply_walk_override(root, o);
+        else
+          io::apply_override(root, o);
+      } catch (const io::ScenarioError& e) {
+        for (const auto& line : e.problems()) p.add_line(line);
+      }
+    }
+    p.throw_if_any(io::display_path(path));
+  }
   if (root.IsMap() && root["tune"])
     throw std::invalid_argument(
         fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}` (docs/TUNING.md)",

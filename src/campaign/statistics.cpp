@@ -267,6 +267,7 @@ nlohmann::ordered_json campaign_summary_json(const CampaignMeta& meta, std::size
     d.push_back({{"path", meta.value_paths[i]},
                  {"distribution", i < meta.value_distributions.size() ? meta.value_distributions[i] : ""}});
   c["distributions"] = d;
+  if (!meta.overrides.empty()) c["overrides"] = meta.overrides;  // only when given: summaries without are unchanged
   j["campaign"] = c;
   j["build"] = io::build_info();
   j["statistics"] = statistics;

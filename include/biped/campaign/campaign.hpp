@@ -69,6 +69,10 @@ struct Campaign {
 // Throws CampaignError listing every problem with its path.
 Campaign campaign_from_yaml(const YAML::Node& root, const std::string& source = "<yaml>");
 Campaign load_campaign_file(const std::filesystem::path& path);
+// With `--set path=value` overrides applied to the file's tree first (as `biped run`
+// applies them; a distribution's key set to a number is no longer drawn). Throws
+// io::ScenarioError listing every bad override.
+Campaign load_campaign_file(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 
 // The scenario of sample `index` (and the values drawn, by path). Throws
 // std::invalid_argument (io::ScenarioError) when the drawn values make it invalid.
@@ -327,7 +331,8 @@ struct CampaignMeta {
   std::string engine = "one_robot";
   double wall_time_s = 0.0;                                   // over every session of a resumed campaign
   std::vector<std::string> value_paths, value_distributions;  // path and describe(), in order
-  Sweep sweep;  // summary.json's `sweep` (sweep_statistics_csv) when active
+  Sweep sweep;                         // summary.json's `sweep` (sweep_statistics_csv) when active
+  std::vector<std::string> overrides;  // --set path=value applied to the file (summary.json's campaign.overrides)
 };
 // {"campaign": {...meta, runs_per_s ...}, "build": io::build_info(), "statistics": statistics}
 nlohmann::ordered_json campaign_summary_json(const CampaignMeta& meta, std::size_t controller_count,

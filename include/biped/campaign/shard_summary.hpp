@@ -20,6 +20,7 @@ struct ShardSummary {
   std::vector<double> sweep_values;
   std::string sweep_grid_key;  // sweep.grid.key and .values when the sweep was a grid
   std::vector<double> sweep_grid_values;
+  std::vector<std::string> overrides;  // campaign.overrides (--set) when given
 };
 
 // Throws std::invalid_argument: "SOURCE: campaign.runs: must be an unsigned integer, got \"x\"".
