@@ -21,7 +21,7 @@ packages=(
   clang-format         # scripts/format_check.sh (CI) against .clang-format
   # The Python package (python/, docs/PYTHON.md) and its tests and examples
   pybind11-dev python3-dev python3-numpy python3-venv python3-pip python3-setuptools python3-wheel
-  python3-pytest python3-pandas python3-distributed python3-matplotlib
+  python3-pytest python3-pandas python3-distributed python3-matplotlib python3-scipy
   chromium             # biped view's browser test (headless, driven over --remote-debugging-pipe; no npm package)
 )
 missing=()
