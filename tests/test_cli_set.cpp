@@ -1,5 +1,6 @@
-// `--set path=value` on the commands that read a campaign or several files
-// (`biped mc`, `biped compare`), as `biped run` has it: a campaign with --set is
+// `--set path=value` on the commands that read a campaign, a tune or design file or
+// several files (`biped mc`, `biped tune`, `biped design`, `biped compare`), as
+// `biped run` has it: a campaign with --set is
 // the campaign of the edited file, row for row; the overrides are recorded
 // (summary.json, resume.json, benchmark.json), a resume applies them again and
 // refuses new ones, mc-merge refuses shards of different overrides, and a bad
@@ -8,6 +9,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "cli_support.hpp"
 
@@ -114,6 +116,52 @@ TEST(CliSet, CompareAppliesItToEveryFileAndABadOneIsNamed) {
     EXPECT_NE(bad.err.find("sim.nope"), std::string::npos) << cmd << "\n" << bad.err;
     EXPECT_FALSE(fs::exists(d / "bad")) << cmd;
   }
+  fs::remove_all(d);
+}
+
+// A shipped file with one key changed, written beside the test.
+fs::path edited_copy(const fs::path& d, const char* shipped, const char* section, const char* key, double value) {
+  YAML::Node n = YAML::LoadFile(std::string(BIPED_SOURCE_DIR) + "/scenarios/" + shipped);
+  n[section][key] = value;
+  YAML::Emitter e;
+  e << n;
+  const fs::path f = d / (std::string("edited_") + shipped);
+  write_text(f, std::string(e.c_str()) + "\n");
+  return f;
+}
+
+TEST(CliSet, ATuningWithSetIsTheEditedFilesAndItsResumeKeepsIt) {
+  const fs::path d = fresh_test_dir("cli-set");
+  const std::string shipped = std::string(BIPED_SOURCE_DIR) + "/scenarios/tune_smc.yaml";
+  const fs::path edited = edited_copy(d, "tune_smc.yaml", "sim", "dt_s", 0.0005);
+  const auto r = run_cli(
+      {"tune", shipped, "--budget", "32", "--threads", "1", "--set", "sim.dt_s=0.0005", "--out", (d / "s").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run_cli({"tune", edited.string(), "--budget", "32", "--threads", "1", "--out", (d / "e").string()}).code,
+            0);
+  EXPECT_EQ(slurp(d / "s" / "history.csv"), slurp(d / "e" / "history.csv"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "s" / "summary.json"))["tune"]["overrides"],
+            nlohmann::json::array({"sim.dt_s=0.0005"}));
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "s" / "resume.json"))["sets"], nlohmann::json::array({"sim.dt_s=0.0005"}));
+  const auto bad = run_cli({"tune", "--resume", (d / "s").string(), "--set", "sim.dt_s=0.001"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--set cannot be given"), std::string::npos) << bad.err;
+  fs::remove_all(d);
+}
+
+TEST(CliSet, ADesignWithSetIsTheEditedFilesDesign) {
+  const fs::path d = fresh_test_dir("cli-set");
+  const std::string shipped = std::string(BIPED_SOURCE_DIR) + "/scenarios/design_paper.yaml";
+  const fs::path edited = edited_copy(d, "design_paper.yaml", "design", "step_length_m", 0.32);
+  ASSERT_EQ(run_cli({"design", shipped, "--set", "design.step_length_m=0.32", "--out", (d / "s").string()}).code, 0);
+  ASSERT_EQ(run_cli({"design", edited.string(), "--out", (d / "e").string()}).code, 0);
+  const auto a = nlohmann::json::parse(slurp(d / "s" / "summary.json"));
+  const auto b = nlohmann::json::parse(slurp(d / "e" / "summary.json"));
+  EXPECT_EQ(a["orbit"], b["orbit"]);
+  EXPECT_DOUBLE_EQ(a["orbit"]["step_length_m"].get<double>(), 0.32);
+  const auto bad = run_cli({"design", shipped, "--set", "design.nope=1", "--out", (d / "bad").string()});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("design.nope: unknown key"), std::string::npos) << bad.err;
   fs::remove_all(d);
 }
 

@@ -94,8 +94,8 @@ int design_sweep(const DesignScenario& sc, const std::string& file, const fs::pa
   return s.all_converged() && figure_ok ? kExitOk : kExitRunFailed;
 }
 
-int design_file(const std::string& file, const std::string& out_arg, bool cold) {
-  const DesignScenario sc = load_design_scenario(file);
+int design_file(const std::string& file, const std::string& out_arg, bool cold, const std::vector<std::string>& sets) {
+  const DesignScenario sc = load_design_scenario(file, sets);
   const fs::path dir = out_arg.empty() ? fs::path("out") / sc.name : fs::path(out_arg);
   if (cold && !sc.sweep.active())
     throw std::invalid_argument("--cold: applies to a design file with a sweep: section (none in " +
@@ -118,6 +118,7 @@ Command register_design(CLI::App& root) {
   auto file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto cold = std::make_shared<bool>(false);
+  auto sets = std::make_shared<std::vector<std::string>>();
   app->add_option("file", *file, "design YAML (a `design:` section)")->required();
   app->add_option("--out", *out,
                   "write gait.yaml, walk.yaml, summary.json here (default out/<name>); a sweep: one folder per "
@@ -125,7 +126,10 @@ Command register_design(CLI::App& root) {
   app->add_flag("--cold", *cold,
                 "a sweep: start every value from the fitted start gait instead of the previous value's solution "
                 "(the warm start's baseline)");
-  return {app, [=]() { return design_file(*file, *out, *cold); }};
+  app->add_option("--set", *sets,
+                  "override path=value in the design file, as for `biped run` (repeatable; e.g. "
+                  "design.step_length_m=0.35)");
+  return {app, [=]() { return design_file(*file, *out, *cold, *sets); }};
 }
 
 }  // namespace biped::cli

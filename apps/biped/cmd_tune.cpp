@@ -183,6 +183,7 @@ void write_resume(const fs::path& dir, const std::string& file, const std::strin
   j["seed"] = seed;
   j["algorithm"] = ov.algorithm;
   j["objectives"] = ov.objectives;
+  if (!ov.sets.empty()) j["sets"] = ov.sets;  // --set: a resume applies them again
   io::write_file_atomic(dir / tune::kResumeFile, io::json_text(j) + "\n");
 }
 
@@ -241,13 +242,21 @@ int resume_tune(const TuneOpts& o) {
     throw std::invalid_argument(fmt::format("{}: changed since the tuning in {} started (sha256 {} then, {} now)",
                                             io::display_path(run.file), io::display_path(dir), want, sha));
   if (!o.overrides.empty())
-    throw std::invalid_argument("--resume: --algorithm and --objective cannot be given: they come from " + rfile);
+    throw std::invalid_argument("--resume: --algorithm, --objective and --set cannot be given: they come from " +
+                                rfile);
   run.overrides.algorithm = campaign::json_string(rec, "algorithm", rfile);
   if (!rec.contains("objectives") || !rec["objectives"].is_array())
     throw std::invalid_argument(rfile + ": objectives: missing or not a list");
   for (const auto& obj : rec["objectives"]) {
     if (!obj.is_string()) throw std::invalid_argument(rfile + ": objectives: not a list of strings");
     run.overrides.objectives.push_back(obj.get<std::string>());
+  }
+  if (rec.contains("sets")) {
+    if (!rec["sets"].is_array()) throw std::invalid_argument(rfile + ": sets: not a list of path=value strings");
+    for (const auto& s : rec["sets"]) {
+      if (!s.is_string()) throw std::invalid_argument(rfile + ": sets: not a list of path=value strings");
+      run.overrides.sets.push_back(s.get<std::string>());
+    }
   }
   tune::TuneProblem p = tune::load_tune_file(run.file, run.overrides);
   const std::string file =
@@ -287,6 +296,9 @@ Command register_tune(CLI::App& root) {
   app->add_option("--seed", o->seed,
                   "the optimiser's seed, 0..2^64-1 (default tune.seed; the robots keep campaign.seed)");
   app->add_option("--threads", o->threads, "worker threads per evaluation, 1..256 (default: hardware threads)");
+  app->add_option("--set", o->overrides.sets,
+                  "override path=value in the file, as for `biped mc --set` (repeatable; recorded in summary.json "
+                  "and resume.json)");
   app->add_option("--algorithm", o->overrides.algorithm, "replaces tune.algorithm: pso, cmaes, sade or nsga2");
   app->add_option("--objective", o->overrides.objectives,
                   "replaces tune.objectives (repeatable, in order), e.g. --objective 'p95(max_abs_error)' "

@@ -234,21 +234,7 @@ Campaign load_campaign_file(const std::filesystem::path& path) { return load_cam
 
 Campaign load_campaign_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   YAML::Node root = io::load_yaml_file(path);
-  if (!overrides.empty()) {
-    io::yaml::Problems p;
-    const bool walking = is_walking_scenario(root);
-    for (const auto& o : overrides) {
-      try {
-        if (walking)
-          apply_walk_override(root, o);
-        else
-          io::apply_override(root, o);
-      } catch (const io::ScenarioError& e) {
-        for (const auto& line : e.problems()) p.add_line(line);
-      }
-    }
-    p.throw_if_any(io::display_path(path));
-  }
+  apply_overrides(root, overrides, io::display_path(path));
   if (root.IsMap() && root["tune"])
     throw std::invalid_argument(
         fmt::format("{}: a tune file (it has tune:): tune it with `biped tune {}` (docs/TUNING.md)",

@@ -1,5 +1,7 @@
 #include "biped/design/design_scenario.hpp"
 
+#include "biped/scenario/scenario_yaml.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -166,8 +168,25 @@ DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::stri
   return sc;
 }
 
-DesignScenario load_design_scenario(const std::filesystem::path& path) {
-  return design_scenario_from_yaml(io::load_yaml_file(path), io::display_path(path));
+DesignScenario load_design_scenario(const std::filesystem::path& path) { return load_design_scenario(path, {}); }
+
+DesignScenario load_design_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  const std::string source = io::display_path(path);
+  YAML::Node root = io::load_yaml_file(path);
+  if (!overrides.empty()) {
+    // The paths against a design file's defaults (its keys, the model's shorthand), as `biped run --set` does.
+    const YAML::Node defaults = YAML::Load(design_scenario_to_yaml_text(DesignScenario{}));
+    yaml::Problems p;
+    for (const auto& o : overrides) {
+      try {
+        io::apply_override(root, o, defaults);
+      } catch (const io::ScenarioError& e) {
+        for (const auto& line : e.problems()) p.add_line(line);
+      }
+    }
+    p.throw_if_any(source);
+  }
+  return design_scenario_from_yaml(root, source);
 }
 
 std::string design_scenario_to_yaml_text(const DesignScenario& sc) {

@@ -139,6 +139,23 @@ void apply_walk_override(YAML::Node& root, const std::string& assignment) {
   io::apply_override(root, assignment, def);
 }
 
+void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& source) {
+  if (overrides.empty()) return;
+  Problems p;
+  const bool walking = is_walking_scenario(root);
+  for (const auto& o : overrides) {
+    try {
+      if (walking)
+        apply_walk_override(root, o);
+      else
+        io::apply_override(root, o);
+    } catch (const io::ScenarioError& e) {
+      for (const auto& line : e.problems()) p.add_line(line);
+    }
+  }
+  p.throw_if_any(source);
+}
+
 WalkScenario load_walk_scenario(const std::filesystem::path& path) { return load_walk_scenario(path, {}); }
 
 WalkScenario load_walk_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {

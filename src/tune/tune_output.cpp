@@ -180,6 +180,7 @@ nlohmann::ordered_json summary_json(const TuneProblem& p, const TuneResult& r, c
   t["file_sha256"] = m.file_sha256;
   t["controller"] = s.controller;
   t["algorithm"] = to_string(s.algorithm);
+  if (!p.overrides.empty()) t["overrides"] = p.overrides;  // --set (only when given)
   t["seed"] = r.seed;
   t["budget"] = r.budget;
   t["population"] = r.population;

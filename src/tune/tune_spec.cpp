@@ -10,6 +10,7 @@
 #include "biped/scenario/scenario_yaml.hpp"
 #include "biped/scenario/describe.hpp"
 #include "biped/scenario/set.hpp"
+#include "biped/scenario/walk_scenario.hpp"
 
 namespace biped::tune {
 
@@ -453,6 +454,7 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
 TuneProblem load_tune_file(const std::filesystem::path& path, const TuneOverrides& o) {
   YAML::Node root = io::load_yaml_file(path);
   if (root.IsMap() && !root["name"]) root["name"] = io::name_from_file(path);
+  apply_overrides(root, o.sets, io::display_path(path));
   if (is_tune_file(root) && root["tune"].IsMap()) {
     if (!o.algorithm.empty()) root["tune"]["algorithm"] = o.algorithm;
     if (!o.objectives.empty()) {
@@ -461,7 +463,9 @@ TuneProblem load_tune_file(const std::filesystem::path& path, const TuneOverride
       root["tune"]["objectives"] = list;
     }
   }
-  return tune_problem_from_yaml(root, io::display_path(path));
+  TuneProblem p = tune_problem_from_yaml(root, io::display_path(path));
+  p.overrides = o.sets;
+  return p;
 }
 
 }  // namespace biped::tune

@@ -47,6 +47,8 @@ bool is_design_scenario(const YAML::Node& root);
 // Throws io::ScenarioError (a std::invalid_argument) listing every problem.
 DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::string& source = "<yaml>");
 DesignScenario load_design_scenario(const std::filesystem::path& path);
+// With `--set path=value` overrides applied to the file first (as `biped run --set`).
+DesignScenario load_design_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 // Everything that was used, defaults included.
 std::string design_scenario_to_yaml_text(const DesignScenario& sc);
 // The key tables of a design file (`biped schema --section design`, docs/DESIGN.md): its top

@@ -74,6 +74,12 @@ std::string walk_scenario_to_yaml_text(const WalkScenario& sc);
 void describe(schema::Visitor& v, WalkScenario& sc);
 
 // The built objects of a scenario (owns what WalkSetup points to).
+// `--set path=value` overrides on a file's tree before it is parsed, whatever the file
+// is (single step or walking, with campaign:, tune: or distributions): walking files
+// as apply_walk_override, the others as io::apply_override. Throws io::ScenarioError
+// (source) listing every bad override.
+void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& source);
+
 struct WalkRig {
   Model nominal;
   TruePlant plant;

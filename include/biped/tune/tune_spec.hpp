@@ -83,8 +83,9 @@ std::string budget_problem(const TuneSpec& s, std::uint64_t budget, const std::s
 struct TuneProblem {
   std::string source;  // the file, for messages
   TuneSpec spec;
-  YAML::Node tree;              // the file without tune:, only the tuned controller under controllers:
-  campaign::Campaign campaign;  // that tree as a campaign (sample k = robot k)
+  YAML::Node tree;                     // the file without tune:, only the tuned controller under controllers:
+  campaign::Campaign campaign;         // that tree as a campaign (sample k = robot k)
+  std::vector<std::string> overrides;  // --set applied to the file (summary.json's tune.overrides)
 };
 
 // Reads a tune file. Throws io::ScenarioError listing every problem with its
@@ -95,7 +96,8 @@ TuneProblem tune_problem_from_yaml(const YAML::Node& root, const std::string& so
 struct TuneOverrides {
   std::string algorithm;
   std::vector<std::string> objectives;
-  bool empty() const { return algorithm.empty() && objectives.empty(); }
+  std::vector<std::string> sets;  // --set path=value on the file (campaign keys as for biped mc --set)
+  bool empty() const { return algorithm.empty() && objectives.empty() && sets.empty(); }
 };
 TuneProblem load_tune_file(const std::filesystem::path& path, const TuneOverrides& o = {});
 // The file has a `tune:` section (biped run points such a file to biped tune).
