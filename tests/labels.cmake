@@ -7,14 +7,14 @@ set(BIPED_TESTS_UNIT
   WaveletBank.* Wnn.* Ctc.* Smc.* HybridSmc.* Controllers.* CtcIntegral.* AdaptiveSmc.* SuperTwisting.*
   Metrics.* Gait.* BezierGait.* ReferenceTable.* Sensing.* Actuation.* Schema.* SchemaSet.* ScenarioYaml.*
   LoaderMessages.* LoaderFuzz.* DesignKernels.* Layering.* DocsLinks.* Smoke.* ControllerRegistry.*
-  TuneSpec.* TuneOutput.* PlainTwin.* Determinism.*)
+  TuneSpec.* TuneOutput.* PlainTwin.* Determinism.* DesignStarts.*)
 
 set(BIPED_TESTS_CLI
   Cli.* CliAnimate.* CliCompare.* CliDesign.* CliReproduce.* CliRun.* CliRunWalk.* CliView.* CampaignCli.*
   FairTuningScript.* Figures.* FiguresCli.* FiguresFromReproduce.* Firsts/FolderOwners.* FolderOwnersResume.*
   GnuplotEscaping.* RunProcess.* Names/HostilePath.* LoaderDocs.* LoaderDocsYaml.* LoaderLimits.*
   OutputFailure.* OutputOwnership.* PaperFigures.* PaperFiguresFromReproduce.* SchemaDoc.* SensingCli.*
-  TuneCli.* TuneHostile.* VectorPath.* EnvironmentCli.* SweepGrid.* CliSet.*)
+  TuneCli.* TuneHostile.* VectorPath.* EnvironmentCli.* SweepGrid.* CliSet.* CliDesignStarts.*)
 
 set(BIPED_TESTS_SLOW_ENGINE
   Walking.ShippedNominalHybridSmcWalks50StepsOntoAStableLimitCycle

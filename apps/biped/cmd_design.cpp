@@ -6,6 +6,8 @@
 // violated constraint and where on the step are named; the files are still
 // written), 2 for a bad file or folder.
 #include <fmt/format.h>
+
+#include <optional>
 #include <iostream>
 
 #include "biped/design/design_scenario.hpp"
@@ -40,12 +42,13 @@ void print_design(const std::string& name, const DesignResult& r) {
 }
 
 // gait.yaml, walk.yaml and summary.json of one design in `dir` (already started).
-void write_design(const fs::path& dir, const std::string& file, const DesignScenario& sc, const DesignResult& r) {
+void write_design(const fs::path& dir, const std::string& file, const DesignScenario& sc, const DesignResult& r,
+                  const MultistartDesign* starts = nullptr) {
   io::write_file_atomic(dir / "gait.yaml", gait_yaml_text(r.gait));
   io::write_file_atomic(dir / "walk.yaml", "# Written by biped design from " + io::display_path(file) +
                                                ": run it with `biped run " + io::display_path(dir / "walk.yaml") +
                                                "`.\n" + walk_scenario_to_yaml_text(designed_walk(sc, r)));
-  io::write_file_atomic(dir / "summary.json", design_summary_json(sc, r));
+  io::write_file_atomic(dir / "summary.json", design_summary_json(sc, r, starts));
 }
 
 // A sweep: DIR/<key>_<value>/ per value (gait.yaml, walk.yaml, summary.json), then DIR/sweep.csv,
@@ -102,10 +105,29 @@ int design_file(const std::string& file, const std::string& out_arg, bool cold, 
                                 io::display_path(file) + ")");
   io::claim_output_dir(dir, io::FolderKind::Design, "biped design");
   if (sc.sweep.active()) return design_sweep(sc, file, dir, cold);
-  const DesignResult r = design_gait(sc.spec);
+  std::optional<MultistartDesign> ms;
+  if (sc.starts.active()) {
+    std::cout << fmt::format("{}: {} starts (design.start and {} drawn, seed {})\n", sc.name, sc.starts.count + 1,
+                             sc.starts.count, sc.starts.seed);
+    ms = design_multistart(sc.spec, sc.starts, [](int k, const StartOutcome& o) {
+      if (!o.solved) {
+        std::cout << fmt::format("  start {:>3}: torso {:+.4f} rad, hip {:.4f} m: refused ({})\n", k,
+                                 o.start.torso_angle_rad, o.start.hip_height_m, o.problem);
+        return;
+      }
+      const DesignResult& r = o.result;
+      std::cout << fmt::format(
+          "  start {:>3}: torso {:+.4f} rad, hip {:.4f} m: {} {:>4} iterations {:>7.3f} s  cost "
+          "{:.6g}  slope {:.4f}\n",
+          k, o.start.torso_angle_rad, o.start.hip_height_m, r.converged ? "converged" : "FAILED   ", r.iterations,
+          r.time_s, r.summary.cost, r.summary.zd.slope);
+    });
+    std::cout << fmt::format("  best: start {}\n", ms->best);
+  }
+  const DesignResult r = ms ? ms->best_result() : design_gait(sc.spec);
   print_design(sc.name, r);
   io::start_outputs(dir, {"gait.yaml", "walk.yaml", "summary.json"});
-  write_design(dir, file, sc, r);
+  write_design(dir, file, sc, r, ms ? &*ms : nullptr);
   for (const char* f : {"gait.yaml", "walk.yaml", "summary.json"})
     std::cout << "wrote " << io::display_path(dir / f) << "\n";
   return r.converged ? kExitOk : kExitRunFailed;

@@ -111,6 +111,14 @@ void describe_sweep(schema::Visitor& w, DesignSweep& sw) {
   w.number_list({"values", "", "its values, designed in this order, each from the previous one's solution (1..50)"},
                 sw.values, 50, above(0.0, 10.0));
 }
+void describe_starts(schema::Visitor& w, DesignStarts& st) {
+  w.integer({"count", "", "starts beside design.start, each solved (0: design.start alone)"}, st.count, 0, 100);
+  w.u64({"seed", "", "start k's draws come from (seed, k): the same starts for the same seed"}, st.seed);
+  w.number({"torso_angle_spread_rad", "rad", "start k's torso angle: design.start's +- up to this, uniform"},
+           st.torso_angle_spread_rad, at_least(0.0, 1.0));
+  w.number({"hip_height_spread_m", "m", "start k's hip height: design.start's +- up to this, uniform"},
+           st.hip_height_spread_m, at_least(0.0, 0.5));
+}
 }  // namespace
 
 DesignSpec sweep_spec(const DesignSpec& spec, const DesignSweep& sweep, std::size_t i) {
@@ -136,6 +144,9 @@ void describe(schema::Visitor& v, DesignScenario& sc) {
   v.section({"walk", "", "walk.yaml's walk"}, [&](schema::Visitor& w) { describe_walk(w, sc); });
   v.section({"sweep", "", "one design per value of a design key, warm-started along the list (docs/DESIGN.md)"},
             [&](schema::Visitor& w) { describe_sweep(w, sc.sweep); });
+  // Written out only when asked, so the resolved dump of a one-start design is what it always was.
+  v.section({"starts", "", "several starts of one design, the best kept (docs/DESIGN.md §12)", sc.starts.active()},
+            [&](schema::Visitor& w) { describe_starts(w, sc.starts); });
 }
 
 bool is_design_scenario(const YAML::Node& root) { return root.IsMap() && root["design"]; }
@@ -156,6 +167,8 @@ DesignScenario design_scenario_from_yaml(const YAML::Node& root, const std::stri
       if (s.starts_with("design." + sc.sweep.key + ":"))
         p.add(fmt::format("sweep.values[{}]", i), s.substr(s.find(':') + 2));
   }
+  if (sc.starts.active() && sc.sweep.active())
+    p.add("starts.count", "several starts apply to one design, not a sweep (a sweep warm-starts each value)");
   // The start must be a gait the legs can follow.
   PhaseGaitParams st = sc.spec.start;
   st.step_length_m = sc.spec.step_length_m;
@@ -206,6 +219,8 @@ std::string design_schema_markdown() {
     v.section({"walk", "", "walk.yaml's walk"}, [&](schema::Visitor& w) { describe_walk(w, sc); });
     v.section({"sweep", "", "one design per value of a design key, warm-started along the list (docs/DESIGN.md)"},
               [&](schema::Visitor& w) { describe_sweep(w, sc.sweep); });
+    v.section({"starts", "", "several starts of one design, the best kept (docs/DESIGN.md §12)"},
+              [&](schema::Visitor& w) { describe_starts(w, sc.starts); });
   });
 }
 
@@ -238,7 +253,7 @@ std::string gait_yaml_text(const BezierGaitParams& g) {
   return std::string(e.c_str()) + "\n";
 }
 
-std::string design_summary_json(const DesignScenario& sc, const DesignResult& r) {
+std::string design_summary_json(const DesignScenario& sc, const DesignResult& r, const MultistartDesign* starts) {
   const DesignSummary& s = r.summary;
   const ZeroDynamics& z = s.zd;
   nlohmann::json j;
@@ -281,6 +296,33 @@ std::string design_summary_json(const DesignScenario& sc, const DesignResult& r)
                                   {"exists", z.exists},
                                   {"impact_invariance_position_defect", z.position_defect},
                                   {"impact_invariance_velocity_defect", z.velocity_defect}};
+  if (starts) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t k = 0; k < starts->starts.size(); ++k) {
+      const StartOutcome& o = starts->starts[k];
+      nlohmann::json e = {{"start", k},
+                          {"torso_angle_rad", o.start.torso_angle_rad},
+                          {"hip_height_m", o.start.hip_height_m},
+                          {"solved", o.solved}};
+      if (o.solved) {
+        e["converged"] = o.result.converged;
+        e["status"] = o.result.status;
+        e["cost"] = o.result.summary.cost;
+        e["slope"] = o.result.summary.zd.slope;
+        e["ipopt_iterations"] = o.result.iterations;
+        e["time_s"] = o.result.time_s;
+      } else {
+        e["problem"] = o.problem;
+      }
+      rows.push_back(e);
+    }
+    j["starts"] = {{"count", sc.starts.count},
+                   {"seed", sc.starts.seed},
+                   {"torso_angle_spread_rad", sc.starts.torso_angle_spread_rad},
+                   {"hip_height_spread_m", sc.starts.hip_height_spread_m},
+                   {"best", starts->best},
+                   {"per_start", rows}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -11,6 +11,7 @@
 
 #include "biped/control/registry.hpp"
 #include "biped/design/hzd_design.hpp"
+#include "biped/design/multistart.hpp"
 #include "biped/scenario/walk_scenario.hpp"
 #include "biped/schema/visitor.hpp"
 
@@ -31,6 +32,7 @@ struct DesignScenario {
   std::string description;
   DesignSpec spec;
   DesignSweep sweep;
+  DesignStarts starts;  // several starts (design/multistart.hpp); not with a sweep
   // walk.yaml: these controllers, walk_steps steps, friction walk_mu (default: CTC, SMC,
   // hybrid SMC and super-twisting with the walking scenarios' gains).
   std::vector<ControllerSpec> controllers;
@@ -61,7 +63,9 @@ WalkScenario designed_walk(const DesignScenario& sc, const DesignResult& r);
 // gait.yaml: `gait: {kind: bezier, ...}`.
 std::string gait_yaml_text(const BezierGaitParams& g);
 // summary.json's content.
-std::string design_summary_json(const DesignScenario& sc, const DesignResult& r);
+// With several starts, `starts` (each start's shape, outcome and cost, and the best) too.
+std::string design_summary_json(const DesignScenario& sc, const DesignResult& r,
+                                const MultistartDesign* starts = nullptr);
 // A sweep's folder of value i: "<key>_<value>" (e.g. step_length_m_0.25).
 std::string sweep_folder_name(const DesignSweep& sweep, std::size_t i);
 
