@@ -97,8 +97,8 @@ inline std::string check_campaign(const std::string& text) {
   } catch (const io::ScenarioError&) {  // CampaignError included
     return "";
   }
-  // samples.csv's value columns: the swept key's (a sweep) and each distribution's.
-  const std::size_t columns = c.dists.size() + (c.sweep.active() ? 1 : 0);
+  // samples.csv's value columns: the swept key's (a sweep), its grid's, and each distribution's.
+  const std::size_t columns = c.dists.size() + (c.sweep.active() ? 1 : 0) + (c.sweep.grid() ? 1 : 0);
   if (campaign::value_paths(c).size() != columns) return "value paths differ from the sweep and distributions";
   try {
     std::vector<campaign::SampledValue> values;

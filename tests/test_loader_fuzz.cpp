@@ -58,3 +58,26 @@ TEST(LoaderFuzz, RegressionsReplay) {
   }
   EXPECT_GE(replayed, 5u) << "fuzz/regressions/ lost its cases";
 }
+
+// The shipped scenarios seed the fuzzers' corpora (fuzz/make_corpus.sh), so each must
+// meet every target's contract too: a new campaign feature the fuzz contract does not
+// know (a grid sweep's second value column) fails here, not first in CI's fuzzing.
+TEST(LoaderFuzz, ShippedScenariosMeetEveryTargetsContract) {
+  std::size_t checked = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(BIPED_SOURCE_DIR) / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    const std::string data = slurp(e.path());
+    for (const auto& t : biped::fuzz::kTargets) {
+      SCOPED_TRACE(e.path().filename().string() + " through " + t.name);
+      std::string problem;
+      try {
+        problem = t.check(data);
+      } catch (const std::exception& ex) {
+        problem = std::string("unexpected exception: ") + ex.what();
+      }
+      EXPECT_EQ(problem, "");
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 5u * 40u);
+}
