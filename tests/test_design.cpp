@@ -115,7 +115,7 @@ TEST(Design, PaperGaitConvergesWithItsOrbit) {
 // -2 1/s, and there the paper gait's impact states drift apart by a factor ~1.3 a step from 1e-8).
 WalkResult walk_designed(const Designed& d, int steps, double rate_scale = 1.0, double dt = 1e-3) {
   WalkScenario w = designed_walk(d.sc, d.r);
-  w.walk.dt_s = dt;
+  w.walk.sim.dt_s = dt;
   CtcParams fast;
   fast.kp = Vec4::Constant(2500.0);
   fast.kd = Vec4::Constant(100.0);

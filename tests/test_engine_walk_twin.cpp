@@ -92,7 +92,7 @@ class WalkTwin {
   // One step from s (recording every sample and the touchdown), then the impact:
   // the post-impact state, its duration in `duration`.
   TwinState step(TwinState s, std::vector<TwinRow>& rows, double& duration) {
-    const double h = o_.dt_s;
+    const double h = o_.sim.dt_s;
     blend_ = PostImpactBlend{};
     if (o_.post_impact_blend_tau > 0.0)
       blend_ = PostImpactBlend::start(phase_reference(rig_.nominal, *rig_.phase, s.q, s.dq), s.q, s.dq,

@@ -34,7 +34,7 @@ TEST(Schema, EveryLoaderThrowsScenarioError) {
 // The integrator is a key of both engines' sections (walking: RK4 only so far).
 TEST(Schema, IntegratorIsAKeyOfSimAndWalk) {
   EXPECT_EQ(io::scenario_from_yaml(YAML::Load("{sim: {integrator: rk4}}"), "x").sim.integrator, Integrator::Rk4);
-  EXPECT_EQ(walk_scenario_from_yaml(YAML::Load("{walk: {integrator: rk4}}"), "x").walk.integrator, Integrator::Rk4);
+  EXPECT_EQ(walk_scenario_from_yaml(YAML::Load("{walk: {integrator: rk4}}"), "x").walk.sim.integrator, Integrator::Rk4);
   EXPECT_EQ(scenario_error_of([] { io::scenario_from_yaml(YAML::Load("{sim: {integrator: euler}}"), "x"); }),
             "sim.integrator: must be 'rk4' or 'cvode_bdf', got 'euler'");
   EXPECT_EQ(scenario_error_of([] { walk_scenario_from_yaml(YAML::Load("{walk: {integrator: rk45}}"), "x"); }),

@@ -449,7 +449,7 @@ TEST(DoubleSupportWalk, TorqueLimitsHoldInBothPhases) {
   Vec4 limit = Vec4::Constant(std::numeric_limits<double>::infinity());
   limit[3] = 0.8 * std::min(peak_ss[3], peak_ds[3]);
   WalkScenario lim = sc;
-  lim.walk.torque_limit = limit;
+  lim.walk.sim.torque_limit = limit;
   const WalkRun limited = run_walk(lim);
   ASSERT_EQ(limited.result.status, WalkStatus::Completed) << limited.result.reason;
   int at_limit_ss = 0, at_limit_ds = 0;
@@ -462,7 +462,7 @@ TEST(DoubleSupportWalk, TorqueLimitsHoldInBothPhases) {
   EXPECT_GT(at_limit_ds, 0);
   // Infinite limits: bit for bit the walk without the key.
   WalkScenario inf = sc;
-  inf.walk.torque_limit.setConstant(std::numeric_limits<double>::infinity());
+  inf.walk.sim.torque_limit.setConstant(std::numeric_limits<double>::infinity());
   const WalkRun same = run_walk(inf);
   ASSERT_EQ(same.result.rows.size(), free.result.rows.size());
   for (std::size_t i = 0; i < free.result.rows.size(); ++i)

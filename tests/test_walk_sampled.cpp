@@ -45,7 +45,7 @@ class Recorder final : public Controller {
 WalkScenario sampled_walk(int steps) {
   WalkScenario sc = load_walk_scenario(std::string(BIPED_SOURCE_DIR) + "/scenarios/walk_uncertain_blend.yaml");
   sc.controllers = {sc.controllers.at(0)};
-  sc.walk.mode = SimMode::Sampled;
+  sc.walk.sim.mode = SimMode::Sampled;
   sc.walk.max_steps = steps;
   sc.walk.record = true;
   sc.walk.record_every = 1;
@@ -123,7 +123,7 @@ TEST(WalkSampled, ControlSamplesStayOnOneClockAndTheTorqueIsHeldThroughTheImpact
 // the last step's phase; at the next it reads the post-impact truth in the new labels.
 TEST(WalkSampled, ADelayOfOneSampleDelaysTheControllersTouchdownByOneSample) {
   WalkScenario sc = sampled_walk(3);
-  sc.walk.sensing.delay_s = kDt;
+  sc.walk.sim.sensing.delay_s = kDt;
   const SampledWalk w = walk_recorded(sc);
   ASSERT_EQ(w.result.status, WalkStatus::Completed) << w.result.reason;
   ASSERT_EQ(w.seen.size(), w.sample_rows.size());
@@ -152,7 +152,7 @@ TEST(WalkSampled, ADelayOfOneSampleDelaysTheControllersTouchdownByOneSample) {
 // 2^12 counts per revolution on every coordinate: delta round(q / delta) of the truth at the sample.
 TEST(WalkSampled, AnEncoderOf4096CountsRoundsTheTruthToTheNearestCount) {
   WalkScenario sc = sampled_walk(2);
-  sc.walk.sensing.counts_per_rev = Vec5::Constant(4096);
+  sc.walk.sim.sensing.counts_per_rev = Vec5::Constant(4096);
   const SampledWalk w = walk_recorded(sc);
   ASSERT_EQ(w.result.status, WalkStatus::Completed) << w.result.reason;
   ASSERT_EQ(w.seen.size(), w.sample_rows.size());
@@ -194,10 +194,11 @@ sensing: {q_noise_std_rad: 1e-4, dq_source: difference, dq_cutoff_hz: 100}
   }
   EXPECT_EQ(one, two);
   // Each robot has its own noise: the seeds differ, and a walk differs from the same robot without noise.
-  EXPECT_NE(campaign::sample_walk_scenario(c, 0).walk.noise_seed, campaign::sample_walk_scenario(c, 1).walk.noise_seed);
+  EXPECT_NE(campaign::sample_walk_scenario(c, 0).walk.sim.noise_seed,
+            campaign::sample_walk_scenario(c, 1).walk.sim.noise_seed);
   WalkScenario quiet = campaign::sample_walk_scenario(c, 0);
   const WalkResult noisy = run_walk(quiet).result;
-  quiet.walk.sensing = SensingOptions{};
+  quiet.walk.sim.sensing = SensingOptions{};
   EXPECT_NE(noisy.end_time_s, run_walk(quiet).result.end_time_s);
 }
 

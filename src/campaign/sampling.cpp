@@ -96,9 +96,9 @@ WalkScenario sample_walk_scenario(const Campaign& c, std::uint64_t index, std::v
     env.terrain_seed = numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot),
                                                   c.walk_base.walk.environment.terrain_seed);
   // Its noise streams likewise (sim/sensing.hpp), set only where sensors or motors run.
-  if (sc.walk.sensing.active() || sc.walk.actuation.active())
-    sc.walk.noise_seed =
-        numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot), c.walk_base.walk.noise_seed);
+  if (sc.walk.sim.sensing.active() || sc.walk.sim.actuation.active())
+    sc.walk.sim.noise_seed =
+        numerics::StreamRng::mixed(numerics::StreamRng::mixed(c.seed, robot), c.walk_base.walk.sim.noise_seed);
   const std::string source = fmt::format("{} sample {}", c.source, index);
   if (!problems.empty()) throw io::ScenarioError(source, problems);
   check_walk_scenario(sc, source);

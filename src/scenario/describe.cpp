@@ -327,17 +327,19 @@ void describe(Visitor& v, EnvironmentOptions& e) {
 void describe(Visitor& v, WalkOptions& o) {
   v.integer({"steps", "", "number of steps"}, o.max_steps, 1, kMaxWalkStepCount);
   // Written out only when sampled, so the resolved dump of a continuous walk is what it always was.
-  const bool sampled = o.mode == SimMode::Sampled;
+  const bool sampled = o.sim.mode == SimMode::Sampled;
   enumeration(v,
               {"mode", "",
                "continuous: the controller inside every RK4 stage; sampled: once per dt_s, held, on one clock "
                "across the touchdowns",
                sampled},
-              o.mode, {"continuous", "sampled"});
-  v.integer({"substeps", "", "plant RK4 steps per sample (sampled mode)", sampled}, o.substeps, 1, kMaxSubsteps);
+              o.sim.mode, {"continuous", "sampled"});
+  v.integer({"substeps", "", "plant RK4 steps per sample (sampled mode)", sampled}, o.sim.substeps, 1, kMaxSubsteps);
   v.number({"max_time_s", "s", "the walk ends (status time_limit) at this time"}, o.max_time_s, above(0.0));
-  enumeration(v, {"integrator", "", "the fixed-step scheme of the walk"}, o.integrator, {to_string(Integrator::Rk4)});
-  v.number({"dt_s", "s", "RK4 step (continuous) or sample time (sampled)"}, o.dt_s, at_least(kMinWalkDt, kMaxWalkDt));
+  enumeration(v, {"integrator", "", "the fixed-step scheme of the walk"}, o.sim.integrator,
+              {to_string(Integrator::Rk4)});
+  v.number({"dt_s", "s", "RK4 step (continuous) or sample time (sampled)"}, o.sim.dt_s,
+           at_least(kMinWalkDt, kMaxWalkDt));
   v.number({"mu", "", "friction coefficient of the impacts and of the stance contact"}, o.mu, above(0.0));
   v.number({"min_hip_height_m", "m", "fall below this"}, o.min_hip_height_m, finite());
   v.number({"knee_min_rad", "rad", "q1, q4 below this: knee hyperextended (fall)"}, o.knee_min_rad, finite());
@@ -375,7 +377,7 @@ void describe(Visitor& v, WalkOptions& o) {
   v.numbers({"torque_limit", "N m",
              "actuator limits |u_l|, q1..q4, in single and double support; the applied torque "
              "is saturated"},
-            o.torque_limit.data(), 4, true, torque);
+            o.sim.torque_limit.data(), 4, true, torque);
 }
 
 void describe(Visitor& v, Scenario& sc) {

@@ -28,17 +28,17 @@ constexpr double kMaxWalkRows = 1e6;   // recorded rows (run.csv)
 // `steps` steps, each at most max_step_time_s long, or at max_time_s.
 std::vector<std::string> walk_bound_problems(const WalkOptions& o) {
   std::vector<std::string> out;
-  if (!(o.dt_s >= kMinDt) || !(o.dt_s <= kMaxDt) || !(o.max_time_s > 0) || !(o.max_step_time_s > 0) ||
+  if (!(o.sim.dt_s >= kMinDt) || !(o.sim.dt_s <= kMaxDt) || !(o.max_time_s > 0) || !(o.max_step_time_s > 0) ||
       o.max_steps < 1 || o.record_every < 1)
     return out;  // reported by the range checks
   const double t = std::min(o.max_time_s, o.max_steps * o.max_step_time_s);
-  const int sub = o.mode == SimMode::Sampled ? std::max(o.substeps, 1) : 1;
-  const double steps = t / o.dt_s;
+  const int sub = o.sim.mode == SimMode::Sampled ? std::max(o.sim.substeps, 1) : 1;
+  const double steps = t / o.sim.dt_s;
   if (steps * sub > kMaxWalkSteps)
     out.push_back(
         fmt::format("walk.dt_s: at most {:g} integration steps per walk (min(max_time_s, steps * "
                     "max_step_time_s) / dt_s{}); raise dt_s or lower max_time_s, got dt_s = {} for {} s",
-                    kMaxWalkSteps, sub > 1 ? " * substeps" : "", o.dt_s, t));
+                    kMaxWalkSteps, sub > 1 ? " * substeps" : "", o.sim.dt_s, t));
   else if (steps / o.record_every > kMaxWalkRows)
     out.push_back(
         fmt::format("walk.record_every: at most {:g} recorded rows per walk (min(max_time_s, steps * "
@@ -83,7 +83,7 @@ std::vector<std::string> WalkScenario::problems() const {
          controllers[i].problems(fmt::format("controllers[{}].{}.", i, controllers[i].type().params_key)))
       out.push_back(s);
   if (reference == ReferenceKind::Phase && phase_gait.double_support_fraction > 0.0) {
-    if (walk.mode == SimMode::Sampled)
+    if (walk.sim.mode == SimMode::Sampled)
       out.push_back(
           "walk.mode: sampled needs gait.double_support_fraction = 0 (double support runs the controller "
           "continuously)");
@@ -223,12 +223,12 @@ void describe(schema::Visitor& v, WalkScenario& sc) {
   v.section({"sensing", "",
              "what the controller sees, in the step's coordinates: encoders, noise, velocity estimate, delay "
              "(walk.mode sampled; docs/MODEL.md §7)",
-             sc.walk.sensing.active() || sc.walk.noise_seed != WalkOptions{}.noise_seed},
-            [&](schema::Visitor& s) { schema::describe(s, sc.walk.sensing, sc.walk.noise_seed); });
+             sc.walk.sim.sensing.active() || sc.walk.sim.noise_seed != SimOptions{}.noise_seed},
+            [&](schema::Visitor& s) { schema::describe(s, sc.walk.sim.sensing, sc.walk.sim.noise_seed); });
   v.section({"actuation", "",
              "what the motors deliver: rate limit, bandwidth, joint friction, torque noise (docs/MODEL.md §7)",
-             sc.walk.actuation.active()},
-            [&](schema::Visitor& a) { schema::describe(a, sc.walk.actuation); });
+             sc.walk.sim.actuation.active()},
+            [&](schema::Visitor& a) { schema::describe(a, sc.walk.sim.actuation); });
   // Written out only when set, so the resolved dump of a walk on flat, quiet ground is what it always was.
   v.section({"environment", "", "pushes on the torso, slope, a step, random terrain (docs/MODEL.md §7, Environment)",
              sc.walk.environment.active() || sc.walk.environment.terrain_seed != EnvironmentOptions{}.terrain_seed},

@@ -19,7 +19,8 @@ Vec5 Walker::Impl::ds_torque(double t_ds, const Vec5& q, const Vec5& dq, std::sp
   const ControlContext ctx{t_ds, &q, &dq, &e.ref, &nom};
   s.controller->compute(ctx, x.first(nc), e.control, dx.first(nc));
   e.tau_q = double_support_torque(*s.nominal, q, dq, nom, e.control.U).tau_q;
-  for (int l = 0; l < 4; ++l) e.tau_q[l + 1] = std::clamp(e.tau_q[l + 1], -o.torque_limit[l], o.torque_limit[l]);
+  for (int l = 0; l < 4; ++l)
+    e.tau_q[l + 1] = std::clamp(e.tau_q[l + 1], -o.sim.torque_limit[l], o.sim.torque_limit[l]);
   return torque_to_absolute(e.tau_q - s.plant->disturbance(ds_t0 + t_ds));
 }
 
@@ -216,7 +217,7 @@ bool Walker::Impl::two_foot_touchdown_phase(const Model& mt, double te) {
 // meets its ground; a stuck foot's normal force or friction margin mu F_y - |F_x|
 // reaches zero; a sliding foot's normal force or speed along the ground does.
 void Walker::Impl::run_double_support(double t_start) {
-  const double h = o.dt_s, T = dsref.duration_s();
+  const double h = o.sim.dt_s, T = dsref.duration_s();
   const bool exact = o.double_support_pull_tol_Ns == 0.0, pushes = !o.environment.pushes.empty();
   double t = t_start;
   bool force_zero = false;

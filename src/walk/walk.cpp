@@ -25,20 +25,20 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   auto pos = [&](const char* n, double v) {
     if (!std::isfinite(v) || !(v > 0.0)) out.push_back(fmt::format("{}{}: must be > 0, got {}", prefix, n, v));
   };
-  pos("dt_s", dt_s);
+  pos("dt_s", sim.dt_s);
   pos("max_time_s", max_time_s);
   pos("mu", mu);
   pos("max_step_time_s", max_step_time_s);
   pos("event_tol_s", event_tol_s);
   if (max_steps < 1) out.push_back(fmt::format("{}steps: must be >= 1, got {}", prefix, max_steps));
   // The walker's touchdown search takes partial fixed steps: the adaptive integrator is single support's for now.
-  if (integrator != Integrator::Rk4)
+  if (sim.integrator != Integrator::Rk4)
     out.push_back(fmt::format("{}integrator: walking integrates with rk4 (cvode_bdf is for single support), got {}",
-                              prefix, to_string(integrator)));
-  if (substeps < 1) out.push_back(fmt::format("{}substeps: must be >= 1, got {}", prefix, substeps));
-  if (mode != SimMode::Sampled && substeps != 1)
+                              prefix, to_string(sim.integrator)));
+  if (sim.substeps < 1) out.push_back(fmt::format("{}substeps: must be >= 1, got {}", prefix, sim.substeps));
+  if (sim.mode != SimMode::Sampled && sim.substeps != 1)
     out.push_back(fmt::format("{}substeps: needs mode sampled (continuous mode has one RK4 step per dt_s), got {}",
-                              prefix, substeps));
+                              prefix, sim.substeps));
   if (record_every < 1) out.push_back(fmt::format("{}record_every: must be >= 1, got {}", prefix, record_every));
   if (!std::isfinite(min_hip_height_m)) out.push_back(fmt::format("{}min_hip_height_m: must be finite", prefix));
   if (!(scuff_report_m >= 0.0))
@@ -51,17 +51,17 @@ std::vector<std::string> WalkOptions::problems(const std::string& prefix) const 
   if (max_contact_changes < 1)
     out.push_back(fmt::format("{}max_contact_changes: must be >= 1, got {}", prefix, max_contact_changes));
   for (int l = 0; l < 4; ++l)
-    if (!(torque_limit[l] > 0.0))
+    if (!(sim.torque_limit[l] > 0.0))
       out.push_back(
-          fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l, torque_limit[l]));
+          fmt::format("{}torque_limit[{}]: must be > 0 (use .inf for none), got {}", prefix, l, sim.torque_limit[l]));
   if (!std::isfinite(post_impact_blend_tau) || post_impact_blend_tau < 0.0 || post_impact_blend_tau > 1.0)
     out.push_back(
         fmt::format("{}post_impact_blend_tau: must be in [0, 1] (0 = off), got {}", prefix, post_impact_blend_tau));
   // The scenario's environment, sensing and actuation sections, not walk.
   const auto env = environment_problems(environment, true);
   out.insert(out.end(), env.begin(), env.end());
-  const auto sa =
-      sensing_problems(sensing, actuation, dt_s, mode == SimMode::Sampled, integrator == Integrator::Rk4, "walk");
+  const auto sa = sensing_problems(sim.sensing, sim.actuation, sim.dt_s, sim.mode == SimMode::Sampled,
+                                   sim.integrator == Integrator::Rk4, "walk");
   out.insert(out.end(), sa.begin(), sa.end());
   return out;
 }
@@ -242,22 +242,16 @@ std::string contact_lost_reason(const ContactViolation& v, double mu) {
 }
 
 SimOptions stepper_options(const WalkOptions& o) {
-  SimOptions so;
-  so.mode = o.mode;
-  so.substeps = o.substeps;
-  so.sensing = o.sensing;
-  so.actuation = o.actuation;
-  so.noise_seed = o.noise_seed;
-  so.dt_s = o.dt_s;
-  so.duration_s = std::max(o.max_time_s, o.dt_s);  // no reference table: the walk ends by its own rules
-  so.integrator = o.integrator;
+  SimOptions so = o.sim;  // mode, dt_s, substeps, integrator, torque limits, sensing, actuation, noise seed
+  so.duration_s = std::max(o.max_time_s, o.sim.dt_s);  // no reference table: the walk ends by its own rules
   so.limits.lower.setConstant(-std::numeric_limits<double>::infinity());
   so.limits.upper.setConstant(std::numeric_limits<double>::infinity());
   so.min_hip_height_m = -std::numeric_limits<double>::infinity();
   so.contact.mu = o.mu;
-  so.torque_limit = o.torque_limit;
+  so.stop_on_contact_violation = false;  // the walk's own rule (WalkOptions::stop_on_contact_violation)
   so.record = false;
   so.pushes = o.environment.pushes;
+  so.stop = nullptr;  // the walk reads its own stop token once per step
   return so;
 }
 
@@ -267,7 +261,7 @@ void check_setup(const WalkSetup& setup, const WalkOptions& opt) {
        : setup.reference == ReferenceKind::Clock ? !setup.clock
                                                  : !setup.bezier))
     throw std::invalid_argument("simulate_walk: incomplete setup");
-  if (opt.mode == SimMode::Sampled && setup.reference == ReferenceKind::Phase &&
+  if (opt.sim.mode == SimMode::Sampled && setup.reference == ReferenceKind::Phase &&
       setup.phase->params().double_support_fraction > 0.0)
     throw std::invalid_argument(
         "invalid walk options: walk.mode: sampled needs gait.double_support_fraction = 0 (double support runs the "

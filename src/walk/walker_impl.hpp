@@ -424,7 +424,7 @@ struct Walker::Impl {
   // rest of the sample it fell in runs first, under the held (relabelled) torque.
   bool sample_and_step(bool& impacted) {
     const bool holding = held > 0.0;
-    const double h = holding ? held : o.dt_s;
+    const double h = holding ? held : o.sim.dt_s;
     held = 0.0;
     const double t = st.time();
     if (initial_bad) return finish(WalkStatus::NonFinite, fmt::format("non-finite state at t = {:.6f} s", t)), false;
@@ -507,7 +507,7 @@ struct Walker::Impl {
     if (sampled) {
       // The rest of the sample, under 1e-12 s: none (the next sample is due).
       held_after_impact = h - sig > 1e-12 ? h - sig : 0.0;
-      st.evaluate_held(held_after_impact > 0.0 ? held_after_impact : o.dt_s);
+      st.evaluate_held(held_after_impact > 0.0 ? held_after_impact : o.sim.dt_s);
     } else {
       st.evaluate();
     }
@@ -566,7 +566,7 @@ struct Walker::Impl {
   DsEval ds_e, ds_e2;
   bool ended = false, initial_bad = false;
   // Sampled mode (walk.mode): the rest of the sample after an impact, held (0: a sample is due).
-  bool sampled = o.mode == SimMode::Sampled;
+  bool sampled = o.sim.mode == SimMode::Sampled;
   double held = 0.0, held_after_impact = 0.0;
   long lag = -1;  // samples until the controller sees the last touchdown (-1: it has)
 };

@@ -48,21 +48,22 @@ enum class ReferenceKind { Phase, Clock, Bezier };
 const char* to_string(ReferenceKind k);
 
 struct WalkOptions {
-  // continuous: the controller inside every RK4 stage; sampled: once per dt_s,
-  // held (substeps plant RK4 steps per sample), its samples on one clock across
-  // the touchdowns (docs/WALKING.md, "Sampled control and sensing").
-  SimMode mode = SimMode::Continuous;
-  int substeps = 1;
-  double dt_s = 1e-3;
+  // The closed loop's own options, as single support's (sim/closed_loop.hpp): the
+  // walk reads sim.mode (continuous: the controller inside every RK4 stage; sampled:
+  // once per dt_s, held, its samples on one clock across the touchdowns, docs/WALKING.md
+  // "Sampled control and sensing"), sim.dt_s, sim.substeps, sim.integrator (rk4 only),
+  // sim.torque_limit (in single and double support), sim.sensing, sim.actuation (in the
+  // step's coordinates, sampled mode) and sim.noise_seed. The rest of sim (duration,
+  // joint limits, hip height, contact, recording, pushes, stop) is the walk's own below.
+  SimOptions sim{};
   int max_steps = 50;
   double max_time_s = 60.0;
   double mu = defaults::kFriction;  // friction coefficient, impacts and stance contact
-  Integrator integrator = Integrator::Rk4;
-  double min_hip_height_m = 0.40;  // fall below this
-  double knee_min_rad = -0.05;     // q1, q4 below this: knee hyperextended (fall)
-  double scuff_report_m = 1e-4;    // swing foot lower than -this before mid-step: scuff reported
-  double scuff_fall_m = 0.01;      // lower than -this: fall
-  double max_step_time_s = 2.0;    // a step longer than this: stalled
+  double min_hip_height_m = 0.40;   // fall below this
+  double knee_min_rad = -0.05;      // q1, q4 below this: knee hyperextended (fall)
+  double scuff_report_m = 1e-4;     // swing foot lower than -this before mid-step: scuff reported
+  double scuff_fall_m = 0.01;       // lower than -this: fall
+  double max_step_time_s = 2.0;     // a step longer than this: stalled
   double event_tol_s = 1e-12;
   bool reset_integral_at_impact = true;
   bool stop_on_invalid_impact = true;
@@ -83,18 +84,10 @@ struct WalkOptions {
   // Exact contact in double support: more changes of the feet's contact modes than
   // this after one touchdown end the walk with status Zeno (docs/WALKING.md, "Exact contact").
   int max_contact_changes = 100;
-  // Actuator limits |u_l| <= torque_limit_l (N m, q1..q4), in single and double
-  // support: the applied torque is saturated, as SimOptions::torque_limit; infinite by default.
-  Vec4 torque_limit = Vec4::Constant(std::numeric_limits<double>::infinity());
   // Pushes, slope, a step and random terrain (sim/environment.hpp; the scenario's
   // `environment:` section): none, flat by default. Force pulses act in double
   // support too; impulses and the ground's shape in single support only.
   EnvironmentOptions environment{};
-  // Sensors and motors (sim/sensing.hpp; the scenario's `sensing:` and `actuation:`
-  // sections), in the step's coordinates, sampled mode; off by default.
-  SensingOptions sensing{};
-  ActuationOptions actuation{};
-  std::uint64_t noise_seed = 1;
   // Stop token, read once per integration step: once true, the walk throws StopRequested (sim/closed_loop.hpp).
   const std::atomic<bool>* stop = nullptr;
   std::vector<std::string> problems(const std::string& prefix = "") const;
