@@ -257,15 +257,7 @@ int resume_mc(const McOpts& o) {
         "{}: changed since the campaign in {} started (sha256 {} then, {} now): restore it, or start a new campaign in "
         "another folder",
         io::display_path(path), io::display_path(dir), want_sha, sha));
-  std::vector<std::string> overrides;
-  if (rec.contains("overrides")) {
-    const auto& a = rec["overrides"];
-    if (!a.is_array()) throw std::invalid_argument(rfile + ": overrides: must be a list of path=value strings");
-    for (const auto& s : a) {
-      if (!s.is_string()) throw std::invalid_argument(rfile + ": overrides: must be a list of path=value strings");
-      overrides.push_back(s.get<std::string>());
-    }
-  }
+  const std::vector<std::string> overrides = campaign::json_strings(rec, "overrides", rfile);
   campaign::Campaign c = campaign::load_campaign_file(path, overrides);
   c.seed = campaign::json_u64(rec, "seed", rfile);
   campaign::RunOptions ro;

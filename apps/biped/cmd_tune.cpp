@@ -251,13 +251,7 @@ int resume_tune(const TuneOpts& o) {
     if (!obj.is_string()) throw std::invalid_argument(rfile + ": objectives: not a list of strings");
     run.overrides.objectives.push_back(obj.get<std::string>());
   }
-  if (rec.contains("sets")) {
-    if (!rec["sets"].is_array()) throw std::invalid_argument(rfile + ": sets: not a list of path=value strings");
-    for (const auto& s : rec["sets"]) {
-      if (!s.is_string()) throw std::invalid_argument(rfile + ": sets: not a list of path=value strings");
-      run.overrides.sets.push_back(s.get<std::string>());
-    }
-  }
+  run.overrides.sets = campaign::json_strings(rec, "sets", rfile);
   tune::TuneProblem p = tune::load_tune_file(run.file, run.overrides);
   const std::string file =
       campaign::json_string(rec, "file", rfile);  // as first given: best.yaml and summary.json name it

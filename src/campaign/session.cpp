@@ -174,6 +174,33 @@ std::string json_string(const nlohmann::ordered_json& root, const std::string& k
       .get<std::string>();
 }
 
+std::vector<std::string> json_strings(const nlohmann::ordered_json& root, const std::string& key,
+                                      const std::string& file) {
+  const nlohmann::ordered_json* j = &root;
+  for (std::size_t from = 0; from <= key.size();) {  // absent: no strings
+    const std::size_t dot = std::min(key.find('.', from), key.size());
+    const std::string part = key.substr(from, dot - from);
+    if (!j->is_object() || !j->contains(part)) return {};
+    j = &(*j)[part];
+    from = dot + 1;
+  }
+  const auto& a = json_at(root, key, file, "a list of strings", [](const nlohmann::ordered_json& v) {
+    return v.is_array() && std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_string(); });
+  });
+  std::vector<std::string> out;
+  for (const auto& e : a) out.push_back(e.get<std::string>());
+  return out;
+}
+
+std::vector<double> json_numbers(const nlohmann::ordered_json& root, const std::string& key, const std::string& file) {
+  const auto& a = json_at(root, key, file, "a non-empty list of numbers", [](const nlohmann::ordered_json& v) {
+    return v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); });
+  });
+  std::vector<double> out;
+  for (const auto& e : a) out.push_back(e.get<double>());
+  return out;
+}
+
 std::string campaign_status(const std::filesystem::path& dir) {
   const auto path = dir / kSummaryFile;
   std::error_code ec;

@@ -40,42 +40,13 @@ ShardSummary shard_summary_from_json(const std::string& text, const std::string&
       s.value_distributions.push_back(text_of("distribution"));
     }
   }
-  if (j.contains("campaign") && j["campaign"].is_object() && j["campaign"].contains("overrides")) {
-    const auto& a = j["campaign"]["overrides"];
-    if (!a.is_array())
-      throw std::invalid_argument(fmt::format("{}: campaign.overrides: must be a list of strings, got {}", source,
-                                              io::json_text(a, -1).substr(0, 60)));
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      if (!a[i].is_string())
-        throw std::invalid_argument(fmt::format("{}: campaign.overrides[{}]: must be a string, got {}", source, i,
-                                                io::json_text(a[i], -1).substr(0, 60)));
-      s.overrides.push_back(a[i].get<std::string>());
-    }
-  }
+  s.overrides = json_strings(j, "campaign.overrides", source);
   if (j.contains("sweep")) {
     s.sweep_key = json_string(j, "sweep.key", source);
-    const auto& v = j["sweep"].contains("values") ? j["sweep"]["values"] : nlohmann::ordered_json();
-    if (!v.is_array() || v.empty())
-      throw std::invalid_argument(fmt::format("{}: sweep.values: must be a non-empty list of numbers, got {}", source,
-                                              io::json_text(v, -1).substr(0, 60)));
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_number())
-        throw std::invalid_argument(fmt::format("{}: sweep.values[{}]: must be a number, got {}", source, i,
-                                                io::json_text(v[i], -1).substr(0, 60)));
-      s.sweep_values.push_back(v[i].get<double>());
-    }
+    s.sweep_values = json_numbers(j, "sweep.values", source);
     if (j["sweep"].contains("grid")) {
       s.sweep_grid_key = json_string(j, "sweep.grid.key", source);
-      const auto& g = j["sweep"]["grid"].contains("values") ? j["sweep"]["grid"]["values"] : nlohmann::ordered_json();
-      if (!g.is_array() || g.empty())
-        throw std::invalid_argument(fmt::format("{}: sweep.grid.values: must be a non-empty list of numbers, got {}",
-                                                source, io::json_text(g, -1).substr(0, 60)));
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        if (!g[i].is_number())
-          throw std::invalid_argument(fmt::format("{}: sweep.grid.values[{}]: must be a number, got {}", source, i,
-                                                  io::json_text(g[i], -1).substr(0, 60)));
-        s.sweep_grid_values.push_back(g[i].get<double>());
-      }
+      s.sweep_grid_values = json_numbers(j, "sweep.grid.values", source);
     }
   }
   return s;

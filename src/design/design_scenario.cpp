@@ -189,15 +189,8 @@ DesignScenario load_design_scenario(const std::filesystem::path& path, const std
   if (!overrides.empty()) {
     // The paths against a design file's defaults (its keys, the model's shorthand), as `biped run --set` does.
     const YAML::Node defaults = YAML::Load(design_scenario_to_yaml_text(DesignScenario{}));
-    yaml::Problems p;
-    for (const auto& o : overrides) {
-      try {
-        io::apply_override(root, o, defaults);
-      } catch (const io::ScenarioError& e) {
-        for (const auto& line : e.problems()) p.add_line(line);
-      }
-    }
-    p.throw_if_any(source);
+    io::apply_each_override(root, overrides, source,
+                            [&defaults](YAML::Node& r, const std::string& o) { io::apply_override(r, o, defaults); });
   }
   return design_scenario_from_yaml(root, source);
 }

@@ -44,8 +44,4 @@ std::size_t best_start(const std::vector<StartOutcome>& starts) {
   return best;
 }
 
-MultistartDesign design_multistart(const DesignSpec& spec, const DesignStarts& starts) {
-  return design_multistart(spec, starts, [](int, const StartOutcome&) {});
-}
-
 }  // namespace biped

@@ -375,15 +375,7 @@ Scenario load_scenario_file(const std::filesystem::path& path) { return load_sce
 Scenario load_scenario_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const std::string source = display_path(path);
   YAML::Node root = load_yaml_file(path);
-  Problems p;
-  for (const auto& o : overrides) {
-    try {
-      apply_override(root, o);
-    } catch (const ScenarioError& e) {
-      for (const auto& line : e.problems()) p.add_line(line);
-    }
-  }
-  p.throw_if_any(source);
+  apply_each_override(root, overrides, source, [](YAML::Node& r, const std::string& o) { apply_override(r, o); });
   // A file without a name is named after the file (so its outputs do not land in out/paper).
   const bool has_name = find_key(root, "name").IsDefined();
   Scenario sc = scenario_from_yaml(root, source);
@@ -400,6 +392,19 @@ void emit_yaml(YAML::Emitter& e, const YAML::Node& n) { emit(e, n); }
 std::string name_from_file(const std::filesystem::path& path) {
   const std::string stem = path.stem().string();
   return yaml::valid_name(stem) ? stem : "scenario";
+}
+
+void apply_each_override(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& source,
+                         const std::function<void(YAML::Node&, const std::string&)>& apply_one) {
+  Problems p;
+  for (const auto& o : overrides) {
+    try {
+      apply_one(root, o);
+    } catch (const ScenarioError& e) {
+      for (const auto& line : e.problems()) p.add_line(line);
+    }
+  }
+  p.throw_if_any(source);
 }
 
 void apply_override(YAML::Node& root, const std::string& assignment) {

@@ -140,20 +140,13 @@ void apply_walk_override(YAML::Node& root, const std::string& assignment) {
 }
 
 void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& source) {
-  if (overrides.empty()) return;
-  Problems p;
   const bool walking = is_walking_scenario(root);
-  for (const auto& o : overrides) {
-    try {
-      if (walking)
-        apply_walk_override(root, o);
-      else
-        io::apply_override(root, o);
-    } catch (const io::ScenarioError& e) {
-      for (const auto& line : e.problems()) p.add_line(line);
-    }
-  }
-  p.throw_if_any(source);
+  io::apply_each_override(root, overrides, source, [walking](YAML::Node& r, const std::string& o) {
+    if (walking)
+      apply_walk_override(r, o);
+    else
+      io::apply_override(r, o);
+  });
 }
 
 WalkScenario load_walk_scenario(const std::filesystem::path& path) { return load_walk_scenario(path, {}); }
@@ -161,15 +154,7 @@ WalkScenario load_walk_scenario(const std::filesystem::path& path) { return load
 WalkScenario load_walk_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const std::string source = io::display_path(path);
   YAML::Node root = io::load_yaml_file(path);
-  Problems p;
-  for (const auto& o : overrides) {
-    try {
-      apply_walk_override(root, o);
-    } catch (const io::ScenarioError& e) {
-      for (const auto& line : e.problems()) p.add_line(line);
-    }
-  }
-  p.throw_if_any(source);
+  io::apply_each_override(root, overrides, source, apply_walk_override);
   return walk_scenario_from_yaml(root, source);
 }
 

@@ -337,8 +337,6 @@ struct Walker::Impl {
     }
     // Sampled, the controller learns of the touchdown from its (delayed) sensors: switch_to_step() does this then.
     if (!sampled && o.reset_integral_at_impact) s.controller->reset_at_impact(st.controller_state_mut());
-    const double left = held_after_impact;  // sampled mode: the rest of the sample the touchdown fell in
-    held_after_impact = 0.0;
     if (sampled && lag >= 0) {  // a touchdown before the controller saw the last one: its sensors catch up
       st.relabel_controller();
       lag = -1;
@@ -354,8 +352,7 @@ struct Walker::Impl {
                                  : st.restart({tr.q_plus, tr.dq_plus}, te, why);
     if (rs != RunStatus::Completed) return finish(WalkStatus::NonFinite, why, &tr.q_plus, &tr.dq_plus);
     if (sampled) {
-      held = left;
-      lag = static_cast<long>(st.sensor_delay_samples());
+      lag = static_cast<long>(st.sensor_delay_samples());  // `held`: the rest of the sample, set at the touchdown
     } else {
       ref.start_step(tr.q_plus, tr.dq_plus);
     }
@@ -506,8 +503,8 @@ struct Walker::Impl {
     // At the touchdown (again at the same state when sig = 0: the reference's stage 1); sampled, under the held torque.
     if (sampled) {
       // The rest of the sample, under 1e-12 s: none (the next sample is due).
-      held_after_impact = h - sig > 1e-12 ? h - sig : 0.0;
-      st.evaluate_held(held_after_impact > 0.0 ? held_after_impact : o.sim.dt_s);
+      held = h - sig > 1e-12 ? h - sig : 0.0;
+      st.evaluate_held(held > 0.0 ? held : o.sim.dt_s);
     } else {
       st.evaluate();
     }
@@ -567,7 +564,7 @@ struct Walker::Impl {
   bool ended = false, initial_bad = false;
   // Sampled mode (walk.mode): the rest of the sample after an impact, held (0: a sample is due).
   bool sampled = o.sim.mode == SimMode::Sampled;
-  double held = 0.0, held_after_impact = 0.0;
+  double held = 0.0;
   long lag = -1;  // samples until the controller sees the last touchdown (-1: it has)
 };
 

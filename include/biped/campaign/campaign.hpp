@@ -385,6 +385,10 @@ nlohmann::ordered_json parse_json_text(const std::string& text, const std::strin
 std::uint64_t json_u64(const nlohmann::ordered_json& root, const std::string& key, const std::string& file);
 double json_double(const nlohmann::ordered_json& root, const std::string& key, const std::string& file);
 std::string json_string(const nlohmann::ordered_json& root, const std::string& key, const std::string& file);
+// A list of strings (absent: none) and a non-empty list of numbers, by the same rules.
+std::vector<std::string> json_strings(const nlohmann::ordered_json& root, const std::string& key,
+                                      const std::string& file);
+std::vector<double> json_numbers(const nlohmann::ordered_json& root, const std::string& key, const std::string& file);
 // The campaign.status of dir/summary.json, "" when dir has no summary.json.
 std::string campaign_status(const std::filesystem::path& dir);
 

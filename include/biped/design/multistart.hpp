@@ -44,7 +44,6 @@ struct MultistartDesign {
 // on_start(k, outcome) after each start (progress lines).
 template <typename OnStart>
 MultistartDesign design_multistart(const DesignSpec& spec, const DesignStarts& starts, OnStart&& on_start);
-MultistartDesign design_multistart(const DesignSpec& spec, const DesignStarts& starts);
 
 // Start k solved (or refused) on its own.
 StartOutcome design_one_start(const DesignSpec& spec, const DesignStarts& starts, int k);

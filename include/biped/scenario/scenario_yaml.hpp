@@ -5,6 +5,7 @@
 // ("controllers[1].smc.phi: must be > 0, got -0.1"), and reported at once.
 // See docs/SCENARIO.md for every key, unit, range and default.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,10 @@ void apply_override(YAML::Node& root, const std::string& assignment);
 // The same with the resolved tree of another kind's defaults (a walking
 // scenario's): an index into a list the file left out starts from these.
 void apply_override(YAML::Node& root, const std::string& assignment, const YAML::Node& defaults);
+// Every override by apply_one(root, assignment), all problems collected: throws
+// ScenarioError(source) listing them (the one loop of every loader's --set).
+void apply_each_override(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& source,
+                         const std::function<void(YAML::Node&, const std::string&)>& apply_one);
 
 // One controller {name, kind, ctc | smc} at `path` (a single-step list entry, a
 // walking scenario's controller): the same keys and checks everywhere. Empty
